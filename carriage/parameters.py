@@ -1,0 +1,319 @@
+"""The vehicle's parameters: one typed, validated place shared by both models.
+
+Values are the paper's Tables 1–2 (SI units). Geometry: xc is measured from the body's rear
+end, bogie 1 is the front one (above xc = lc1), the bar coordinate is x = xc − l2.
+Quantities the paper prints per bogie or per vehicle (2kzc, 4kzb, …) are stored per spring
+unit as the paper's equations use them (kzc is one side of one bogie's secondary stage).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields, replace
+from enum import Enum
+from functools import cached_property
+from typing import Literal
+
+from .beam import FreeFreeModes
+
+
+class Variant(str, Enum):
+    """The paper's three vehicle variants."""
+
+    NONE = "none"  # without anti-bending bars
+    SPRING = "spring"  # ABBs–spring model: the bars as an axial spring 2k, no bar mass
+    ABB = "abb"  # new ABB model: the bars as a flexible beam on elastic fastenings
+
+    @property
+    def has_bar_dofs(self) -> bool:
+        return self is Variant.ABB
+
+
+ModalValues = Literal["table", "integrated"]
+
+
+def _check(name: str, value, *, low: float = 0.0, inclusive: bool = False, high: float = math.inf):
+    """Raise ValueError naming ``name`` unless ``value`` is a finite number in (low, high)."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {value!r} must be a number") from None
+    ok_low = v >= low if inclusive else v > low
+    if not (math.isfinite(v) and ok_low and v < high):
+        lo = "[" if inclusive else "("
+        hi = "∞)" if high == math.inf else f"{high:g})"
+        raise ValueError(f"{name} = {value!r} must be finite and in {lo}{low:g}, {hi}")
+    return v
+
+
+@dataclass(frozen=True)
+class Carriage:
+    """Carriage body, bogies and suspensions (paper's Table 1). SI units."""
+
+    mc: float = 34_000.0  # body mass [kg]
+    Jc: float = 1_963_840.0  # body pitch inertia [kg m²] (= mc·7.6², 0.55 % below mc lc²/12)
+    EcIc: float = 3.158e9  # body bending stiffness [N m²]
+    lc: float = 26.4  # body length [m]
+    lc1: float = 22.7  # front secondary suspension, from the rear end [m]
+    lc2: float = 3.7  # rear secondary suspension [m]
+    mb: float = 3_200.0  # bogie mass [kg]
+    Jb: float = 2_048.0  # bogie pitch inertia [kg m²]
+    ab: float = 1.28  # half bogie wheelbase [m] (2ab = 2.56 m)
+    hc: float = 1.3  # traction-rod point below the body's neutral axis [m]
+    hb: float = 0.2  # traction-rod point above the bogie's centre of mass [m]
+    kzc: float = 0.6e6  # secondary vertical, one of two per bogie [N/m] (2kzc = 1.2 MN/m)
+    czc: float = 17.14e3  # [N s/m] (2czc = 34.28 kN s/m)
+    kxc: float = 2.0e6  # traction rod, one of two per bogie [N/m] (2kxc = 4 MN/m)
+    cxc: float = 25.0e3  # [N s/m] (2cxc = 50 kN s/m)
+    kzb: float = 1.1e6  # primary vertical, one of two per wheelset [N/m] (4kzb = 4.4 MN/m)
+    czb: float = 13.0525e3  # [N s/m] (4czb = 52.21 kN s/m)
+    # body's first bending mode as tabulated (used with modal_values="table")
+    mmc: float = 35_224.0  # modal mass [kg]
+    kmc: float = 88.998e6  # modal stiffness [N/m]
+    cmc: float = 53.117e3  # modal damping [N s/m] (ratio 0.015)
+
+    def __post_init__(self):
+        for f in fields(self):
+            _check(f.name, getattr(self, f.name))
+        if not self.lc2 < self.lc1 < self.lc:
+            raise ValueError(
+                f"secondary suspensions lc2 = {self.lc2!r} m, lc1 = {self.lc1!r} m must satisfy "
+                f"0 < lc2 < lc1 < lc = {self.lc!r} m"
+            )
+
+    @property
+    def rho_c(self) -> float:
+        """Body line density [kg/m]."""
+        return self.mc / self.lc
+
+    @property
+    def ac(self) -> float:
+        """Half the vehicle wheelbase (lc1 − lc2)/2 [m]."""
+        return 0.5 * (self.lc1 - self.lc2)
+
+    @property
+    def Jc_uniform(self) -> float:
+        """Pitch inertia of the uniform beam, mc lc²/12 [kg m²]."""
+        return self.mc * self.lc**2 / 12.0
+
+    @property
+    def axle_offsets(self) -> tuple[float, float, float, float]:
+        """Axles' longitudinal positions ahead of the vehicle centre [m], axle 1 leading."""
+        a, b = self.ac, self.ab
+        return (a + b, a - b, -(a - b), -(a + b))
+
+    @property
+    def centre(self) -> float:
+        """Vehicle centre, midway between the secondary suspensions, as xc [m]."""
+        return 0.5 * (self.lc1 + self.lc2)
+
+
+@dataclass(frozen=True)
+class Bars:
+    """One anti-bending bar (paper's Table 2) and its supports. SI units.
+
+    The two bars move together; models use one beam of twice the mass and bending stiffness.
+    """
+
+    E: float = 210e9  # Young's modulus [Pa]
+    d: float = 0.17  # diameter [m]
+    rho: float = 178.18  # line density of one bar [kg/m]
+    l1: float = 15.84  # front support, from the body's rear end [m]
+    l2: float = 10.56  # rear support [m]
+    length: float | None = None  # bar length l [m]; None: l1 − l2 (the paper: 5.28 m)
+    h: float = 1.2  # depth of the bar axis below the body's neutral axis [m]
+    # one bar's first bending mode as tabulated (for the paper's l = 5.28 m)
+    mm: float = 975.0  # modal mass [kg]
+    km: float = 30.33e6  # modal stiffness [N/m]
+    cm: float = 860.0  # modal damping [N s/m] (ratio 0.0025; see MODEL.md §1)
+
+    def __post_init__(self):
+        for name in ("E", "d", "rho", "l1", "l2", "h", "mm", "km", "cm"):
+            _check(name, getattr(self, name))
+        if self.length is not None:
+            _check("bar length l", self.length)
+        if not self.l1 > self.l2:
+            raise ValueError(f"bar supports l1 = {self.l1!r} m, l2 = {self.l2!r} m must satisfy l1 > l2")
+        if not math.isclose(self.l, self.l1 - self.l2, rel_tol=1e-9):
+            raise ValueError(
+                f"bar length l = {self.l!r} m must span its supports: l1 − l2 = {self.l1 - self.l2!r} m"
+            )
+
+    @property
+    def l(self) -> float:
+        """Bar length [m]."""
+        return self.l1 - self.l2 if self.length is None else float(self.length)
+
+    @property
+    def m(self) -> float:
+        """Mass of one bar [kg]."""
+        return self.rho * self.l
+
+    @property
+    def J(self) -> float:
+        """Pitch inertia of one bar about its centre, m l²/12 [kg m²] (not in the paper)."""
+        return self.m * self.l**2 / 12.0
+
+    @property
+    def I(self) -> float:
+        """Second moment of area of one bar, π d⁴/64 [m⁴]."""
+        return math.pi * self.d**4 / 64.0
+
+    @property
+    def EI(self) -> float:
+        """Bending stiffness of one bar [N m²]."""
+        return self.E * self.I
+
+    @property
+    def k(self) -> float:
+        """Axial stiffness of one bar, π d² E/(4 l) [N/m]."""
+        return math.pi * self.d**2 * self.E / (4.0 * self.l)
+
+    @property
+    def EA(self) -> float:
+        """Axial rigidity of one bar [N]."""
+        return math.pi * self.d**2 * self.E / 4.0
+
+
+@dataclass(frozen=True)
+class Fastening:
+    """Fastening of a bar end to its support.
+
+    kz: vertical stiffness [N/m]; K = kx/k, the longitudinal stiffness relative to the bar's
+    axial stiffness (math.inf: rigid); rotational kθ = kz b²/3 with b = 1.3 d.
+    """
+
+    kz: float = 1e9
+    K: float = math.inf
+
+    def __post_init__(self):
+        _check("fastening vertical stiffness kz", self.kz)
+        v = float(self.K)
+        if not (v > 0) or math.isnan(v):
+            raise ValueError(f"fastening stiffness ratio K = kx/k = {self.K!r} must be in (0, ∞]")
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """The whole vehicle: variant, carriage, bars, fastening, and the modelling choices.
+
+    modal_values: "table" uses the tables' mmc, kmc, mm, km for the first bending mode
+    (paper-faithful; only valid for the paper's bar length), "integrated" computes every
+    modal mass and stiffness from the mode shapes. jc: "table" uses Jc as printed, "uniform"
+    uses mc lc²/12 (the uniform beam that the full model is).
+    """
+
+    variant: Variant = Variant.ABB
+    carriage: Carriage = field(default_factory=Carriage)
+    bars: Bars = field(default_factory=Bars)
+    fastening: Fastening = field(default_factory=Fastening)
+    modal_values: ModalValues = "table"
+    jc: Literal["table", "uniform"] = "table"
+
+    def __post_init__(self):
+        object.__setattr__(self, "variant", Variant(self.variant))
+        if self.modal_values not in ("table", "integrated"):
+            raise ValueError(f"modal_values = {self.modal_values!r} must be 'table' or 'integrated'")
+        if self.jc not in ("table", "uniform"):
+            raise ValueError(f"jc = {self.jc!r} must be 'table' or 'uniform'")
+        c, b = self.carriage, self.bars
+        if self.variant is not Variant.NONE:
+            if not (0.0 < b.l2 and b.l1 < c.lc):
+                raise ValueError(
+                    f"bar supports l2 = {b.l2!r} m, l1 = {b.l1!r} m must lie on the body: "
+                    f"0 < l2 < l1 < lc = {c.lc!r} m"
+                )
+        if self.modal_values == "table" and self.variant is Variant.ABB:
+            if not math.isclose(b.l, 5.28, rel_tol=1e-9):
+                raise ValueError(
+                    f"modal_values = 'table' holds only for the paper's bar length 5.28 m, "
+                    f"not l = {b.l!r} m: use modal_values = 'integrated'"
+                )
+
+    # --- derived values -------------------------------------------------------------
+    @property
+    def Jc(self) -> float:
+        """Body pitch inertia used [kg m²]."""
+        return self.carriage.Jc if self.jc == "table" else self.carriage.Jc_uniform
+
+    @property
+    def ke(self) -> float:
+        """Longitudinal stiffness of one bar with its two end fastenings in series [N/m]."""
+        if self.variant is Variant.NONE:
+            return 0.0
+        k = self.bars.k
+        if self.variant is Variant.SPRING:
+            return k
+        K = self.fastening.K
+        return k if math.isinf(K) else k * K / (2.0 + K)
+
+    @property
+    def kz(self) -> float:
+        """Fastening vertical stiffness [N/m] (0 without bar coordinates)."""
+        return self.fastening.kz if self.variant is Variant.ABB else 0.0
+
+    @property
+    def b(self) -> float:
+        """Half fastening width, 1.3 d [m]."""
+        return 1.3 * self.bars.d
+
+    @property
+    def ktheta(self) -> float:
+        """Fastening rotational stiffness kz b²/3 [N m/rad]."""
+        return self.kz * self.b**2 / 3.0
+
+    @property
+    def kx(self) -> float:
+        """Fastening longitudinal stiffness K·k [N/m] (inf for K = ∞)."""
+        return self.fastening.K * self.bars.k
+
+    def body_modes(self, n: int) -> FreeFreeModes:
+        return FreeFreeModes(self.carriage.lc, n)
+
+    def bar_modes(self, n: int) -> FreeFreeModes:
+        return FreeFreeModes(self.bars.l, n)
+
+    def body_modal(self, n: int):
+        """(mass [kg], stiffness [N/m], damping [N s/m]) of the body's first n bending modes.
+
+        Damping is Kelvin–Voigt: c_n = η k_n with η = cmc/kmc, so the table's ratio holds on
+        mode 1 and grows as p_n on higher modes.
+        """
+        c = self.carriage
+        modes = self.body_modes(n)
+        mass, stiff = modes.modal_mass(c.rho_c), modes.modal_stiffness(c.EcIc)
+        if self.modal_values == "table":
+            mass[0], stiff[0] = c.mmc, c.kmc
+        return mass, stiff, (c.cmc / c.kmc) * stiff
+
+    def bar_modal(self, n: int):
+        """(mass, stiffness, damping) of ONE bar's first n bending modes, as body_modal."""
+        b = self.bars
+        modes = self.bar_modes(n)
+        mass, stiff = modes.modal_mass(b.rho), modes.modal_stiffness(b.EI)
+        if self.modal_values == "table":
+            mass[0], stiff[0] = b.mm, b.km
+        return mass, stiff, (b.cm / b.km) * stiff
+
+    # --- convenience constructors ----------------------------------------------------
+    def with_bar_length(self, l: float) -> "Vehicle":
+        """Bars of length l, supports symmetric about the body centre (MODEL.md §5)."""
+        _check("bar length l", l)
+        mid = 0.5 * self.carriage.lc
+        if not l < self.carriage.lc:
+            raise ValueError(f"bar length l = {l!r} m must be shorter than the body, lc = {self.carriage.lc!r} m")
+        return replace(self, bars=replace(self.bars, l1=mid + 0.5 * l, l2=mid - 0.5 * l, length=None))
+
+    def with_fastening(self, kz: float | None = None, K: float | None = None) -> "Vehicle":
+        f = self.fastening
+        return replace(self, fastening=Fastening(f.kz if kz is None else kz, f.K if K is None else K))
+
+    def like_for_like(self) -> "Vehicle":
+        """The choices that a uniform-beam full model makes: integrated modal values, Jc = mc lc²/12."""
+        return replace(self, modal_values="integrated", jc="uniform")
+
+
+def paper_vehicle(variant: Variant | str = Variant.ABB, **fastening) -> Vehicle:
+    """The paper's vehicle with table values and Jc as printed."""
+    v = Vehicle(variant=Variant(variant))
+    return v.with_fastening(**fastening) if fastening else v

@@ -1,0 +1,156 @@
+"""Assembly of the reduced model by the point-spring rule of MODEL.md §2.
+
+Every spring or damper joins two material points; the relative displacement of its ends is
+a row d over the coordinates q (and the wheelset inputs z); it adds k dᵀd to K, c dᵀd to C.
+Coordinates: body basis, bar basis (new ABB model only), then zb1, zb2, θb1, θb2 — for one
+bending mode each, the paper's q = [zc, θc, Tc, z, θ, T, zb1, zb2, θb1, θb2].
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from carriage.linear import LinearModel
+from carriage.parameters import Variant, Vehicle
+
+from .basis import bar_basis, body_basis
+
+
+class _Springs:
+    """Accumulates k dᵀd into K and C, and the input terms into R and P."""
+
+    def __init__(self, n: int):
+        self.K, self.C = np.zeros((n, n)), np.zeros((n, n))
+        self.R, self.P = np.zeros((n, 4)), np.zeros((n, 4))
+
+    def add(self, d: np.ndarray, k: float, c: float = 0.0, axle: int | None = None):
+        """Spring k, damper c on d·q (− z_axle when ``axle`` is given)."""
+        self.K += k * np.outer(d, d)
+        self.C += c * np.outer(d, d)
+        if axle is not None:
+            self.R[:, axle] += k * d
+            self.P[:, axle] += c * d
+
+
+def build(
+    vehicle: Vehicle, body_modes: int = 1, bar_modes: int = 1, *, basis: str = "modal", body=None, bars=None
+) -> LinearModel:
+    """The reduced model of ``vehicle`` with the given numbers of bending modes.
+
+    basis: "modal" (the paper's rigid + free-free modes); ``body`` / ``bars`` replace the
+    bases outright (any object with the interface of :class:`reduced.basis.ModalBasis`).
+    """
+    if basis != "modal":
+        raise ValueError(f"basis = {basis!r} must be 'modal'")
+    for name, val in (("body_modes", body_modes), ("bar_modes", bar_modes)):
+        if int(val) != val or val < 1:
+            raise ValueError(f"{name} = {val!r} must be an integer >= 1")
+    v, c = vehicle, vehicle.carriage
+    body = body if body is not None else body_basis(v, int(body_modes))
+    with_bars = v.variant.has_bar_dofs
+    bars = (bars if bars is not None else bar_basis(v, int(bar_modes))) if with_bars else None
+
+    nb = body.size
+    nr = bars.size if with_bars else 0
+    n = nb + nr + 4
+    ib = slice(0, nb)
+    ir = slice(nb, nb + nr)
+    izb = (nb + nr, nb + nr + 1)
+    ith = (nb + nr + 2, nb + nr + 3)
+
+    def body_disp(xc):
+        r = np.zeros(n)
+        r[ib] = body.shape([xc])[0]
+        return r
+
+    def body_rot(xc):
+        r = np.zeros(n)
+        r[ib] = body.slope([xc])[0]
+        return r
+
+    def bar_disp(x):
+        r = np.zeros(n)
+        r[ir] = bars.shape([x])[0]
+        return r
+
+    def bar_rot(x):
+        r = np.zeros(n)
+        r[ir] = bars.slope([x])[0]
+        return r
+
+    def unit(i):
+        r = np.zeros(n)
+        r[i] = 1.0
+        return r
+
+    s = _Springs(n)
+    # secondary vertical and traction rods, bogie i above xc = lc1 (i = 0), lc2 (i = 1)
+    for i, xs in enumerate((c.lc1, c.lc2)):
+        s.add(body_disp(xs) - unit(izb[i]), 2 * c.kzc, 2 * c.czc)
+        s.add(c.hc * body_rot(xs) + c.hb * unit(ith[i]), 2 * c.kxc, 2 * c.cxc)
+    # primary: axles 1, 2 under bogie 1 at +ab, −ab; 3, 4 under bogie 2
+    for j in range(4):
+        i, sign = divmod(j, 2)
+        arm = c.ab if sign == 0 else -c.ab
+        s.add(unit(izb[i]) + arm * unit(ith[i]), 2 * c.kzb, 2 * c.czb, axle=j)
+    if v.variant is not Variant.NONE:
+        b = v.bars
+        # the two bars' longitudinal stiffness between the supports' lower ends, h below
+        s.add(b.h * (body_rot(b.l1) - body_rot(b.l2)), 2 * v.ke)
+    if with_bars:
+        b = v.bars
+        for xs, xb in ((b.l1, b.l), (b.l2, 0.0)):
+            s.add(body_disp(xs) - bar_disp(xb), 2 * v.kz)
+            s.add(body_rot(xs) - bar_rot(xb), 2 * v.ktheta)
+
+    M = np.zeros((n, n))
+    M[ib, ib] = body.mass_matrix()
+    K, C = s.K, s.C
+    K[ib, ib] += body.stiffness_matrix()
+    C[ib, ib] += body.damping_matrix()
+    if with_bars:
+        M[ir, ir] = bars.mass_matrix()
+        K[ir, ir] += bars.stiffness_matrix()
+        C[ir, ir] += bars.damping_matrix()
+    for i in range(2):
+        M[izb[i], izb[i]] = c.mb
+        M[ith[i], ith[i]] = c.Jb
+
+    labels = body.labels + (bars.labels if with_bars else ()) + ("zb1", "zb2", "θb1", "θb2")
+    kinds = body.kinds + (bars.kinds if with_bars else ())
+    components = {"body": np.arange(nb), "bogie1": np.array([izb[0], ith[0]]), "bogie2": np.array([izb[1], ith[1]])}
+    if with_bars:
+        components["bars"] = np.arange(nb, nb + nr)
+    bogie_rows = np.zeros((2, 2, n))
+    for i in range(2):
+        bogie_rows[i, 0, izb[i]] = 1.0
+        bogie_rows[i, 1, ith[i]] = 1.0
+
+    def body_rows(xc):
+        out = np.zeros((np.size(xc), n))
+        out[:, ib] = body.shape(xc)
+        return out
+
+    def bar_rows(x):
+        out = np.zeros((np.size(x), n))
+        out[:, ir] = bars.shape(x)
+        return out
+
+    geometry = {"lc": c.lc, "lc1": c.lc1, "lc2": c.lc2}
+    if v.variant is not Variant.NONE:
+        geometry.update(l=v.bars.l, l1=v.bars.l1, l2=v.bars.l2)
+    # axles relative to the body centre, which the body coordinates refer to
+    shift = c.centre - 0.5 * c.lc
+    return LinearModel(
+        M=M, C=C, K=K, P=s.P, R=s.R,
+        dof_labels=labels,
+        axle_offsets=np.array(c.axle_offsets) + shift,
+        body_rows=body_rows,
+        bar_rows=bar_rows if with_bars else None,
+        components=components,
+        bogie_rows=bogie_rows,
+        geometry=geometry,
+        line_density={"body": c.rho_c, **({"bars": 2 * v.bars.rho} if with_bars else {})},
+        name=f"reduced ({v.variant.value}, {body.size - 2}+{bars.size - 2 if with_bars else 0} bending)",
+        info={"kinds": {"body": body.kinds, **({"bars": bars.kinds} if with_bars else {})}},
+    )
