@@ -1,0 +1,71 @@
+"""Command-line options shared by every CLI: the vehicle variant and its fastening."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from dataclasses import replace
+
+from .modes import Modes
+from .parameters import Variant, Vehicle, paper_vehicle
+
+
+def _ratio(text: str) -> float:
+    if text.lower() in ("inf", "infinity", "∞"):
+        return math.inf
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"K = {text!r} must be a number > 0 or 'inf'") from None
+
+
+def add_vehicle_arguments(parser: argparse.ArgumentParser) -> None:
+    """--variant, --kz, --K, --bar-length, --modal-values, --jc."""
+    g = parser.add_argument_group("vehicle")
+    g.add_argument("--variant", choices=[v.value for v in Variant], default="abb",
+                   help="none: without ABBs; spring: ABBs-spring model; abb: new ABB model (default)")
+    g.add_argument("--kz", type=float, default=None, metavar="N_PER_M",
+                   help="fastening vertical stiffness [N/m] (default 1e9)")
+    g.add_argument("--K", type=_ratio, default=None, metavar="RATIO",
+                   help="fastening longitudinal stiffness ratio kx/k, > 0 or 'inf' (default inf)")
+    g.add_argument("--bar-length", type=float, default=None, metavar="M",
+                   help="bar length [m], supports symmetric about the body centre (default 5.28)")
+    g.add_argument("--modal-values", choices=["table", "integrated"], default=None,
+                   help="first-mode modal mass/stiffness from the tables or integrated from the "
+                        "mode shapes (default: table, integrated when --bar-length is given)")
+    g.add_argument("--jc", choices=["table", "uniform"], default="table",
+                   help="body pitch inertia: as printed, or mc lc²/12 (default table)")
+
+
+def vehicle_from_args(args: argparse.Namespace) -> Vehicle:
+    """The Vehicle the options describe; raises ValueError naming a bad parameter."""
+    modal_values = args.modal_values or ("integrated" if args.bar_length is not None else "table")
+    v = replace(paper_vehicle(args.variant), modal_values=modal_values, jc=args.jc)
+    if args.kz is not None or args.K is not None:
+        v = v.with_fastening(kz=args.kz, K=args.K)
+    if args.bar_length is not None:
+        v = v.with_bar_length(args.bar_length)
+    return v
+
+
+def print_modes(modes: Modes, as_json: bool, damped: bool, file=sys.stdout) -> None:
+    """A mode table (frequency [Hz], damping ratio, label) or ``{"modes": [...]}`` JSON."""
+    if as_json:
+        json.dump({"modes": modes.as_records()}, file, indent=1)
+        file.write("\n")
+        return
+    file.write(f"{'#':>3}  {'frequency [Hz]':>14}  {'damping ratio':>13}  label\n")
+    for i, r in enumerate(modes.as_records(), 1):
+        z = f"{r['damping_ratio']:13.4f}" if damped else f"{'—':>13}"
+        file.write(f"{i:3d}  {r['frequency_hz']:14.4f}  {z}  {r['label']}\n")
+
+
+def run(main, argv=None) -> int:
+    """Run ``main(argv)``, turning ValueError into a one-line message and exit code 2."""
+    try:
+        return main(argv) or 0
+    except ValueError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
