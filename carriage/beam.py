@@ -12,9 +12,18 @@ import numpy as np
 from scipy.optimize import brentq
 
 
+def _sech(b):
+    # 1/cosh b without overflow for large b
+    e = np.exp(-np.abs(b))
+    return 2.0 * e / (1.0 + e * e)
+
+
 def _characteristic(b: float) -> float:
     # cos b cosh b − 1, divided by cosh b to stay O(1) for large b
-    return np.cos(b) - 1.0 / np.cosh(b)
+    return np.cos(b) - _sech(b)
+
+
+_GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(24)  # per panel of _integral
 
 
 @lru_cache(maxsize=None)
@@ -28,7 +37,11 @@ def _roots(n: int) -> tuple[float, ...]:
 
 def free_free_roots(n: int) -> np.ndarray:
     """The first ``n`` positive roots βl of cos βl cosh βl = 1 (4.730041, 7.853205, …)."""
-    if int(n) != n or n < 1:
+    try:
+        ok = int(n) == n and n >= 1
+    except (TypeError, ValueError, OverflowError):  # nan, inf, non-numbers
+        ok = False
+    if not ok:
         raise ValueError(f"number of roots n = {n!r} must be an integer >= 1")
     return np.array(_roots(int(n)))
 
@@ -49,10 +62,12 @@ class FreeFreeModes:
         self.roots = free_free_roots(n)
         self.alpha = self.roots / self.length
         b = self.roots
-        denom = np.cosh(b) - np.cos(b)
-        self.D = (np.sin(b) - np.sinh(b)) / denom
-        # 1 + D without cancellation (D → −1 as βl grows)
-        self._one_plus_D = (np.exp(-b) + np.sin(b) - np.cos(b)) / denom
+        # num and denom of D times 2e^{-βl}: no overflow at any βl
+        e = np.exp(-b)
+        denom = 1.0 + e * e - 2.0 * np.cos(b) * e
+        self.D = (2.0 * np.sin(b) * e - 1.0 + e * e) / denom
+        # (1 + D) e^{βl} without cancellation (D → −1 as βl grows)
+        self._grow = 2.0 * (e + np.sin(b) - np.cos(b)) / denom
 
     @property
     def n(self) -> int:
@@ -63,11 +78,11 @@ class FreeFreeModes:
         if order not in (0, 1, 2, 3):
             raise ValueError(f"derivative order = {order!r} must be 0, 1, 2 or 3")
         x = np.atleast_1d(np.asarray(x, dtype=float))[:, None]
-        a, D, onepd = self.alpha[None, :], self.D[None, :], self._one_plus_D[None, :]
+        a, D, g = self.alpha[None, :], self.D[None, :], self._grow[None, :]
         ax = a * x
         s, c = np.sin(ax), np.cos(ax)
-        # hyperbolic parts in exponentials: (1 + D) e^{αx} stays O(1) for large αl
-        grow, decay = 0.5 * onepd * np.exp(ax), 0.5 * (D - 1.0) * np.exp(-ax)
+        # hyperbolic parts in exponentials: (1 + D) e^{αx} = g e^{αx − αl} stays O(1)
+        grow, decay = 0.5 * g * np.exp(ax - self.roots[None, :]), 0.5 * (D - 1.0) * np.exp(-ax)
         even = grow + decay  # sinh αx + D cosh αx
         odd = grow - decay  # cosh αx + D sinh αx
         trig = (s + D * c, c - D * s, -s - D * c, -c + D * s)[order]
@@ -86,12 +101,16 @@ class FreeFreeModes:
         """Y_n''(x), shape (len(x), n), 1/m²."""
         return self._eval(x, 2)
 
-    def _integral(self, order: int, points_per_wave: int = 40) -> np.ndarray:
-        """∫₀ˡ Y_n^(order)² dx, by Gauss–Legendre quadrature (exact to round-off)."""
-        npts = max(64, int(points_per_wave * self.roots[-1] / np.pi) + 64)
-        xg, wg = np.polynomial.legendre.leggauss(npts)
-        x = 0.5 * self.length * (xg + 1.0)
-        w = 0.5 * self.length * wg
+    def _integral(self, order: int) -> np.ndarray:
+        """∫₀ˡ Y_n^(order)² dx, by composite Gauss–Legendre quadrature (exact to round-off).
+
+        One panel per half-wave of the highest mode, so the cost grows linearly with n.
+        """
+        panels = int(self.roots[-1] / np.pi) + 4
+        edges = np.linspace(0.0, self.length, panels + 1)
+        half = 0.5 * np.diff(edges)[:, None]
+        x = ((edges[:-1, None] + half) + half * _GAUSS_X[None, :]).ravel()
+        w = (half * _GAUSS_W[None, :]).ravel()
         return w @ (self._eval(x, order) ** 2)
 
     def modal_mass(self, rho: float) -> np.ndarray:

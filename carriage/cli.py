@@ -21,6 +21,21 @@ def _ratio(text: str) -> float:
         raise argparse.ArgumentTypeError(f"K = {text!r} must be a number > 0 or 'inf'") from None
 
 
+def positive_int(what: str):
+    """An argparse type: an integer >= 1, the error naming ``what`` (e.g. "number of modes")."""
+
+    def parse(text: str) -> int:
+        try:
+            n = int(text)
+        except ValueError:
+            n = 0
+        if n < 1:
+            raise argparse.ArgumentTypeError(f"{what} = {text!r} must be an integer >= 1")
+        return n
+
+    return parse
+
+
 def add_vehicle_arguments(parser: argparse.ArgumentParser) -> None:
     """--variant, --kz, --K, --bar-length, --modal-values, --jc."""
     g = parser.add_argument_group("vehicle")
@@ -50,8 +65,9 @@ def vehicle_from_args(args: argparse.Namespace) -> Vehicle:
     return v
 
 
-def print_modes(modes: Modes, as_json: bool, damped: bool, file=sys.stdout) -> None:
+def print_modes(modes: Modes, as_json: bool, damped: bool, file=None) -> None:
     """A mode table (frequency [Hz], damping ratio, label) or ``{"modes": [...]}`` JSON."""
+    file = sys.stdout if file is None else file
     if as_json:
         json.dump({"modes": modes.as_records()}, file, indent=1)
         file.write("\n")

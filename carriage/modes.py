@@ -9,6 +9,7 @@ relative phase of the two bogies.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import scipy.linalg as sla
@@ -54,10 +55,14 @@ class Modes:
         ]
 
 
-def undamped_modes(model: LinearModel) -> Modes:
-    """Solutions of K φ = ω² M φ, sorted by frequency."""
+def undamped_modes(model: LinearModel, below_hz: float | None = None) -> Modes:
+    """Solutions of K φ = ω² M φ, sorted by frequency; only those below ``below_hz`` [Hz]
+    when given (labelling the hundreds of high modes of a fine mesh costs seconds)."""
     w2, phi = sla.eigh(model.K, model.M)
     freq = np.sqrt(np.clip(w2, 0.0, None)) / (2 * np.pi)
+    if below_hz is not None:
+        k = int(np.searchsorted(freq, below_hz))
+        freq, phi = freq[:k], phi[:, :k]
     return _finish(model, freq, np.zeros_like(freq), phi)
 
 
@@ -114,18 +119,25 @@ def _part_energy(model: LinearModel, phi: np.ndarray):
     return parts, e / np.where(total > 0, total, 1.0)
 
 
+@lru_cache(maxsize=16)
+def _projection(length: float):
+    """Quadrature points and weights on a beam of ``length`` [m], the rigid + free-free shapes
+    there, and their norms ∫φ² dx (computed once per length)."""
+    ff = FreeFreeModes(length, _PROJECTION_MODES)
+    xg, wg = np.polynomial.legendre.leggauss(8 * _PROJECTION_MODES + 32)
+    x, w = 0.5 * length * (xg + 1.0), 0.5 * length * wg
+    basis = np.column_stack([np.ones_like(x), x - 0.5 * length, ff.shape(x)])
+    return x, w, basis, w @ basis**2
+
+
 def _beam_label(model: LinearModel, part: str, phi: np.ndarray) -> str:
     name = _PART_NAMES[part]
     length = model.geometry["lc" if part == "body" else "l"]
     rows = model.body_rows if part == "body" else model.bar_rows
-    ff = FreeFreeModes(length, _PROJECTION_MODES)
-    xg, wg = np.polynomial.legendre.leggauss(8 * _PROJECTION_MODES + 32)
-    x, w = 0.5 * length * (xg + 1.0), 0.5 * length * wg
+    x, w, basis, norms = _projection(float(length))
     u = rows(x) @ phi
     phase = u[np.argmax(np.abs(u))]
     u = np.real(u * (np.conj(phase) / abs(phase))) if abs(phase) > 0 else np.real(u)
-    basis = np.column_stack([np.ones_like(x), x - 0.5 * length, ff.shape(x)])
-    norms = w @ basis**2
     coef = (w * u) @ basis / norms
     share = coef**2 * norms
     vertical = w @ u**2

@@ -37,7 +37,7 @@ def _check(name: str, value, *, low: float = 0.0, inclusive: bool = False, high:
     try:
         v = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} = {value!r} must be a number") from None
+        v = math.nan  # not a number: the range message below
     ok_low = v >= low if inclusive else v > low
     if not (math.isfinite(v) and ok_low and v < high):
         lo = "[" if inclusive else "("
@@ -188,7 +188,10 @@ class Fastening:
 
     def __post_init__(self):
         _check("fastening vertical stiffness kz", self.kz)
-        v = float(self.K)
+        try:
+            v = float(self.K)
+        except (TypeError, ValueError):
+            v = math.nan
         if not (v > 0) or math.isnan(v):
             raise ValueError(f"fastening stiffness ratio K = kx/k = {self.K!r} must be in (0, ∞]")
 

@@ -3,6 +3,6 @@
 ``build(vehicle, body_modes=1, bar_modes=1)`` returns a :class:`carriage.linear.LinearModel`.
 """
 
-from .assembly import build
+from .assembly import BASES, build
 
-__all__ = ["build"]
+__all__ = ["BASES", "build"]

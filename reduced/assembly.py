@@ -15,6 +15,9 @@ from carriage.parameters import Variant, Vehicle
 
 from .basis import bar_basis, body_basis
 
+BASES = ("modal", "enriched")
+"""Names accepted by ``build(..., basis=...)``."""
+
 
 class _Springs:
     """Accumulates k dᵀd into K and C, and the input terms into R and P."""
@@ -33,17 +36,35 @@ class _Springs:
 
 
 def build(
-    vehicle: Vehicle, body_modes: int = 1, bar_modes: int = 1, *, basis: str = "modal", body=None, bars=None
+    vehicle: Vehicle, body_modes: int | None = None, bar_modes: int | None = None, *, basis: str = "modal",
+    body=None, bars=None, corrections: int | None = None,
 ) -> LinearModel:
     """The reduced model of ``vehicle`` with the given numbers of bending modes.
 
-    basis: "modal" (the paper's rigid + free-free modes); ``body`` / ``bars`` replace the
-    bases outright (any object with the interface of :class:`reduced.basis.ModalBasis`).
+    basis: "modal" (the paper's rigid + free-free modes; body_modes, bar_modes default 1);
+    "enriched" (:mod:`reduced.enriched`: body_modes free-free modes, default 2, plus
+    ``corrections`` static correction shapes, default 1 without bar coordinates and 2 with;
+    bars by Craig–Bampton with bar_modes clamped modes, default 2); ``body`` / ``bars``
+    replace the bases outright (any object with the interface of
+    :class:`reduced.basis.ModalBasis`).
     """
-    if basis != "modal":
-        raise ValueError(f"basis = {basis!r} must be 'modal'")
+    if basis not in BASES:
+        raise ValueError(f"basis = {basis!r} must be one of {BASES}")
+    if basis == "enriched" and body is None:
+        from .enriched import enriched_bases
+
+        body, enriched_bars = enriched_bases(vehicle, body_modes, bar_modes, corrections)
+        bars = bars if bars is not None else enriched_bars
+    elif corrections is not None:
+        raise ValueError(f"corrections = {corrections!r} needs basis = 'enriched'")
+    body_modes = 1 if body_modes is None else body_modes
+    bar_modes = 1 if bar_modes is None else bar_modes
     for name, val in (("body_modes", body_modes), ("bar_modes", bar_modes)):
-        if int(val) != val or val < 1:
+        try:
+            ok = int(val) == val and val >= 1
+        except (TypeError, ValueError, OverflowError):  # nan, inf, non-numbers
+            ok = False
+        if not ok:
             raise ValueError(f"{name} = {val!r} must be an integer >= 1")
     v, c = vehicle, vehicle.carriage
     body = body if body is not None else body_basis(v, int(body_modes))
@@ -58,30 +79,25 @@ def build(
     izb = (nb + nr, nb + nr + 1)
     ith = (nb + nr + 2, nb + nr + 3)
 
-    def body_disp(xc):
+    def row(part, values):
         r = np.zeros(n)
-        r[ib] = body.shape([xc])[0]
+        r[part] = values
         return r
+
+    def body_disp(xc):
+        return row(ib, body.shape([xc])[0])
 
     def body_rot(xc):
-        r = np.zeros(n)
-        r[ib] = body.slope([xc])[0]
-        return r
+        return row(ib, body.slope([xc])[0])
 
     def bar_disp(x):
-        r = np.zeros(n)
-        r[ir] = bars.shape([x])[0]
-        return r
+        return row(ir, bars.shape([x])[0])
 
     def bar_rot(x):
-        r = np.zeros(n)
-        r[ir] = bars.slope([x])[0]
-        return r
+        return row(ir, bars.slope([x])[0])
 
     def unit(i):
-        r = np.zeros(n)
-        r[i] = 1.0
-        return r
+        return row(i, 1.0)
 
     s = _Springs(n)
     # secondary vertical and traction rods, bogie i above xc = lc1 (i = 0), lc2 (i = 1)

@@ -69,6 +69,33 @@ class ModalBasis:
         return np.diag(np.concatenate([[0.0, 0.0], self.modal_damping]))
 
 
+class MatrixBasis:
+    """Shared part of bases that hold full matrices: subclasses set ``_M``, ``_K`` (size ×
+    size), ``eta`` [s] (Kelvin–Voigt: damping = η × stiffness) and define ``_eval(x, order)``,
+    the ``order``-th x-derivative of every shape at x, (len(x), size)."""
+
+    def shape(self, x) -> np.ndarray:
+        """Φ(x), (len(x), size) [m/unit]."""
+        return self._eval(x, 0)
+
+    def slope(self, x) -> np.ndarray:
+        """Φ'(x), (len(x), size) [rad/unit]."""
+        return self._eval(x, 1)
+
+    def curvature(self, x) -> np.ndarray:
+        """Φ''(x), (len(x), size) [1/(m unit)]."""
+        return self._eval(x, 2)
+
+    def mass_matrix(self) -> np.ndarray:
+        return self._M.copy()
+
+    def stiffness_matrix(self) -> np.ndarray:
+        return self._K.copy()
+
+    def damping_matrix(self) -> np.ndarray:
+        return self.eta * self._K
+
+
 def body_basis(vehicle, n: int) -> ModalBasis:
     """The carriage body's modal basis with ``n`` bending modes."""
     c = vehicle.carriage

@@ -1,0 +1,53 @@
+"""Cost of the enriched reduced model against the plain one and the FE reference.
+
+Prints the time to build each model and to compute a damped body-centre FRF on 2951
+frequencies (direct solve), and the ratios to the plain modal model, in one run.
+Usage: python benchmarks/bench_enriched.py
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+import reduced  # noqa: E402
+from carriage.frf import track_frf  # noqa: E402
+from carriage.parameters import Variant, paper_vehicle  # noqa: E402
+from reduced.convergence import reference  # noqa: E402
+
+
+def _best(fn, repeat=3):
+    best = np.inf
+    for _ in range(repeat):
+        t = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t)
+    return best, out
+
+
+def main():
+    v = paper_vehicle(Variant.ABB, kz=1e9).like_for_like()
+    f = np.linspace(0.5, 30.0, 2951)
+    makers = {
+        "modal (paper, 1+1 modes)": lambda: reduced.build(v),
+        "enriched (default)": lambda: reduced.build(v, basis="enriched"),
+        "FE reference": lambda: (reference.cache_clear(), reference(v))[1],
+    }
+    rows = []
+    for name, make in makers.items():
+        tb, model = _best(make)
+        tf, _ = _best(lambda: track_frf(model, f, 200 / 3.6, ["body-centre"]), repeat=1 if model.n > 50 else 3)
+        rows.append((name, model.n, tb, tf))
+    base = rows[0]
+    print(f"{'model':28s} {'DOF':>4s} {'build [s]':>10s} {'x modal':>8s} {'FRF [s]':>9s} {'x modal':>8s}")
+    for name, n, tb, tf in rows:
+        print(f"{name:28s} {n:4d} {tb:10.4f} {tb / base[2]:8.1f} {tf:9.4f} {tf / base[3]:8.1f}")
+
+
+if __name__ == "__main__":
+    main()

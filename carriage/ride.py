@@ -1,0 +1,309 @@
+"""Ride values on the random track: r.m.s. acceleration and comfort index, for any linear model.
+
+Spectral (MODEL.md §4): at speed V the acceleration PSD of an output point is
+Ga(ω) = ω⁴ |Σ_j H_j(ω) e^{iω s_j/V}|² G(ω), G(ω) = S(ω/V)/V (one-sided, ω in rad/s), with
+H_j the receptance to wheelset j; then a = √∫Ga dω and aw = √∫|Wb|² Ga dω over the band,
+N = 6 aw. The wheelset receptances are solved once per frequency; each speed only changes
+the phases, so a whole sweep costs one solve per frequency (:func:`spectral_ride`).
+
+Time domain: :func:`time_ride` applies plain r.m.s. and EN 12299's procedure to a history;
+:func:`steady_state_response` is the exact steady-state response of a linear model to a
+periodic :class:`~carriage.track.TrackRealisation` (harmonic superposition), and
+:func:`lsim_response` its response from rest to sampled wheelset inputs.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+from scipy import integrate, signal
+
+from .comfort import ComfortIndex, en12299_comfort, wb_magnitude, wb_weight
+from .frf import track_phases, wheelset_response
+from .linear import LinearModel
+from .modes import state_matrix
+from .track import _band, track_psd
+
+_CHUNK_BYTES = 64 * 2**20
+MAX_GRID = 2_000_000  # frequency points of one sweep
+
+
+# --- output points ---------------------------------------------------------------------------
+def point_rows(model: LinearModel, points):
+    """(rows (p, n), labels) for points: a name ("body-centre", "bogie1", "bogie2",
+    "bar-centre"), a body position xc [m], or ("bars", x) / ("body", xc); or a list of them."""
+    def single(p):
+        return (isinstance(p, tuple) and len(p) == 2 and p[0] in ("body", "bars")
+                and isinstance(p[1], (int, float)))
+
+    if isinstance(points, (str, float, int)) or single(points):
+        points = [points]
+    rows, labels = [], []
+    for p in points:
+        if single(p):
+            where, x = p
+            rows.append(model.point_rows(float(x), where=where))
+            labels.append(f"{where} x={float(x):g} m")
+        else:
+            rows.append(model.point_rows(p))
+            labels.append(p if isinstance(p, str) else f"body x={float(p):g} m")
+    if not rows:
+        raise ValueError("points must name at least one output point")
+    return np.array(rows), tuple(labels)
+
+
+def _speeds(speeds_kmh) -> np.ndarray:
+    v = np.atleast_1d(np.asarray(speeds_kmh, dtype=float))
+    if v.ndim != 1 or v.size == 0 or np.any(~np.isfinite(v)) or np.any(v < 0):
+        raise ValueError(f"speeds_kmh = {speeds_kmh!r} must be a non-empty 1-D array of finite speeds >= 0 km/h")
+    return v
+
+
+def _method(model: LinearModel, method: str) -> str:
+    if method == "auto":
+        return "direct" if model.n <= 20 else "modal"
+    return method
+
+
+# --- frequency grid ----------------------------------------------------------------------------
+def frequency_grid(model: LinearModel, band_hz, speeds_ms, *, points_per_width: int = 48,
+                   points_per_period: int = 24) -> np.ndarray:
+    """Integration grid [Hz] over the band that resolves every feature of the integrand.
+
+    Base: uniform, ``points_per_period`` points per period V_min/Δs of the wheelbase filter
+    |Σ_j e^{iωs_j/V}|² at the lowest positive speed (Δs: axle spread), and at least 0.02 Hz.
+    Peaks: around each damped mode near the band, ``points_per_width`` points per half-power
+    width 2ζf at the peak, spacing growing as cosh until it meets the base spacing, which
+    takes over. With Simpson's rule the mean square of a ζ = 0.01 oscillator comes out to
+    ~5e-7, the reduced model's sweep to ~1e-5 of a 400 001-point uniform grid
+    (tests/test_ride.py).
+    """
+    f_lo, f_hi = band_hz
+    v = np.asarray(speeds_ms, dtype=float)
+    vpos = v[v > 0]
+    spread = float(np.ptp(model.axle_offsets))
+    df = 0.02
+    if vpos.size and spread > 0:
+        df = min(df, vpos.min() / spread / points_per_period)
+    n_base = int(math.ceil((f_hi - f_lo) / df)) + 1
+    base = np.linspace(f_lo, f_hi, n_base)
+    df = base[1] - base[0]
+    keep = np.ones(base.size, dtype=bool)
+    parts = []
+    lam = sla.eigvals(state_matrix(model))
+    lam = lam[lam.imag > 0]
+    for f, z in zip(np.abs(lam) / (2 * np.pi), -lam.real / np.abs(lam)):
+        if not (0.5 * f_lo < f < 2 * f_hi) or z >= 0.5:
+            continue
+        if not z > 1e-9:
+            raise ValueError(
+                f"{model.name} has an undamped or unstable mode at {f:.4g} Hz (damping ratio "
+                f"{z:.3g}): its r.m.s. response to a random track is unbounded; use a damped model"
+            )
+        # f + b sinh(s), b = ζf the half-width, uniform s with step ds: spacing b ds cosh(s),
+        # width/ppw at the peak, growing smoothly until it meets the base spacing
+        b, ds = z * f, 2.0 / points_per_width
+        if b * ds >= df:
+            continue
+        s_max = math.acosh(df / (b * ds))
+        n = int(math.ceil(s_max / ds))
+        s = ds * np.arange(-n, n + 1)
+        parts.append(f + b * np.sinh(s))
+        keep &= np.abs(base - f) > b * math.sinh(n * ds)
+    parts.append(base[keep])
+    g = np.unique(np.concatenate(parts))
+    g = g[(g >= f_lo) & (g <= f_hi)]
+    if g.size > MAX_GRID:
+        raise ValueError(
+            f"the frequency grid needs {g.size} points (> {MAX_GRID}): the lowest positive speed "
+            f"{vpos.min() * 3.6:g} km/h is too low for the band {band_hz} Hz"
+        )
+    return g
+
+
+# --- spectral ride values ----------------------------------------------------------------------
+@dataclass(frozen=True)
+class RideValues:
+    """Ride values vs speed. Accelerations in m/s², the comfort index N = 6 aw dimensionless.
+
+    speed_kmh (nv,); rms_acceleration, weighted_rms, comfort_index (nv, p) for ``points``.
+    """
+
+    speed_kmh: np.ndarray
+    rms_acceleration: np.ndarray
+    weighted_rms: np.ndarray
+    comfort_index: np.ndarray
+    points: tuple[str, ...]
+    band_hz: tuple[float, float]
+    level: str
+    standard: str
+    freq_hz: np.ndarray
+
+    def as_records(self, point: int = 0) -> list[dict]:
+        return [
+            {"speed_kmh": float(v), "rms_acceleration": float(a), "comfort_index": float(n)}
+            for v, a, n in zip(self.speed_kmh, self.rms_acceleration[:, point], self.comfort_index[:, point])
+        ]
+
+
+def spectral_ride(
+    model: LinearModel,
+    points="body-centre",
+    speeds_kmh=np.arange(0.0, 251.0, 10.0),
+    *,
+    band_hz=(0.5, 100.0),
+    level: str = "low",
+    standard: str = "EN12299",
+    n_freq: int | None = None,
+    method: str = "auto",
+) -> RideValues:
+    """Spectral r.m.s. acceleration and comfort index N = 6 aw for each speed and point.
+
+    points: see :func:`point_rows`; speeds_kmh (nv,) ≥ 0 (V = 0 gives exact zeros);
+    band_hz: integration band [Hz]; level: ORE B176 "low" / "high"; standard: Wb set;
+    n_freq: None for the adaptive grid of :func:`frequency_grid`, or the number of points of
+    a uniform grid over the band; method: of :func:`carriage.frf.wheelset_response`, or
+    "auto": "direct" up to 20 coordinates, "modal" above (same values to ~1e-9; for the
+    121-coordinate full model 25× faster).
+    Simpson's rule in ω on the grid.
+    """
+    f_lo, f_hi = _band(band_hz)
+    v_kmh = _speeds(speeds_kmh)
+    rows, labels = point_rows(model, points)
+    track_psd(np.zeros(1), level)  # validates level
+    wb_magnitude([1.0], standard)  # validates standard
+    v = v_kmh / 3.6
+    if n_freq is None:
+        f = frequency_grid(model, (f_lo, f_hi), v)
+    else:
+        if int(n_freq) != n_freq or n_freq < 2:
+            raise ValueError(f"n_freq = {n_freq!r} must be an integer >= 2")
+        f = np.linspace(f_lo, f_hi, int(n_freq))
+    w = 2 * np.pi * f
+    H = wheelset_response(model, w, rows, method=_method(model, method))  # (nf, p, 4), once
+    wb2 = wb_magnitude(f, standard) ** 2
+    ms = np.zeros((v.size, rows.shape[0]))
+    msw = np.zeros_like(ms)
+    pos = np.flatnonzero(v > 0)
+    chunk = max(1, int(_CHUNK_BYTES // (16 * f.size * 4)))
+    for a in range(0, pos.size, chunk):
+        idx = pos[a : a + chunk]
+        vv = v[idx]
+        ph = track_phases(model, w, vv)  # (nvc, nf, 4)
+        Hv = np.einsum("fpj,vfj->vfp", H, ph)
+        G = track_psd(w[None, :] / vv[:, None], level) / vv[:, None]  # (nvc, nf)
+        Ga = (w**4)[None, :, None] * np.abs(Hv) ** 2 * G[:, :, None]
+        ms[idx] = integrate.simpson(Ga, x=w, axis=1)
+        msw[idx] = integrate.simpson(Ga * wb2[None, :, None], x=w, axis=1)
+    aw = np.sqrt(msw)
+    return RideValues(v_kmh, np.sqrt(ms), aw, 6.0 * aw, labels, (f_lo, f_hi), level, standard, f)
+
+
+# --- time domain -------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class TimeRide:
+    """Ride values of one history [m/s²]: plain r.m.s. and Wb-weighted r.m.s. over the record,
+    and EN 12299's window procedure on the weighted signal (``comfort``)."""
+
+    rms_acceleration: float
+    weighted_rms: float
+    comfort: ComfortIndex
+
+    @property
+    def comfort_index(self) -> float:
+        """EN 12299: N = 6·a95 of the window r.m.s. values."""
+        return self.comfort.comfort_index
+
+    @property
+    def comfort_index_rms(self) -> float:
+        """6 × r.m.s. of the weighted signal over the whole record (what spectral 6 aw estimates)."""
+        return 6.0 * self.weighted_rms
+
+
+def time_ride(acceleration, fs: float, *, standard: str = "EN12299", window_s: float = 5.0,
+              discard_s: float = 0.0) -> TimeRide:
+    """Ride values of an acceleration history [m/s²] sampled at fs [Hz].
+
+    The Wb filter runs over the whole history from rest; the first ``discard_s`` [s]
+    (start-up transient of vehicle and filter) are then dropped from every quantity. The
+    r.m.s. values use the whole remaining record; EN 12299's windows only whole windows.
+    """
+    a = np.asarray(acceleration, dtype=float)
+    if a.ndim != 1 or not np.all(np.isfinite(a)):
+        raise ValueError("acceleration must be a 1-D array of finite values")
+    if not (math.isfinite(discard_s) and 0 <= discard_s * fs < a.size):
+        raise ValueError(f"discard_s = {discard_s!r} s must be >= 0 and shorter than the record")
+    i0 = int(round(discard_s * fs))
+    weighted = wb_weight(a, fs, standard)[i0:]
+    rms = float(np.sqrt(np.mean(a[i0:] ** 2)))
+    return TimeRide(rms, float(np.sqrt(np.mean(weighted**2))), en12299_comfort(weighted, fs, window_s))
+
+
+def _harmonic_sum(coef: np.ndarray, harmonic: np.ndarray, d_omega: float, t: np.ndarray) -> np.ndarray:
+    """Re Σ_k coef[k, :] e^{i k Δω t} at times t: (nt, p). Chirp-z for uniform t, else direct."""
+    t = np.asarray(t, dtype=float)
+    k0 = int(harmonic.min())
+    dense = np.zeros((int(harmonic.max()) - k0 + 1, coef.shape[1]), dtype=complex)
+    dense[harmonic - k0] = coef
+    h = np.diff(t)
+    if t.size > 2 and np.allclose(h, h[0], rtol=1e-9, atol=0.0):
+        # y_n = e^{i k0 Δω t_n} Σ_m (c_{k0+m} e^{i m Δω t0}) e^{i m θ n}, θ = Δω h: a chirp-z
+        # transform with a = 1, w = e^{iθ} (X_n = Σ_m x_m (a w^{-n})^{-m})
+        m = np.arange(dense.shape[0])
+        x = dense * np.exp(1j * d_omega * t[0] * m)[:, None]
+        y = signal.czt(x, m=t.size, w=np.exp(1j * d_omega * h[0]), a=1.0, axis=0)
+        return np.real(y * np.exp(1j * d_omega * k0 * t)[:, None])
+    out = np.empty((t.size, coef.shape[1]))
+    k = np.arange(k0, k0 + dense.shape[0])
+    for a in range(0, t.size, 2048):
+        out[a : a + 2048] = np.real(np.exp(1j * d_omega * np.outer(t[a : a + 2048], k)) @ dense)
+    return out
+
+
+def steady_state_response(model: LinearModel, track, speed: float, t, points="body-centre", *,
+                          quantity: str = "acceleration", method: str = "auto") -> np.ndarray:
+    """Exact steady-state response (nt, p) of the model on a periodic track at speed V [m/s].
+
+    track: a :class:`~carriage.track.TrackRealisation` (period L); axle j is at
+    ξ_j = V t + s_j. quantity: "acceleration" [m/s²] or "displacement" [m].
+    """
+    V = float(speed)
+    if not (math.isfinite(V) and V > 0):
+        raise ValueError(f"speed V = {speed!r} m/s must be finite and > 0")
+    if quantity not in ("acceleration", "displacement"):
+        raise ValueError(f"quantity = {quantity!r} must be 'acceleration' or 'displacement'")
+    rows, _ = point_rows(model, points)
+    w = V * track.wavenumber
+    H = wheelset_response(model, w, rows, method=_method(model, method))
+    Ht = np.einsum("fpj,fj->fp", H, track_phases(model, w, V))
+    if quantity == "acceleration":
+        Ht = -(w**2)[:, None] * Ht
+    coef = track.coefficients[:, None] * Ht
+    return _harmonic_sum(coef, track.harmonic, V * track.d_wavenumber, t)
+
+
+def wheelset_inputs(model: LinearModel, track, speed: float, t):
+    """Wheelset displacements z (nt, 4) [m] and velocities ż = V·slope (nt, 4) [m/s]."""
+    xi = speed * np.asarray(t, dtype=float)[:, None] + np.asarray(model.axle_offsets)[None, :]
+    return track.elevation(xi), speed * track.slope(xi)
+
+
+def lsim_response(model: LinearModel, t, z, zdot, points="body-centre") -> np.ndarray:
+    """Acceleration (nt, p) [m/s²] from rest (q = q̇ = 0 at t[0]) for sampled inputs z, ż (nt, 4).
+
+    State [q, q̇], inputs [z, ż] interpolated linearly between samples (scipy lsim);
+    q̈ = M⁻¹(−K q − C q̇ + R z + P ż).
+    """
+    rows, _ = point_rows(model, points)
+    n = model.n
+    Mi = np.linalg.inv(model.M)
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Mi @ model.K, -Mi @ model.C]])
+    B = np.vstack([np.zeros((n, 8)), Mi @ np.hstack([model.R, model.P])])
+    Cq = np.hstack([-rows @ Mi @ model.K, -rows @ Mi @ model.C])
+    D = rows @ Mi @ np.hstack([model.R, model.P])
+    u = np.hstack([np.asarray(z, float), np.asarray(zdot, float)])
+    _, y, _ = signal.lsim((A, B, Cq, D), u, np.asarray(t, float) - t[0])
+    return np.asarray(y).reshape(len(t), -1)

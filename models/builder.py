@@ -1,0 +1,296 @@
+"""Exudyn multibody system of the carriage: ANCF body and bars, rigid bogies, wheelsets.
+
+Plane x (forward, from the body's rear end) – y (up). Heights: wheelset centres at y = 0,
+bogie centres at Y_BOGIE, the body's neutral axis at Y_BOGIE + hb + hc (the traction rods
+then lie level), the bars' axis h below it. Only differences of height enter the model
+(Cartesian springs act along global axes), so these choices do not change the dynamics.
+
+Modelling choices (MODEL.md §6; see models/__init__.py for their measured influence):
+
+- body: ObjectANCFCable2D, line density mc/lc, EcIc, axial stiffness BODY_AXIAL_STIFFNESS
+  (an "axially rigid" body); bending damping η EcIc with η = cmc/kmc (c_n = η k_n on every
+  bending mode, the reduced model's convention); no axial damping (the reduced model has none).
+- bar pair: ObjectANCFCable2D with 2ρ, 2EI, 2EA (the real bars' axial stiffness), bending
+  damping η 2EI with η = cm/km.
+- supports: rigid offsets h below the body axis at l1, l2 — markers on the body element at
+  local y = −h, which follow the section rotation.
+- fastening at each bar end (pair values): Cartesian spring 2kx (x), 2kz (y) between the
+  support's lower end and the bar end; torsional spring 2kθ between the body section and the
+  bar end section. K = ∞: the longitudinal spring is replaced by a linear constraint
+  x_bar_end = x_body + h·y'_body at the support node (exact rigid limit, linearised at the
+  straight reference: the coordinate y' of a node is the section rotation to first order).
+- ABBs–spring: a spring 2k along the line between the two supports' lower ends.
+- secondary: vertical 2kzc, 2czc between the body axis at lc1 / lc2 and the bogie centre;
+  traction rods 2kxc, 2cxc (x only) from hc below the body axis to hb above the bogie centre.
+- primary: 2kzb, 2czb (y only) from the bogie at ±ab to each wheelset.
+- wheelsets: mass points whose y is prescribed (track input) and x held.
+- longitudinal rigid motions held, as in the paper's model (which has none): the body's x at
+  the centre node, each bogie's x, each wheelset's x. The body's axial deformation stays
+  free. Without these, the traction rods and the bars would leave the body and bogies free
+  to surge (a zero-frequency mode, and surge coupled with pitch that the paper does not have).
+- every connector's offset is the reference vector between its markers: no prestress.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import exudyn as exu
+import exudyn.itemInterface as ei
+
+from carriage.parameters import Variant, Vehicle
+
+from .mesh import bar_nodes, body_nodes
+
+BODY_AXIAL_STIFFNESS = 1.0e13  # [N]; see models/__init__.py for its influence
+Y_BOGIE = 0.5  # bogie centre height above the wheelset centres [m]
+GRAVITY = 9.81  # [m/s²]
+WHEELSET_MASS = 1.0  # [kg]; irrelevant: the wheelsets' motion is prescribed
+
+
+@dataclass
+class FullSystem:
+    """An assembled Exudyn system and the bookkeeping to read it.
+
+    Index arrays are global ODE2 coordinate indices. ``body_q[i]`` = [x, y, x', y'] of body
+    node i at xc = body_x[i]; ``bar_q`` likewise for the bars at x = bar_x (x from the bar's
+    rear end, at xc = l2); ``bogie_q[i]`` = [x, y, θ] of bogie i+1; ``wheelset_q[j]`` = [x, y].
+    ``held``: coordinates held at zero (longitudinal rigid motions, wheelset x);
+    ``slaves``: {coordinate: {master: factor}} for the K = ∞ constraint.
+    """
+
+    SC: object
+    mbs: object
+    vehicle: Vehicle
+    body_x: np.ndarray
+    bar_x: np.ndarray | None
+    body_q: np.ndarray
+    bar_q: np.ndarray | None
+    bogie_q: np.ndarray
+    wheelset_q: np.ndarray
+    held: list[int]
+    slaves: dict[int, dict[int, float]]
+    wheelset_constraints: list
+    body_elements: list
+    bar_elements: list
+    gravity: bool
+    info: dict = field(default_factory=dict)
+
+    @property
+    def n_ode2(self) -> int:
+        return int(self.mbs.systemData.ODE2Size())
+
+    @property
+    def wheelset_y(self) -> np.ndarray:
+        return self.wheelset_q[:, 1]
+
+
+def _element_at(xn: np.ndarray, x: float):
+    """(element index, local position) of the point x on a mesh with nodes xn (a point at a
+    node belongs to the element on its left)."""
+    i = int(np.searchsorted(xn, x, side="left")) - 1
+    i = min(max(i, 0), xn.size - 2)
+    return i, float(x - xn[i])
+
+
+def axle_offsets(vehicle: Vehicle) -> np.ndarray:
+    """Axles' positions ahead of the body centre [m], exactly as reduced/assembly.py."""
+    c = vehicle.carriage
+    return np.array(c.axle_offsets) + (c.centre - 0.5 * c.lc)
+
+
+def damping_factors(vehicle: Vehicle) -> tuple[float, float]:
+    """η [s] of the body (cmc/kmc) and of the bars (cm/km): bendingDamping = η·EI, so that
+    c_n = η k_n on every bending mode, as the reduced model's Vehicle.body_modal/bar_modal."""
+    _, kb, cb = vehicle.body_modal(1)
+    _, kr, cr = vehicle.bar_modal(1)
+    return float(cb[0] / kb[0]), float(cr[0] / kr[0])
+
+
+def add_beam(mbs, x0: float, y: float, xn: np.ndarray, rho: float, EI: float, EA: float, eta: float):
+    """ANCF cable elements along x = x0 + xn at height y; bending damping η·EI, no axial
+    damping. Returns (node indices, element indices)."""
+    nodes = [mbs.AddNode(ei.NodePoint2DSlope1(referenceCoordinates=[x0 + x, y, 1.0, 0.0])) for x in xn]
+    elems = []
+    for i in range(xn.size - 1):
+        elems.append(mbs.AddObject(ei.ObjectANCFCable2D(
+            nodeNumbers=[nodes[i], nodes[i + 1]], length=float(xn[i + 1] - xn[i]),
+            massPerLength=rho, bendingStiffness=EI, axialStiffness=EA,
+            bendingDamping=eta * EI, axialDamping=0.0)))
+    return nodes, elems
+
+
+def build_free_body(vehicle: Vehicle, body_elements=None, *, body_axial_stiffness: float = BODY_AXIAL_STIFFNESS):
+    """The body alone, free-free, on the model's body mesh: (SC, mbs, node x [m], nodes)."""
+    c = vehicle.carriage
+    xb = body_nodes(vehicle, body_elements)
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    nodes, _ = add_beam(mbs, 0.0, 0.0, xb, c.rho_c, c.EcIc, body_axial_stiffness, damping_factors(vehicle)[0])
+    mbs.Assemble()
+    return SC, mbs, xb, nodes
+
+
+def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gravity: bool = False,
+                 body_axial_stiffness: float = BODY_AXIAL_STIFFNESS) -> FullSystem:
+    """Build and assemble the Exudyn system of ``vehicle`` (reference state = undeformed).
+
+    With ``gravity`` the weight of every part is applied as a load; the reference state is
+    then not in equilibrium (see :func:`models.linearise.static_equilibrium`).
+    """
+    if not isinstance(vehicle, Vehicle):
+        raise ValueError(f"vehicle = {vehicle!r} must be a carriage.parameters.Vehicle")
+    if not (math.isfinite(body_axial_stiffness) and body_axial_stiffness > 0):
+        raise ValueError(f"body_axial_stiffness = {body_axial_stiffness!r} N must be finite and > 0")
+    v, c, b = vehicle, vehicle.carriage, vehicle.bars
+    xb = body_nodes(v, body_elements)
+    with_bars = v.variant is Variant.ABB
+    xr = bar_nodes(v, bar_elements) if with_bars else None
+    y_body = Y_BOGIE + c.hb + c.hc
+    y_bar = y_body - b.h
+    g = [0.0, -GRAVITY, 0.0]
+
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+
+    ground = mbs.AddNode(ei.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
+    m_ground = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+
+    def hold(node, coordinate, offset=0.0):
+        m = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
+        return mbs.AddObject(ei.CoordinateConstraint(markerNumbers=[m_ground, m], offset=offset))
+
+    def weight(body):
+        if gravity:
+            mm = mbs.AddMarker(ei.MarkerBodyMass(bodyNumber=body))
+            mbs.AddLoad(ei.LoadMassProportional(markerNumber=mm, loadVector=g))
+
+    def beam(x0, y, xn, rho, EI, EA, eta):
+        nodes, elems = add_beam(mbs, x0, y, xn, rho, EI, EA, eta)
+        for e in elems:
+            weight(e)
+        return nodes, elems
+
+    # --- body and bars -----------------------------------------------------------------
+    eta_body, eta_bar = damping_factors(v)
+    body_n, body_e = beam(0.0, y_body, xb, c.rho_c, c.EcIc, body_axial_stiffness, eta_body)
+
+    def body_point(xc, yoff):
+        """Marker at xc on the body, yoff above its axis (follows the section rotation)."""
+        i, s = _element_at(xb, xc)
+        return mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=body_e[i], localPosition=[s, yoff, 0.0]))
+
+    def body_section(xc):
+        i, s = _element_at(xb, xc)
+        return mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=body_e[i], localPosition=[s, 0.0, 0.0]))
+
+    def node_at(xn, nodes, x):
+        k = int(np.argmin(np.abs(xn - x)))
+        if abs(xn[k] - x) > 1e-9 * max(1.0, abs(x)):
+            raise AssertionError(f"no mesh node at {x} m")  # mesh construction guarantees one
+        return nodes[k]
+
+    bar_n, bar_e = [], []
+    if with_bars:
+        bar_n, bar_e = beam(b.l2, y_bar, xr, 2 * b.rho, 2 * b.EI, 2 * b.EA, eta_bar)
+
+    def spring(m0, m1, p0, p1, k, cdamp=(0.0, 0.0, 0.0)):
+        """Cartesian spring-damper from marker m0 (at p0) to m1 (at p1), stress-free there."""
+        off = [p1[0] - p0[0], p1[1] - p0[1], 0.0]
+        return mbs.AddObject(ei.ObjectConnectorCartesianSpringDamper(
+            markerNumbers=[m0, m1], stiffness=list(k), damping=list(cdamp), offset=off))
+
+    # --- bogies, secondary and primary suspensions, wheelsets --------------------------
+    bogie_nodes, wheelset_nodes, ws_constraints = [], [], []
+    held_items = []  # (node, coordinate) held at zero displacement
+    held_items.append((node_at(xb, body_n, 0.5 * c.lc), 0))
+    for i, xs in enumerate((c.lc1, c.lc2)):
+        nb = mbs.AddNode(ei.NodeRigidBody2D(referenceCoordinates=[xs, Y_BOGIE, 0.0]))
+        ob = mbs.AddObject(ei.ObjectRigidBody2D(nodeNumber=nb, mass=c.mb, inertia=c.Jb))
+        weight(ob)
+        bogie_nodes.append(nb)
+        held_items.append((nb, 0))
+        # secondary vertical: body axis above the bogie centre
+        m_body = mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=node_at(xb, body_n, xs)))
+        m_bog = mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=ob, localPosition=[0.0, 0.0, 0.0]))
+        spring(m_body, m_bog, (xs, y_body), (xs, Y_BOGIE), (0.0, 2 * c.kzc, 0.0), (0.0, 2 * c.czc, 0.0))
+        # traction rod: hc below the body axis to hb above the bogie centre
+        m_rod_c = body_point(xs, -c.hc)
+        m_rod_b = mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=ob, localPosition=[0.0, c.hb, 0.0]))
+        spring(m_rod_c, m_rod_b, (xs, y_body - c.hc), (xs, Y_BOGIE + c.hb),
+               (2 * c.kxc, 0.0, 0.0), (2 * c.cxc, 0.0, 0.0))
+        # primary: bogie at +ab (front axle) and −ab, to the wheelsets below
+        for arm in (c.ab, -c.ab):
+            nw = mbs.AddNode(ei.NodePoint2D(referenceCoordinates=[xs + arm, 0.0]))
+            ow = mbs.AddObject(ei.ObjectMassPoint2D(nodeNumber=nw, mass=WHEELSET_MASS))
+            wheelset_nodes.append(nw)
+            m_p = mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=ob, localPosition=[arm, 0.0, 0.0]))
+            m_w = mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=nw))
+            spring(m_p, m_w, (xs + arm, Y_BOGIE), (xs + arm, 0.0), (0.0, 2 * c.kzb, 0.0), (0.0, 2 * c.czb, 0.0))
+            held_items.append((nw, 0))
+            ws_constraints.append(hold(nw, 1))
+
+    # --- bars / ABB spring ---------------------------------------------------------------
+    kinf_pairs = []  # (body node, bar node) tied longitudinally for K = ∞
+    if v.variant is Variant.SPRING:
+        # a distance spring along the line between the supports' lower ends (as the bars
+        # act): under a preload it stays an internal force pair in rigid pitch, which a
+        # global-x Cartesian spring would not be
+        m2 = body_point(b.l2, -b.h)
+        m1 = body_point(b.l1, -b.h)
+        mbs.AddObject(ei.ObjectConnectorSpringDamper(
+            markerNumbers=[m2, m1], referenceLength=b.l1 - b.l2, stiffness=2 * b.k, damping=0.0))
+    elif with_bars:
+        rigid_x = math.isinf(v.fastening.K)
+        kx = 0.0 if rigid_x else 2 * v.kx
+        for xs, bar_node, bar_elem, sloc in (  # front end (x = l) at l1, rear end (x = 0) at l2
+            (b.l1, bar_n[-1], bar_e[-1], float(xr[-1] - xr[-2])),
+            (b.l2, bar_n[0], bar_e[0], 0.0),
+        ):
+            m_sup = body_point(xs, -b.h)
+            m_end = mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=bar_node))
+            spring(m_sup, m_end, (xs, y_bar), (xs, y_bar), (kx, 2 * v.kz, 0.0))
+            m_sec = body_section(xs)
+            m_bsec = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=bar_elem, localPosition=[sloc, 0.0, 0.0]))
+            mbs.AddObject(ei.ObjectConnectorTorsionalSpringDamper(
+                markerNumbers=[m_sec, m_bsec], stiffness=2 * v.ktheta, damping=0.0))
+            if rigid_x:
+                body_node = node_at(xb, body_n, xs)
+                mc_ = mbs.AddMarker(ei.MarkerNodeCoordinates(nodeNumber=body_node))
+                mr_ = mbs.AddMarker(ei.MarkerNodeCoordinates(nodeNumber=bar_node))
+                # x_body + h y'_body − x_bar = 0: Exudyn's equation is s0·q0 − s1·q1 = offset
+                # (so s1 = +1; tests check the constraint Jacobian against the reduction);
+                # marker coordinates include the reference values, x_s + 0 − x_s = 0
+                mbs.AddObject(ei.ObjectConnectorCoordinateVector(
+                    markerNumbers=[mc_, mr_], scalingMarker0=[[1.0, 0.0, 0.0, b.h]],
+                    scalingMarker1=[[1.0, 0.0, 0.0, 0.0]], offset=[0.0]))
+                kinf_pairs.append((body_node, bar_node))
+
+    for node, coord in held_items:
+        hold(node, coord)
+
+    mbs.Assemble()
+
+    def q_of(node, n):
+        i0 = mbs.GetNodeODE2Index(node)
+        return np.arange(i0, i0 + n)
+
+    body_q = np.array([q_of(n, 4) for n in body_n])
+    bar_q = np.array([q_of(n, 4) for n in bar_n]) if with_bars else None
+    bogie_q = np.array([q_of(n, 3) for n in bogie_nodes])
+    wheelset_q = np.array([q_of(n, 2) for n in wheelset_nodes])
+    held = sorted(int(mbs.GetNodeODE2Index(n)) + k for n, k in held_items)
+    slaves = {}
+    for body_node, bar_node in kinf_pairs:
+        ib, ir = mbs.GetNodeODE2Index(body_node), mbs.GetNodeODE2Index(bar_node)
+        slaves[int(ir)] = {int(ib): 1.0, int(ib) + 3: float(b.h)}
+    return FullSystem(
+        SC=SC, mbs=mbs, vehicle=v, body_x=xb, bar_x=xr, body_q=body_q, bar_q=bar_q,
+        bogie_q=bogie_q, wheelset_q=wheelset_q, held=held, slaves=slaves,
+        wheelset_constraints=ws_constraints, body_elements=body_e, bar_elements=bar_e,
+        gravity=gravity,
+        info={"body_axial_stiffness": body_axial_stiffness, "y_body": y_body, "eta_body": eta_body,
+              "eta_bars": eta_bar if with_bars else None},
+    )

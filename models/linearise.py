@@ -1,0 +1,156 @@
+"""Linear model of the full system from Exudyn's own linearisation.
+
+``mbs.ComputeLinearizedSystem()`` gives M, K, D over all ODE2 coordinates (constraints
+left out). The constraints are then applied exactly: held coordinates (longitudinal rigid
+motions, wheelset x) are deleted, the K = ∞ bar-end x coordinates are eliminated through
+x_bar = x_body + h·y'_body (q_all = T q), and the wheelset y coordinates become the inputs:
+P = −Tᵀ D[:, wheelset y], R = −Tᵀ K[:, wheelset y], so that M q̈ + C q̇ + K q = P ż + R z.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import exudyn as exu
+
+from carriage.linear import LinearModel
+from carriage.parameters import Variant, Vehicle
+
+from .builder import FullSystem, axle_offsets, build_system
+from .shape import vertical_rows
+
+# Static solve with gravity: the weights are O(1e5) N; the residual's round-off floor is
+# set by the body's axial force EA·(|r'| − 1) with EA = 1e13 N, about 0.4 N. An absolute
+# 1 N is a displacement error below 1e-6 m through the softest spring (2kzc = 1.2 MN/m),
+# negligible for the linearisation point. Full Newton: the modified Newton's outdated
+# Jacobian diverges on the stiff axial terms.
+_STATIC_RELATIVE_TOLERANCE = 1e-8
+_STATIC_ABSOLUTE_TOLERANCE = 1.0
+
+
+def static_equilibrium(fs: FullSystem) -> None:
+    """Solve the static equilibrium under gravity and make it the initial state."""
+    s = exu.SimulationSettings()
+    s.solution.file.write = False
+    s.staticSolver.newton.relativeTolerance = _STATIC_RELATIVE_TOLERANCE
+    s.staticSolver.newton.absoluteTolerance = _STATIC_ABSOLUTE_TOLERANCE
+    s.staticSolver.newton.maxIterations = 30
+    s.staticSolver.newton.useModifiedNewton = False
+    s.staticSolver.numberOfLoadSteps = 1
+    s.staticSolver.adaptiveStep = False
+    s.staticSolver.verboseMode = 0
+    s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    if not fs.mbs.SolveStatic(s, updateInitialValues=True):
+        raise RuntimeError("static equilibrium under gravity did not converge")
+
+
+def reduction(fs: FullSystem):
+    """(free, T): indices of the model's coordinates among all ODE2 ones, and the map
+    q_all = T q for the non-input part (held coordinates zero, K = ∞ slaves eliminated)."""
+    n = fs.n_ode2
+    removed = set(fs.held) | set(int(i) for i in fs.wheelset_y) | set(fs.slaves)
+    free = np.array([i for i in range(n) if i not in removed])
+    col = {int(i): k for k, i in enumerate(free)}
+    T = np.zeros((n, free.size))
+    T[free, np.arange(free.size)] = 1.0
+    for s, masters in fs.slaves.items():
+        for m, f in masters.items():
+            T[s, col[m]] += f
+    return free, T
+
+
+def linearise(fs: FullSystem) -> LinearModel:
+    """The LinearModel of an assembled :class:`FullSystem` at its initial state."""
+    v, c = fs.vehicle, fs.vehicle.carriage
+    Mf, Kf, Df = fs.mbs.ComputeLinearizedSystem()
+    free, T = reduction(fs)
+    ws = fs.wheelset_y
+    coupling = np.abs(Mf[np.ix_(free, ws)]).max()
+    if coupling > 0:
+        raise AssertionError(f"wheelset mass coupling {coupling} (the wheelsets must be separate mass points)")
+    M, K, C = (T.T @ A @ T for A in (Mf, Kf, Df))
+    M, K, C = (0.5 * (A + A.T) for A in (M, K, C))  # round-off symmetrisation
+    P, R = -T.T @ Df[:, ws], -T.T @ Kf[:, ws]
+    n_all = fs.n_ode2
+    pos = {int(i): k for k, i in enumerate(free)}
+
+    def remap(idx):
+        return np.array([pos[int(i)] for i in np.ravel(idx) if int(i) in pos])
+
+    def local(node_q):
+        """node_q in the model's coordinates; x, x' columns (never used by the vertical
+        rows, and possibly held or eliminated) set to −1."""
+        out = -np.ones_like(node_q)
+        for k in (1, 3):  # y and y' are always free coordinates
+            out[:, k] = [pos[int(i)] for i in node_q[:, k]]
+        return out
+
+    n = free.size
+    body_local = local(fs.body_q)
+
+    def body_rows(xc):
+        return vertical_rows(fs.body_x, body_local, n, xc, name="body position xc")
+
+    bar_rows = None
+    if fs.bar_q is not None:
+        bar_local = local(fs.bar_q)
+
+        def bar_rows(x):
+            return vertical_rows(fs.bar_x, bar_local, n, x, name="bar position x")
+
+    components = {"body": remap(fs.body_q), "bogie1": remap(fs.bogie_q[0]), "bogie2": remap(fs.bogie_q[1])}
+    if fs.bar_q is not None:
+        components["bars"] = remap(fs.bar_q)
+    bogie_rows = np.zeros((2, 2, free.size))
+    for i in range(2):
+        bogie_rows[i, 0, pos[int(fs.bogie_q[i, 1])]] = 1.0
+        bogie_rows[i, 1, pos[int(fs.bogie_q[i, 2])]] = 1.0
+
+    labels_all = [""] * n_all
+    for part, xs, q in (("body", fs.body_x, fs.body_q), ("bars", fs.bar_x, fs.bar_q)):
+        if q is None:
+            continue
+        for x, row in zip(xs, q):
+            for name, i in zip(("x", "y", "x'", "y'"), row):
+                labels_all[int(i)] = f"{part} {name}({x:.4g})"
+    for i in range(2):
+        for name, j in zip(("xb", "zb", "θb"), fs.bogie_q[i]):
+            labels_all[int(j)] = f"{name}{i + 1}"
+    geometry = {"lc": c.lc, "lc1": c.lc1, "lc2": c.lc2}
+    if v.variant is not Variant.NONE:
+        geometry.update(l=v.bars.l, l1=v.bars.l1, l2=v.bars.l2)
+    nb = fs.body_x.size - 1
+    nr = 0 if fs.bar_x is None else fs.bar_x.size - 1
+    return LinearModel(
+        M=M, C=C, K=K, P=P, R=R,
+        dof_labels=tuple(labels_all[i] for i in free),
+        axle_offsets=axle_offsets(v),
+        body_rows=body_rows,
+        bar_rows=bar_rows,
+        components=components,
+        bogie_rows=bogie_rows,
+        geometry=geometry,
+        line_density={"body": c.rho_c, **({"bars": 2 * v.bars.rho} if fs.bar_q is not None else {})},
+        name=f"full ({v.variant.value}, {nb}+{nr} ANCF elements)",
+        info={
+            "body_elements": nb, "bar_elements": nr, "body_nodes": fs.body_x.copy(),
+            "bar_nodes": None if fs.bar_x is None else fs.bar_x.copy(),
+            "gravity": fs.gravity, "free_coordinates": free, "T": T,
+            **fs.info,
+        },
+    )
+
+
+def build_linear(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gravity: bool = False,
+                 body_axial_stiffness: float | None = None) -> LinearModel:
+    """The full model's LinearModel (None element counts: the documented defaults).
+
+    gravity=False: no gravity, linearised about the undeformed reference (default).
+    gravity=True: linearised about the static equilibrium under gravity, every element and
+    spring stress-free in the undeformed reference (so the bars carry the preload that the
+    body's sag gives them).
+    """
+    kw = {} if body_axial_stiffness is None else {"body_axial_stiffness": body_axial_stiffness}
+    fs = build_system(vehicle, body_elements, bar_elements, gravity=bool(gravity), **kw)
+    if gravity:
+        static_equilibrium(fs)
+    return linearise(fs)

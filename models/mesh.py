@@ -1,0 +1,76 @@
+"""Meshes of the body and the bar pair: nodes at every attachment point.
+
+The body mesh has a node at lc2, l2, lc/2, l1, lc1 (xc from the body's rear end) and
+elements of nearly equal length between them; the bar mesh is uniform over [0, l].
+Default element counts come from the convergence study in benchmarks/bench_full.py
+(table in models/__init__.py): the body's first three free-free bending frequencies within
+0.004 % of the closed form, and the bending frequencies with the bars attached converged to
+better than 0.05 %.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+DEFAULT_BODY_ELEMENTS = 24
+DEFAULT_BAR_ELEMENTS = 8
+
+
+def _count(name: str, value, low: int) -> int:
+    try:
+        n = int(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {value!r} must be an integer >= {low}") from None
+    if n != value or n < low:
+        raise ValueError(f"{name} = {value!r} must be an integer >= {low}")
+    return n
+
+
+def body_breakpoints(vehicle) -> np.ndarray:
+    """Attachment points on the body [m]: 0, lc2, l2, lc/2, l1, lc1, lc (sorted, unique).
+
+    The supports l1, l2 are meshed in every variant, so that the three variants share a mesh.
+    """
+    c, b = vehicle.carriage, vehicle.bars
+    pts = np.array([0.0, c.lc2, b.l2, 0.5 * c.lc, b.l1, c.lc1, c.lc])
+    pts = np.sort(pts)
+    keep = np.concatenate([[True], np.diff(pts) > 1e-9 * c.lc])
+    return pts[keep]
+
+
+def graded_nodes(breaks: np.ndarray, n: int, name: str = "elements") -> np.ndarray:
+    """Node positions of ``n`` elements over segments ``breaks``; each segment gets at least
+    one element, the rest are shared by length (largest remainder), uniform within a segment."""
+    breaks = np.asarray(breaks, dtype=float)
+    lengths = np.diff(breaks)
+    nseg = lengths.size
+    try:
+        n = _count(name, n, nseg)
+    except ValueError:
+        raise ValueError(f"{name} = {n!r} must be an integer >= {nseg} (one element at least between "
+                         f"consecutive attachment points {np.round(breaks, 4).tolist()} m)") from None
+    ideal = n * lengths / lengths.sum()
+    counts = np.maximum(1, np.floor(ideal).astype(int))
+    while counts.sum() > n:  # minimum-one rule overshot: take from the most refined segment
+        k = int(np.argmax(counts - ideal))
+        counts[k] -= 1
+    while counts.sum() < n:
+        k = int(np.argmax(ideal - counts))
+        counts[k] += 1
+    nodes = [breaks[:1]]
+    for a, b, m in zip(breaks[:-1], breaks[1:], counts):
+        nodes.append(np.linspace(a, b, m + 1)[1:])
+    return np.concatenate(nodes)
+
+
+def body_nodes(vehicle, n: int | None = None) -> np.ndarray:
+    """Body node positions xc [m] for ``n`` elements (None: DEFAULT_BODY_ELEMENTS)."""
+    n = DEFAULT_BODY_ELEMENTS if n is None else n
+    return graded_nodes(body_breakpoints(vehicle), n, "body_elements")
+
+
+def bar_nodes(vehicle, n: int | None = None) -> np.ndarray:
+    """Bar node positions x [m] (from the bar's rear end) for ``n`` uniform elements."""
+    n = DEFAULT_BAR_ELEMENTS if n is None else n
+    n = _count("bar_elements", n, 1)
+    return np.linspace(0.0, vehicle.bars.l, n + 1)

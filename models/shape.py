@@ -1,0 +1,41 @@
+"""Cubic Hermite shape functions of ObjectANCFCable2D, as output rows over node coordinates.
+
+An element of length L between nodes i and j interpolates the position r(ξ), ξ = s/L ∈ [0, 1],
+from the nodal positions and slopes: r = S1 r_i + S2 r'_i + S3 r_j + S4 r'_j with
+S1 = 1 − 3ξ² + 2ξ³, S2 = L(ξ − 2ξ² + ξ³), S3 = 3ξ² − 2ξ³, S4 = L(ξ³ − ξ²).
+The vertical displacement uses the y and y' coordinates ([x, y, x', y'] per node).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def hermite(xi: np.ndarray, length: np.ndarray) -> np.ndarray:
+    """(m, 4) values S1..S4 at local coordinates xi (m,) of elements of lengths (m,) [m]."""
+    xi = np.asarray(xi, dtype=float)
+    L = np.asarray(length, dtype=float)
+    x2, x3 = xi * xi, xi * xi * xi
+    return np.column_stack([1 - 3 * x2 + 2 * x3, L * (xi - 2 * x2 + x3), 3 * x2 - 2 * x3, L * (x3 - x2)])
+
+
+def vertical_rows(nodes_x: np.ndarray, node_q: np.ndarray, n_total: int, x, *, name: str = "position") -> np.ndarray:
+    """Rows (m, n_total) giving the vertical displacement at positions x [m] of a beam
+    meshed at nodes_x; node_q (nodes, 4) are the indices of [x, y, x', y'] of each node
+    among the n_total coordinates (only y, y' are used). Positions outside the beam raise
+    ValueError."""
+    x = np.atleast_1d(np.asarray(x, dtype=float))
+    lo, hi = nodes_x[0], nodes_x[-1]
+    tol = 1e-9 * (hi - lo)
+    if x.ndim != 1 or not np.all(np.isfinite(x)) or np.any(x < lo - tol) or np.any(x > hi + tol):
+        raise ValueError(f"{name} = {x!r} must be finite and in [{lo:g}, {hi:g}] m")
+    x = np.clip(x, lo, hi)
+    e = np.clip(np.searchsorted(nodes_x, x, side="right") - 1, 0, nodes_x.size - 2)
+    L = nodes_x[e + 1] - nodes_x[e]
+    xi = (x - nodes_x[e]) / L
+    S = hermite(xi, L)
+    rows = np.zeros((x.size, n_total))
+    m = np.arange(x.size)
+    for k, (node_off, coord) in enumerate(((0, 1), (0, 3), (1, 1), (1, 3))):
+        np.add.at(rows, (m, node_q[e + node_off, coord]), S[:, k])
+    return rows

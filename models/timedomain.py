@@ -1,0 +1,265 @@
+"""Time-domain simulation of the full model on a track profile.
+
+Axle j sees the track at ξ = V t + axle_offsets[j]; its wheelset's vertical coordinate is
+prescribed through its CoordinateConstraint, whose offset is set before every step from the
+profile sampled once (vectorised) on the step grid. No gravity (as :func:`build_linear` by
+default): displacements are about the reference state.
+
+Integrator: Exudyn's implicit generalized-α (index 3), spectral radius SPECTRAL_RADIUS.
+Step DEFAULT_STEP = 0.25 ms, justified for content to 100 Hz as follows. In steady state the
+method (trapezoidal rule for ρ∞ → 1) reproduces the FRF at the warped frequency
+ω̃ = (2/h) tan(ωh/2) ≈ ω(1 + (ωh)²/12), the wheelset velocity being the method's own
+derivative of the prescribed positions; measured: the Exudyn response equals the linear
+model's FRF at ω̃ to 0.01 % at 50 Hz (benchmarks/bench_full.py, tests). At h = 0.25 ms the
+warp is 0.05 % at 50 Hz and 0.2 % at 100 Hz; the response error is that shift times the
+FRF's slope: 0.06 % at 20 Hz, 0.6 % at 50 Hz, 0.3–1.1 % at 90 Hz (against the unwarped FRF;
+second order in h: ×4 at 0.5 ms). Numerical damping at ρ∞ = 0.9 is negligible (ρ∞ = 1 or
+0.9 change the 50 Hz error by 0.01 %); ρ∞ < 1 damps the undamped stiff axial modes
+(1–2 kHz, ωh ≈ 2–3). For tighter accuracy at high frequency pass a smaller ``step``.
+
+Initial conditions:
+- initial="rest": the vehicle starts at rest in the reference state and the profile is
+  faded in by a raised-cosine window over ``fade`` seconds (z_j(t) = w(t)·elevation); the
+  transient of the fade dies with the modes' own damping (time constant 1/(ζω): 1.5 s for
+  the body bounce, 0.6 s for its first bending mode, 2.8 s for the bars' bounce with
+  ζ = 0.0025 at 22.5 Hz).
+- initial="steady-state": for a harmonic profile (attributes amplitude, wavelength and
+  optionally phase), the run starts on the linear model's steady-state solution (positions
+  and velocities of the same mesh's LinearModel at t = 0), so that a harmonic test needs no
+  long run-in. It tests the nonlinear time integration against the linear FRF, not the
+  linear model against itself: any mismatch shows as a transient and a changed amplitude.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import exudyn as exu
+import exudyn.itemInterface as ei
+
+from carriage.parameters import Vehicle
+
+from .builder import FullSystem, axle_offsets, build_system
+from .linearise import linearise, reduction
+
+DEFAULT_STEP = 2.5e-4  # [s]; see the module docstring
+SPECTRAL_RADIUS = 0.9
+# Newton: with the exact (for small motion constant) Jacobian one iteration solves a step
+# to round-off (1.2 iterations a step measured); the residual's round-off floor is ~0.1 N
+# with the body's EA = 1e13 N, so the default absolute 1e-10 cannot be met: absolute 1 N
+# (5e-4 of the primary spring force for 1 mm of track) and relative 1e-6 decide only when
+# to stop; the accuracy reached is shown by the tests (FRF at the warped frequency, 1e-4).
+_NEWTON_RELATIVE = 1e-6
+_NEWTON_ABSOLUTE = 1.0
+_PROGRESS_SECONDS = 2.0
+
+
+@dataclass(frozen=True, eq=False)
+class HarmonicProfile:
+    """z(ξ) = amplitude·cos(2π ξ/wavelength + phase) [m], ξ [m]."""
+
+    amplitude: float
+    wavelength: float
+    phase: float = 0.0
+
+    def __post_init__(self):
+        for name in ("amplitude", "wavelength"):
+            val = getattr(self, name)
+            if not (math.isfinite(val) and val > 0):
+                raise ValueError(f"profile {name} = {val!r} m must be finite and > 0")
+        if not math.isfinite(self.phase):
+            raise ValueError(f"profile phase = {self.phase!r} rad must be finite")
+
+    def elevation(self, xi):
+        return self.amplitude * np.cos(2 * np.pi * np.asarray(xi, dtype=float) / self.wavelength + self.phase)
+
+    def slope(self, xi):
+        k = 2 * np.pi / self.wavelength
+        return -self.amplitude * k * np.sin(k * np.asarray(xi, dtype=float) + self.phase)
+
+
+@dataclass(frozen=True, eq=False)
+class Simulation:
+    """Time histories: t (nt,) [s]; displacement, acceleration: point name -> (nt,) [m],
+    [m/s²] (vertical, points of carriage.linear.POINTS); inputs (nt, 4) wheelset
+    displacements [m]; info: step, wall time, ratio of simulated to wall time, …"""
+
+    t: np.ndarray
+    displacement: dict
+    acceleration: dict
+    inputs: np.ndarray
+    info: dict = field(default_factory=dict)
+
+
+def _fade(t, T):
+    """Raised-cosine window 0 → 1 over [0, T] and its time derivative."""
+    if T <= 0:
+        return np.ones_like(t), np.zeros_like(t)
+    s = np.clip(t / T, 0.0, 1.0)
+    w = 0.5 * (1 - np.cos(np.pi * s))
+    dw = np.where((t > 0) & (t < T), 0.5 * np.pi / T * np.sin(np.pi * s), 0.0)
+    return w, dw
+
+
+def _check_positive(name, value, unit):
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {value!r} {unit} must be a number") from None
+    if not (math.isfinite(v) and v > 0):
+        raise ValueError(f"{name} = {value!r} {unit} must be finite and > 0")
+    return v
+
+
+def _points(fs: FullSystem):
+    """(name, element, local position) of the output points."""
+    c, b = fs.vehicle.carriage, fs.vehicle.bars
+    out = []
+    for name, xc in (("body-centre", 0.5 * c.lc), ("bogie1", c.lc1), ("bogie2", c.lc2)):
+        i = min(int(np.searchsorted(fs.body_x, xc, side="right")) - 1, fs.body_x.size - 2)
+        out.append((name, fs.body_elements[i], float(xc - fs.body_x[i])))
+    if fs.bar_x is not None:
+        x = 0.5 * b.l
+        i = min(int(np.searchsorted(fs.bar_x, x, side="right")) - 1, fs.bar_x.size - 2)
+        out.append(("bar-centre", fs.bar_elements[i], float(x - fs.bar_x[i])))
+    return out
+
+
+def simulate(vehicle: Vehicle, profile, speed: float, duration: float, *, step: float = DEFAULT_STEP,
+             body_elements=None, bar_elements=None, initial: str = "rest", fade: float = 1.0,
+             progress: bool = False) -> Simulation:
+    """Run the full model over ``duration`` [s] at ``speed`` [m/s] on ``profile``.
+
+    profile: any object with vectorised elevation(ξ) [m] and slope(ξ) [m/m].
+    initial: "rest" (profile faded in over ``fade`` s) or "steady-state" (harmonic
+    profiles only; see the module docstring). progress: report to stderr.
+    """
+    V = _check_positive("speed V", speed, "m/s")
+    T = _check_positive("duration", duration, "s")
+    h = _check_positive("step", step, "s")
+    if h > T:
+        raise ValueError(f"step = {step!r} s must not exceed duration = {duration!r} s")
+    if initial not in ("rest", "steady-state"):
+        raise ValueError(f"initial = {initial!r} must be 'rest' or 'steady-state'")
+    if not (hasattr(profile, "elevation") and hasattr(profile, "slope")):
+        raise ValueError(f"profile = {profile!r} must have elevation(xi) and slope(xi) methods")
+    if initial == "steady-state" and not (hasattr(profile, "amplitude") and hasattr(profile, "wavelength")):
+        raise ValueError("initial = 'steady-state' needs a harmonic profile (amplitude, wavelength, phase)")
+    fade = float(fade)
+    if initial == "rest" and not (math.isfinite(fade) and fade >= 0):
+        raise ValueError(f"fade = {fade!r} s must be finite and >= 0")
+
+    fs = build_system(vehicle, body_elements, bar_elements)
+    mbs = fs.mbs
+    lin = linearise(fs) if initial == "steady-state" else None
+
+    nsteps = int(round(T / h))
+    t = np.arange(nsteps + 1) * h
+    offs = axle_offsets(vehicle)
+    xi = V * t[:, None] + offs[None, :]
+    z = np.asarray(profile.elevation(xi), dtype=float).reshape(xi.shape)
+    zd = V * np.asarray(profile.slope(xi), dtype=float).reshape(xi.shape)
+    if initial == "rest":
+        w, dw = _fade(t, fade)
+        z, zd = w[:, None] * z, w[:, None] * zd + dw[:, None] * z
+    if not np.all(np.isfinite(z)) or not np.all(np.isfinite(zd)):
+        raise ValueError("profile gave non-finite elevation or slope")
+
+    # sensors
+    sensors = {}
+    for name, elem, s in _points(fs):
+        for kind, ovt in (("d", exu.OutputVariableType.Displacement), ("a", exu.OutputVariableType.Acceleration)):
+            sensors[(name, kind)] = mbs.AddSensor(ei.SensorBody(
+                bodyNumber=elem, localPosition=[s, 0.0, 0.0], storeInternal=True,
+                writeToFile=False, outputVariableType=ovt))
+
+    mbs.Assemble()  # with the sensors; initial values are set afterwards (Assemble resets them)
+
+    # initial state
+    n = fs.n_ode2
+    q0, v0 = np.zeros(n), np.zeros(n)
+    q0[fs.wheelset_y], v0[fs.wheelset_y] = z[0], zd[0]
+    if initial == "steady-state":
+        q0_, v0_ = _steady_state_initial(lin, profile, V)
+        _, Tm = reduction(fs)
+        q0 += Tm @ q0_
+        v0 += Tm @ v0_
+    for j, oc in enumerate(fs.wheelset_constraints):
+        mbs.SetObjectParameter(oc, "offset", float(z[0, j]))
+    mbs.systemData.SetODE2Coordinates(q0.tolist(), configuration=exu.ConfigurationType.Initial)
+    mbs.systemData.SetODE2Coordinates_t(v0.tolist(), configuration=exu.ConfigurationType.Initial)
+
+    wall0 = time.perf_counter()
+    state = {"next": wall0 + _PROGRESS_SECONDS}
+    constraints = list(fs.wheelset_constraints)
+
+    def pre_step(mbs_, tt):
+        k = min(int(round(tt / h)), nsteps)
+        row = z[k]
+        for j in range(4):
+            mbs_.SetObjectParameter(constraints[j], "offset", float(row[j]))
+        if progress:
+            now = time.perf_counter()
+            if now >= state["next"]:
+                state["next"] = now + _PROGRESS_SECONDS
+                print(f"models.simulate: t = {tt:.3f} / {T:.3f} s ({100 * tt / T:.0f} %), "
+                      f"wall {now - wall0:.1f} s", file=sys.stderr, flush=True)
+        return True
+
+    mbs.SetPreStepUserFunction(pre_step)
+
+    s = exu.SimulationSettings()
+    s.solution.file.write = False
+    s.timeIntegration.numberOfSteps = nsteps
+    s.timeIntegration.endTime = nsteps * h
+    s.timeIntegration.verboseMode = 0
+    s.timeIntegration.newton.relativeTolerance = _NEWTON_RELATIVE
+    s.timeIntegration.newton.absoluteTolerance = _NEWTON_ABSOLUTE
+    s.timeIntegration.generalizedAlpha.spectralRadius = SPECTRAL_RADIUS
+    s.timeIntegration.generalizedAlpha.computeInitialAccelerations = True
+    s.timeIntegration.adaptiveStep = False
+    s.timeIntegration.automaticStepSize = False
+    s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    # half a step: every step is stored once (a period of exactly h loses a sample to
+    # round-off in Exudyn's accumulated time after ~1e5 steps)
+    s.solution.sensors.writePeriod = 0.5 * h
+    ok = mbs.SolveDynamic(s, solverType=exu.DynamicSolverType.GeneralizedAlpha)
+    wall = time.perf_counter() - wall0
+    if not ok:
+        raise RuntimeError("time integration failed")
+
+    disp, acc = {}, {}
+    tt = None
+    for (name, kind), sn in sensors.items():
+        data = np.asarray(mbs.GetSensorStoredData(sn))
+        tt = data[:, 0]
+        (disp if kind == "d" else acc)[name] = data[:, 2].copy()
+    if tt.size != t.size or np.max(np.abs(tt - t)) > 1e-6 * h:
+        raise RuntimeError(f"sensor times do not match the step grid ({tt.size} vs {t.size} samples)")
+    if progress:
+        print(f"models.simulate: done, {T:.3f} s simulated in {wall:.1f} s wall", file=sys.stderr, flush=True)
+    return Simulation(
+        t=t, displacement=disp, acceleration=acc, inputs=z,
+        info={"step": h, "wall_time": wall, "realtime_ratio": T / wall, "initial": initial,
+              "fade": fade if initial == "rest" else 0.0, "spectral_radius": SPECTRAL_RADIUS,
+              "body_elements": fs.body_x.size - 1,
+              "bar_elements": None if fs.bar_x is None else fs.bar_x.size - 1},
+    )
+
+
+def warped_frequency(omega, step: float = DEFAULT_STEP):
+    """ω̃ = (2/h) tan(ωh/2) [rad/s]: the frequency whose FRF the integrator reproduces."""
+    return 2.0 / step * np.tan(0.5 * np.asarray(omega, dtype=float) * step)
+
+
+def _steady_state_initial(lin, profile, V):
+    """q(0), q̇(0) of the linear steady state for z(ξ) = Z cos(2πξ/Λ + φ)."""
+    w = 2 * np.pi * V / profile.wavelength
+    zbar = profile.amplitude * np.exp(1j * (w * lin.axle_offsets / V + getattr(profile, "phase", 0.0)))
+    D = -(w**2) * lin.M + 1j * w * lin.C + lin.K
+    qbar = np.linalg.solve(D, (1j * w * lin.P + lin.R) @ zbar)
+    return qbar.real, (1j * w * qbar).real

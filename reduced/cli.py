@@ -1,0 +1,188 @@
+"""``python -m reduced modes|frf``: modes and track FRFs of the reduced model.
+
+modes: a table of frequency [Hz], damping ratio and label, or ``{"modes": [...]}`` JSON.
+frf: the FRF of displacement [m/m] or acceleration [(m/s²)/m] at named points or body
+positions xc [m] to a harmonic track of unit amplitude at speed V, as magnitude and phase
+[deg] per point, printed as a table or written as CSV.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+import os
+import sys
+import tempfile
+from dataclasses import replace
+
+import numpy as np
+
+from carriage.cli import add_vehicle_arguments, positive_int, print_modes, run, vehicle_from_args
+from carriage.frf import track_frf
+from carriage.linear import POINTS
+from carriage.modes import damped_modes, undamped_modes
+
+from .assembly import BASES, build
+
+
+_count = positive_int("number of modes")
+
+
+def _point(text: str) -> str | float:
+    if text in POINTS:
+        return text
+    try:
+        x = float(text)
+    except ValueError:
+        x = math.nan
+    if not math.isfinite(x):
+        raise argparse.ArgumentTypeError(
+            f"point = {text!r} must be one of {', '.join(POINTS)} or a body position xc in m"
+        )
+    return x
+
+
+def _speed(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        v = math.nan
+    if not (math.isfinite(v) and v > 0):
+        raise argparse.ArgumentTypeError(f"speed = {text!r} km/h must be finite and > 0")
+    return v
+
+
+def parse_grid(text: str) -> np.ndarray:
+    """Frequencies [Hz] of ``START:STOP:N``: N points, 0 <= START <= STOP (START < STOP if N > 1)."""
+    parts = text.split(":")
+    try:
+        start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
+        ok = len(parts) == 3
+    except (ValueError, IndexError):
+        ok = False
+    ok = ok and math.isfinite(start) and math.isfinite(stop) and 0 <= start <= stop and n >= 1
+    if not (ok and (n == 1 or start < stop)):
+        raise argparse.ArgumentTypeError(
+            f"frequency grid = {text!r} must be START:STOP:N [Hz] with 0 <= START < STOP and "
+            "an integer N >= 1 (START = STOP only for N = 1)"
+        )
+    return np.linspace(start, stop, n)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m reduced", description=__doc__.split("\n")[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    for name, text in (("modes", "mode table"), ("frf", "FRF to a harmonic track")):
+        p = sub.add_parser(name, help=text, description=text)
+        add_vehicle_arguments(p)
+        g = p.add_argument_group("reduced model")
+        g.add_argument("--body-modes", type=_count, default=None, metavar="N",
+                       help="body free-free bending modes (default 1; enriched: 2)")
+        g.add_argument("--bar-modes", type=_count, default=None, metavar="N",
+                       help="bar bending modes (default 1; enriched: 2 clamped modes)")
+        g.add_argument("--basis", choices=BASES, default=BASES[0],
+                       help=f"displacement basis (default {BASES[0]})")
+        if name == "modes":
+            p.add_argument("--damped", action="store_true", help="damped (complex) modes")
+            p.add_argument("--json", action="store_true", help='print {"modes": [...]} as JSON')
+        else:
+            p.add_argument("--point", type=_point, action="append", metavar="NAME|XC",
+                           help=f"output point: {', '.join(POINTS)} or xc [m] from the body's "
+                                "rear end; repeatable (default body-centre)")
+            p.add_argument("--speed", type=_speed, default=200.0, metavar="KMH",
+                           help="vehicle speed [km/h] (default 200)")
+            p.add_argument("--freq", type=parse_grid, default="0.5:100:400",
+                           metavar="START:STOP:N", help="frequency grid [Hz] (default 0.5:100:400)")
+            p.add_argument("--acceleration", action="store_true",
+                           help="acceleration FRF [(m/s²)/m] instead of displacement [m/m]")
+            d = p.add_mutually_exclusive_group()
+            d.add_argument("--damped", dest="damped", action="store_true", default=True,
+                           help="with the model's damping (default)")
+            d.add_argument("--undamped", dest="damped", action="store_false",
+                           help="damping matrix set to zero")
+            p.add_argument("--csv", metavar="PATH", help="write a CSV file instead of printing a table")
+    return parser
+
+
+def _check_points(vehicle, points) -> None:
+    lc = vehicle.carriage.lc
+    for p in points:
+        if p == "bar-centre" and not vehicle.variant.has_bar_dofs:
+            raise ValueError(f"point 'bar-centre' needs the bar coordinates of variant abb, "
+                             f"not variant {vehicle.variant.value!r}")
+        if not isinstance(p, str) and not 0.0 <= p <= lc:
+            raise ValueError(f"point xc = {p!r} m must be in [0, lc = {lc!r}] m")
+
+
+def _check_csv(path: str) -> None:
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise ValueError(f"--csv {path!r}: folder {folder!r} does not exist")
+    if os.path.isdir(path):
+        raise ValueError(f"--csv {path!r} is a folder, not a file")
+    if not os.access(folder, os.W_OK):
+        raise ValueError(f"--csv {path!r}: folder {folder!r} is not writable")
+
+
+def write_csv(path: str, header: list[str], rows) -> None:
+    """Write a CSV atomically: a temporary file in the same folder, then os.replace."""
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".csv", dir=folder)
+    try:
+        with os.fdopen(fd, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(header)
+            w.writerows(rows)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
+
+
+def _frf_table(freq, H, points, acceleration):
+    unit = "(m/s2)/m" if acceleration else "m/m"
+    header = ["frequency_hz"]
+    for p in points:
+        header += [f"{p}_abs [{unit}]", f"{p}_phase_deg"]
+    rows = []
+    for f, h in zip(freq, H):
+        row = [f"{f:.10g}"]
+        for v in h:
+            row += [f"{abs(v):.8e}", f"{math.degrees(np.angle(v + 0.0)):.4f}"]
+        rows.append(row)
+    return header, rows
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    vehicle = vehicle_from_args(args)
+    if args.command == "frf":  # the remaining checks, before any work
+        points = args.point or ["body-centre"]
+        _check_points(vehicle, points)
+        if args.csv:
+            _check_csv(args.csv)
+    model = build(vehicle, args.body_modes, args.bar_modes, basis=args.basis)
+    if args.command == "modes":
+        modes = damped_modes(model) if args.damped else undamped_modes(model)
+        # file= at call time: the default of print_modes is the sys.stdout of import time
+        print_modes(modes, args.json, args.damped, file=sys.stdout)
+        return 0
+    if not args.damped:
+        model = replace(model, C=np.zeros_like(model.C))
+    H = track_frf(model, args.freq, args.speed / 3.6, points, acceleration=args.acceleration)
+    header, rows = _frf_table(args.freq, H, points, args.acceleration)
+    if args.csv:
+        write_csv(args.csv, header, rows)
+        print(f"wrote {len(rows)} frequencies × {len(points)} points to {args.csv}", file=sys.stderr)
+    else:
+        widths = [max(len(h), 14) for h in header]
+        print("  ".join(h.rjust(w) for h, w in zip(header, widths)))
+        for row in rows:
+            print("  ".join(c.rjust(w) for c, w in zip(row, widths)))
+    return 0
+
+
+def cli(argv=None) -> int:
+    """Entry point: bad input gives a one-line message and exit code 2."""
+    return run(main, argv)

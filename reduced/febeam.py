@@ -1,0 +1,159 @@
+"""Hermite-cubic Euler–Bernoulli finite elements of a free uniform beam, used as a basis.
+
+The converged, truncation-free reference of the reduced model: the beam is meshed with
+nodes at its attachment points, and ALL its finite-element modes are kept, written as rigid
+bounce 1, rigid pitch (x − l/2) and the elastic modes (each scaled to modal mass ρl). With
+the interface of :class:`reduced.basis.ModalBasis` it plugs into :func:`reduced.build`; it is
+the axially rigid limit of the full model. Lengths in m, ρ in kg/m, EI in N m².
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+
+from .basis import MatrixBasis
+
+
+def mesh(length: float, breakpoints=(), max_element: float = 0.25) -> np.ndarray:
+    """Node positions [m]: every breakpoint is a node, elements no longer than max_element."""
+    if not np.isfinite(length) or length <= 0:
+        raise ValueError(f"beam length = {length!r} m must be finite and > 0")
+    if not np.isfinite(max_element) or max_element <= 0:
+        raise ValueError(f"max_element = {max_element!r} m must be finite and > 0")
+    b = np.asarray(breakpoints, dtype=float).ravel()
+    if np.any(~np.isfinite(b)) or np.any(b < 0) or np.any(b > length):
+        raise ValueError(f"breakpoints = {breakpoints!r} must lie in [0, {length}] m")
+    knots = np.unique(np.concatenate([[0.0, length], b]))
+    knots = knots[np.concatenate([[True], np.diff(knots) > 1e-9 * length])]
+    knots[-1] = length
+    nodes = [knots[:1]]
+    for a, c in zip(knots[:-1], knots[1:]):
+        ne = max(1, int(np.ceil((c - a) / max_element - 1e-9)))
+        nodes.append(np.linspace(a, c, ne + 1)[1:])
+    return np.concatenate(nodes)
+
+
+def element_matrices(h: float, rho: float, EI: float):
+    """Consistent mass and stiffness of one element of length h, DOFs (w1, θ1, w2, θ2)."""
+    m = rho * h / 420.0 * np.array(
+        [[156, 22 * h, 54, -13 * h], [22 * h, 4 * h**2, 13 * h, -3 * h**2],
+         [54, 13 * h, 156, -22 * h], [-13 * h, -3 * h**2, -22 * h, 4 * h**2]]
+    )
+    k = EI / h**3 * np.array(
+        [[12, 6 * h, -12, 6 * h], [6 * h, 4 * h**2, -6 * h, 2 * h**2],
+         [-12, -6 * h, 12, -6 * h], [6 * h, 2 * h**2, -6 * h, 4 * h**2]]
+    )
+    return m, k
+
+
+def assemble(nodes: np.ndarray, rho: float, EI: float):
+    """Global (M, K) of the free beam on ``nodes``, DOFs (w0, θ0, w1, θ1, …)."""
+    n = 2 * nodes.size
+    M, K = np.zeros((n, n)), np.zeros((n, n))
+    for e, h in enumerate(np.diff(nodes)):
+        me, ke = element_matrices(h, rho, EI)
+        s = slice(2 * e, 2 * e + 4)
+        M[s, s] += me
+        K[s, s] += ke
+    return M, K
+
+
+def _hermite(xi: np.ndarray, h: np.ndarray, order: int) -> np.ndarray:
+    """Hermite shape functions (or their x-derivatives) at local ξ ∈ [0, 1], (m, 4)."""
+    if order == 0:
+        N = [1 - 3 * xi**2 + 2 * xi**3, h * (xi - 2 * xi**2 + xi**3), 3 * xi**2 - 2 * xi**3, h * (xi**3 - xi**2)]
+    elif order == 1:
+        N = [(-6 * xi + 6 * xi**2) / h, 1 - 4 * xi + 3 * xi**2, (6 * xi - 6 * xi**2) / h, 3 * xi**2 - 2 * xi]
+    else:
+        N = [(-6 + 12 * xi) / h**2, (-4 + 6 * xi) / h, (6 - 12 * xi) / h**2, (6 * xi - 2) / h]
+    return np.column_stack(N)
+
+
+class FEBasis(MatrixBasis):
+    """All finite-element modes of a free uniform beam as a basis (rigid first).
+
+    rho [kg/m], EI [N m²]; pitch_inertia replaces ρl³/12 on the pitch coordinate (the
+    vehicle's Jc choice); eta [s] is the Kelvin–Voigt factor, damping = η × stiffness.
+    n_modes: elastic modes kept (None: all of them, no truncation).
+    """
+
+    def __init__(self, length, rho, EI, *, breakpoints=(), max_element=0.25, pitch_inertia=None,
+                 eta=0.0, n_modes=None, prefix=""):
+        for name, val in (("line density rho", rho), ("bending stiffness EI", EI)):
+            if not np.isfinite(val) or val <= 0:
+                raise ValueError(f"{name} = {val!r} must be finite and > 0")
+        if not np.isfinite(eta) or eta < 0:
+            raise ValueError(f"damping factor eta = {eta!r} s must be finite and >= 0")
+        self.nodes = mesh(length, breakpoints, max_element)
+        self._length, self.rho, self.EI, self.eta, self.prefix = float(length), float(rho), float(EI), float(eta), prefix
+        M, K = assemble(self.nodes, rho, EI)
+        w2, vec = sla.eigh(K, M)
+        elastic = vec[:, 2:]
+        if n_modes is not None:
+            if int(n_modes) != n_modes or not 1 <= n_modes <= elastic.shape[1]:
+                raise ValueError(f"n_modes = {n_modes!r} must be an integer in [1, {elastic.shape[1]}]")
+            elastic = elastic[:, : int(n_modes)]
+        x = self.nodes
+        rigid = np.zeros((2 * x.size, 2))
+        rigid[0::2, 0] = 1.0
+        rigid[0::2, 1] = x - 0.5 * length
+        rigid[1::2, 1] = 1.0
+        total = rho * length
+        elastic = elastic * np.sqrt(total / np.einsum("ik,ij,jk->k", elastic, M, elastic))
+        self.vectors = np.hstack([rigid, elastic])  # nodal values of each coordinate
+        mass = self.vectors.T @ M @ self.vectors
+        stiff = self.vectors.T @ K @ self.vectors
+        self._M = np.diag(np.diag(mass))
+        self._K = np.diag(np.concatenate([[0.0, 0.0], np.diag(stiff)[2:]]))
+        if pitch_inertia is not None:
+            self._M[1, 1] = float(pitch_inertia)
+        self.fe_matrices = (M, K)
+
+    @property
+    def length(self) -> float:
+        return self._length
+
+    @property
+    def size(self) -> int:
+        return self.vectors.shape[1]
+
+    @property
+    def labels(self) -> tuple[str, ...]:
+        p = self.prefix
+        return (f"z{p}", f"θ{p}") + tuple(f"T{p}{i + 1}" for i in range(self.size - 2))
+
+    @property
+    def kinds(self) -> tuple[str, ...]:
+        return ("bounce", "pitch") + tuple(f"bending {i + 1}" for i in range(self.size - 2))
+
+    def frequencies_hz(self) -> np.ndarray:
+        """The elastic modes' frequencies of the free beam [Hz]."""
+        return np.sqrt(np.diag(self._K)[2:] / np.diag(self._M)[2:]) / (2 * np.pi)
+
+    def _eval(self, x, order: int) -> np.ndarray:
+        x = np.atleast_1d(np.asarray(x, dtype=float))
+        if np.any(x < -1e-9 * self._length) or np.any(x > self._length * (1 + 1e-9)):
+            raise ValueError(f"positions x must lie on the beam, [0, {self._length}] m")
+        e = np.clip(np.searchsorted(self.nodes, x, side="right") - 1, 0, self.nodes.size - 2)
+        h = self.nodes[e + 1] - self.nodes[e]
+        N = _hermite((x - self.nodes[e]) / h, h, order)  # (m, 4)
+        idx = 2 * e[:, None] + np.arange(4)[None, :]
+        return np.einsum("mj,mjk->mk", N, self.vectors[idx])
+
+
+def body_fe(vehicle, max_element: float = 0.25, n_modes=None) -> FEBasis:
+    """FE basis of the carriage body, nodes at the suspensions and (with bars) the supports."""
+    c = vehicle.carriage
+    points = [c.lc1, c.lc2, 0.5 * c.lc]
+    if vehicle.variant.value != "none":
+        points += [vehicle.bars.l1, vehicle.bars.l2]
+    return FEBasis(c.lc, c.rho_c, c.EcIc, breakpoints=points, max_element=max_element,
+                   pitch_inertia=vehicle.Jc, eta=c.cmc / c.kmc, n_modes=n_modes, prefix="c")
+
+
+def bar_fe(vehicle, max_element: float = 0.25, n_modes=None) -> FEBasis:
+    """FE basis of the bar pair (twice one bar's mass and bending stiffness)."""
+    b = vehicle.bars
+    return FEBasis(b.l, 2 * b.rho, 2 * b.EI, breakpoints=[0.5 * b.l], max_element=max_element,
+                   pitch_inertia=2 * b.J, eta=b.cm / b.km, n_modes=n_modes, prefix="")

@@ -1,0 +1,137 @@
+"""Time domain of the full model: steady-state harmonic response against the linear FRF."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import models
+from carriage.frf import track_frf
+from carriage.parameters import paper_vehicle
+from models.timedomain import DEFAULT_STEP, HarmonicProfile, simulate
+
+V = 200 / 3.6
+Z = 1e-3  # track amplitude [m]: rotations ~1e-5 rad, so the ANCF's geometric nonlinearity is ~1e-10
+
+
+@pytest.fixture(scope="module")
+def abb():
+    v = paper_vehicle("abb", K=5.0).like_for_like()
+    return v, models.build_linear(v)
+
+
+def _harmonic_amplitude(t, y, f, periods):
+    """Complex amplitude Y of y ≈ Re(Y e^{iωt}) by least squares over the last ``periods``."""
+    w = 2 * np.pi * f
+    sel = t >= t[-1] - periods / f - 1e-9
+    B = np.column_stack([np.cos(w * t[sel]), -np.sin(w * t[sel])])
+    c = np.linalg.lstsq(B, y[sel], rcond=None)[0]
+    return c[0] + 1j * c[1]
+
+
+CASES = [("abb", 5.0, 2.0), ("abb", 5.0, 8.0), ("abb", 5.0, 14.0), ("abb", math.inf, 8.0), ("spring", math.inf, 14.0)]
+
+
+@pytest.mark.parametrize("var,K,f", CASES)
+def test_harmonic_steady_state_against_frf(abb, var, K, f):
+    """Exudyn's generalized-α run (nonlinear ANCF) started on the linear steady state stays
+    on it: complex amplitude of displacement and acceleration at the four points within
+    0.5 % of the linear model's FRF (the step's frequency error (ωh)²/12 is 1e-5 at 14 Hz;
+    measured 0.03 % at most). A wrong FRF or a wrong time model would start a transient
+    that the fit over the last two of four periods would show."""
+    if (var, K) == ("abb", 5.0):
+        v, lin = abb
+    else:  # K = ∞: the exact longitudinal constraint; spring: the bars as a spring 2k
+        v = paper_vehicle(var, K=K).like_for_like() if var == "abb" else paper_vehicle(var).like_for_like()
+        lin = models.build_linear(v)
+    prof = HarmonicProfile(Z, V / f, phase=0.3)
+    sim = simulate(v, prof, V, 4.0 / f, initial="steady-state")
+    pts = list(sim.displacement)
+    assert pts == ["body-centre", "bogie1", "bogie2"] + (["bar-centre"] if var == "abb" else [])
+    Hd = track_frf(lin, [f], V, pts)[0] * np.exp(0.3j)
+    Ha = track_frf(lin, [f], V, pts, acceleration=True)[0] * np.exp(0.3j)
+    for i, p in enumerate(pts):
+        for series, H in ((sim.displacement[p], Hd[i]), (sim.acceleration[p], Ha[i])):
+            Y = _harmonic_amplitude(sim.t, series, f, 2) / Z
+            assert abs(Y / H - 1) < 5e-3, (p, f, abs(Y / H - 1))
+    # the prescribed wheelset motion is the profile under each axle
+    xi = V * sim.t[:, None] + lin.axle_offsets[None, :]
+    np.testing.assert_allclose(sim.inputs, prof.elevation(xi), rtol=0, atol=1e-15)
+
+
+def test_rest_start_fades_the_profile_in(capsys):
+    v = paper_vehicle("none")
+    prof = HarmonicProfile(Z, V / 5.0)
+    sim = simulate(v, prof, V, 0.2, fade=0.1, initial="rest", progress=True, body_elements=12)
+    assert sim.t[1] - sim.t[0] == pytest.approx(DEFAULT_STEP)
+    assert set(sim.displacement) == {"body-centre", "bogie1", "bogie2"}
+    assert np.all(sim.inputs[0] == 0.0)
+    lin = models.build_linear(v, 12)
+    late = sim.t >= 0.1
+    xi = V * sim.t[late, None] + lin.axle_offsets[None, :]
+    np.testing.assert_allclose(sim.inputs[late], prof.elevation(xi), atol=1e-15)
+    assert sim.displacement["body-centre"][0] == 0.0
+    assert np.max(np.abs(sim.acceleration["bogie1"])) > 0
+    assert sim.info["realtime_ratio"] > 0
+    assert "models.simulate" in capsys.readouterr().err
+
+
+def test_bad_input():
+    v = paper_vehicle("none")
+    prof = HarmonicProfile(Z, 10.0)
+    with pytest.raises(ValueError, match="speed"):
+        simulate(v, prof, 0.0, 1.0)
+    with pytest.raises(ValueError, match="duration"):
+        simulate(v, prof, V, -1.0)
+    with pytest.raises(ValueError, match="initial"):
+        simulate(v, prof, V, 1.0, initial="cold")
+    with pytest.raises(ValueError, match="harmonic"):
+        simulate(v, object.__new__(type("P", (), {"elevation": None, "slope": None})), V, 1.0,
+                 initial="steady-state")
+    with pytest.raises(ValueError, match="wavelength"):
+        HarmonicProfile(Z, -1.0)
+    with pytest.raises(ValueError, match="step"):
+        simulate(v, prof, V, 1e-4, step=1e-3)
+
+
+def test_from_rest_settles_on_the_frf():
+    """Without the steady-state start: from rest, profile faded in over 1 s, no bars (their
+    rigid modes are nearly undamped); the slowest mode seen at the body, bounce with
+    ζω = 0.66 1/s, has decayed to e^{-6} after 10 s. Same 0.5 % as above."""
+    v = paper_vehicle("none").like_for_like()
+    lin = models.build_linear(v)
+    f = 8.0
+    prof = HarmonicProfile(Z, V / f)
+    sim = simulate(v, prof, V, 10.0, fade=1.0, initial="rest")
+    H = track_frf(lin, [f], V, ["body-centre", "bogie1"], acceleration=True)[0]
+    for i, p in enumerate(("body-centre", "bogie1")):
+        Y = _harmonic_amplitude(sim.t, sim.acceleration[p], f, 2) / Z
+        assert abs(Y / H[i] - 1) < 5e-3, (p, abs(Y / H[i] - 1))
+
+
+def test_step_error_is_the_integrators_frequency_warp(abb):
+    """At 50 Hz (near body bending 3 and bar pitch) the response differs from the FRF by
+    0.5 % at h = 0.25 ms; that is the generalized-α/trapezoidal frequency warp: the Exudyn
+    response equals the FRF at ω̃ = (2/h)tan(ωh/2) to 0.05 % (measured 0.01 %; the rest is
+    the ρ∞ = 0.9 numerical damping, O((ωh)³))."""
+    from carriage.frf import output_rows, track_phases, wheelset_response
+    from models.timedomain import warped_frequency
+
+    v, lin = abb
+    f = 50.0
+    w = 2 * np.pi * f
+    wt = float(warped_frequency(w))
+    sim = simulate(v, HarmonicProfile(Z, V / f), V, 10.0 / f, initial="steady-state")
+    pts = ["body-centre", "bogie1", "bar-centre"]
+    rows = output_rows(lin, pts)
+    phases = track_phases(lin, np.array([w]), V)[0]  # the inputs are sampled exactly
+    H_warped = wheelset_response(lin, np.array([wt]), rows)[0] @ phases
+    H_exact = wheelset_response(lin, np.array([w]), rows)[0] @ phases
+    for i, p in enumerate(pts):
+        Y = _harmonic_amplitude(sim.t, sim.displacement[p], f, 4) / Z
+        A = _harmonic_amplitude(sim.t, sim.acceleration[p], f, 4) / Z
+        assert abs(Y / H_warped[i] - 1) < 5e-4, p
+        assert abs(A / (-(wt**2) * H_warped[i]) - 1) < 5e-4, p
+        assert abs(Y / H_exact[i] - 1) > 2e-3  # the warp is what separates them

@@ -1,0 +1,73 @@
+"""Property-based tests over random valid vehicles: symmetric, definite matrices, finite FRFs,
+and the rigid-translation static limit."""
+
+import math
+
+import numpy as np
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import reduced
+from carriage.frf import track_frf
+from carriage.parameters import Bars, Carriage, Fastening, Vehicle
+
+SCALED = ("mc", "mb", "Jb", "EcIc", "kzc", "czc", "kxc", "cxc", "kzb", "czb", "mmc", "kmc", "cmc", "hc", "hb")
+factor = st.floats(0.3, 3.0)
+
+
+@st.composite
+def vehicles(draw):
+    base = Carriage()
+    scaled = {name: getattr(base, name) * draw(factor) for name in SCALED}
+    lc = draw(st.floats(15.0, 35.0))
+    lc2 = lc * draw(st.floats(0.08, 0.3))
+    lc1 = lc - lc * draw(st.floats(0.08, 0.3))  # not necessarily symmetric
+    carriage = Carriage(**scaled, lc=lc, lc1=lc1, lc2=lc2, ab=draw(st.floats(0.8, 1.6)),
+                        Jc=scaled["mc"] * lc**2 / 12 * draw(st.floats(0.8, 1.2)))
+    l = lc * draw(st.floats(0.05, 0.8))
+    l2 = draw(st.floats(0.02, 0.98)) * (lc - l)
+    bars = Bars(E=210e9 * draw(factor), d=0.17 * draw(factor), rho=178.18 * draw(factor),
+                l1=l2 + l, l2=l2, h=1.2 * draw(factor), cm=860.0 * draw(factor))
+    fastening = Fastening(kz=10 ** draw(st.floats(6.0, 11.0)),
+                          K=draw(st.one_of(st.just(math.inf), st.floats(0.1, 100.0))))
+    variant = draw(st.sampled_from(["none", "spring", "abb"]))
+    return Vehicle(variant=variant, carriage=carriage, bars=bars, fastening=fastening,
+                   modal_values="integrated", jc=draw(st.sampled_from(["table", "uniform"])))
+
+
+models = st.builds(reduced.build, vehicles(), st.integers(1, 4), st.integers(1, 3))
+SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+@SETTINGS
+@given(models)
+def test_matrices_symmetric_and_definite(m):
+    for key in "MCK":
+        A = getattr(m, key)
+        np.testing.assert_allclose(A, A.T, rtol=0, atol=1e-13 * np.abs(A).max(), err_msg=key)
+    np.linalg.cholesky(m.M)
+    for key in "CK":
+        w = np.linalg.eigvalsh(getattr(m, key))
+        assert w.min() >= -1e-12 * w.max(), key
+
+
+@SETTINGS
+@given(models)
+def test_unit_wheelset_lift_is_a_rigid_translation(m):
+    q = m.static_input_response()
+    x = np.linspace(0.0, m.geometry["lc"], 7)
+    # solve accuracy ~ cond(K)·eps, cond(K) up to ~1e9 over these parameter ranges
+    np.testing.assert_allclose(m.body_rows(x) @ q, 1.0, atol=1e-6)
+    np.testing.assert_allclose(m.bogie_rows[:, 0] @ q, 1.0, atol=1e-6)
+    if m.has_bars:
+        np.testing.assert_allclose(m.bar_rows(np.linspace(0.0, m.geometry["l"], 5)) @ q, 1.0, atol=1e-6)
+
+
+@SETTINGS
+@given(models, st.floats(1.0, 100.0))
+def test_damped_frf_is_finite(m, speed):
+    points = ["body-centre", "bogie1", "bogie2"] + (["bar-centre"] if m.has_bars else [])
+    f = np.linspace(0.0, 100.0, 81)
+    H = track_frf(m, f, speed, points)
+    assert np.all(np.isfinite(H))
+    np.testing.assert_allclose(H[0], 1.0, atol=1e-6)  # static limit

@@ -1,0 +1,193 @@
+"""``python -m reduced``: output against the library, and bad input (message, exit code 2, no work)."""
+
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import reduced
+import reduced.cli as rcli
+from carriage.frf import track_frf
+from carriage.modes import damped_modes, undamped_modes
+from carriage.parameters import paper_vehicle
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def run(argv, capsys):
+    code = rcli.cli(argv)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_module_entry_point_prints_json_modes():
+    r = subprocess.run([sys.executable, "-m", "reduced", "modes", "--variant", "none", "--json"],
+                       cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    records = json.loads(r.stdout)["modes"]
+    ref = undamped_modes(reduced.build(paper_vehicle("none"))).as_records()
+    assert [x["label"] for x in records] == [x["label"] for x in ref]
+    np.testing.assert_allclose([x["frequency_hz"] for x in records], [x["frequency_hz"] for x in ref], rtol=1e-12)
+
+
+def test_module_entry_point_bad_input_exits_2():
+    r = subprocess.run([sys.executable, "-m", "reduced", "modes", "--kz", "-1"],
+                       cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2
+    assert "kz = -1.0 must be finite and in (0, ∞)" in r.stderr and r.stdout == ""
+
+
+@pytest.mark.parametrize("damped", [False, True])
+def test_modes_json_matches_the_library(damped, capsys):
+    argv = ["modes", "--variant", "abb", "--kz", "1e8", "--K", "2", "--body-modes", "2", "--bar-modes", "2", "--json"]
+    code, out, _ = run(argv + (["--damped"] if damped else []), capsys)
+    assert code == 0
+    records = json.loads(out)["modes"]
+    assert set(records[0]) == {"frequency_hz", "damping_ratio", "label"}
+    freq = [r["frequency_hz"] for r in records]
+    assert freq == sorted(freq)
+    m = reduced.build(paper_vehicle("abb", kz=1e8, K=2.0), 2, 2)
+    ref = (damped_modes if damped else undamped_modes)(m)
+    np.testing.assert_allclose(freq, ref.frequency_hz, rtol=1e-12)
+    np.testing.assert_allclose([r["damping_ratio"] for r in records], ref.damping_ratio, atol=1e-12)
+    assert tuple(r["label"] for r in records) == ref.labels
+    ratios = [r["damping_ratio"] for r in records if r["label"].startswith("carriage body")]
+    assert min(ratios) > 0.01 if damped else max(ratios) == 0.0
+
+
+def test_modes_table(capsys):
+    code, out, _ = run(["modes", "--variant", "spring", "--K", "inf", "--basis", "modal"], capsys)
+    assert code == 0
+    lines = out.strip().splitlines()
+    assert "frequency [Hz]" in lines[0] and "label" in lines[0]
+    assert len(lines) == 1 + 7
+    assert any("14.09" in ln and "carriage body bending 1" in ln for ln in lines)
+
+
+def test_bar_length_option(capsys):
+    code, out, _ = run(["modes", "--bar-length", "8.48", "--json"], capsys)
+    assert code == 0
+    # --bar-length implies integrated modal values (the tables hold for 5.28 m only)
+    v = replace(paper_vehicle("abb"), modal_values="integrated").with_bar_length(8.48)
+    ref = undamped_modes(reduced.build(v))
+    np.testing.assert_allclose([r["frequency_hz"] for r in json.loads(out)["modes"]], ref.frequency_hz, rtol=1e-12)
+
+
+def _read_csv(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], np.array(rows[1:], dtype=float)
+
+
+@pytest.mark.parametrize("damped", [True, False])
+def test_frf_csv_matches_the_library(tmp_path, capsys, damped):
+    path = tmp_path / "frf.csv"
+    argv = ["frf", "--variant", "abb", "--point", "body-centre", "--point", "bogie1", "--point", "7.5",
+            "--point", "bar-centre", "--speed", "160", "--freq", "0.5:60:120", "--acceleration", "--csv", str(path)]
+    code, out, err = run(argv + ([] if damped else ["--undamped"]), capsys)
+    assert code == 0 and out == ""
+    assert os.listdir(tmp_path) == ["frf.csv"]  # no temporary file left behind
+    header, data = _read_csv(path)
+    assert header[0] == "frequency_hz" and header[1].startswith("body-centre_abs") and header[5] == "7.5_abs [(m/s2)/m]"
+    f = np.linspace(0.5, 60, 120)
+    np.testing.assert_allclose(data[:, 0], f, rtol=1e-10)
+    m = reduced.build(paper_vehicle("abb"))
+    if not damped:
+        m = replace(m, C=np.zeros_like(m.C))
+    H = track_frf(m, f, 160 / 3.6, ["body-centre", "bogie1", 7.5, "bar-centre"], acceleration=True)
+    np.testing.assert_allclose(data[:, 1::2], np.abs(H), rtol=1e-8)  # 9 printed digits
+    ph = np.degrees(np.angle(H))
+    dph = (data[:, 2::2] - ph + 180) % 360 - 180
+    assert np.abs(dph).max() < 1e-3
+    if not damped:  # --undamped really removed the damping
+        H_damped = track_frf(reduced.build(paper_vehicle("abb")), f, 160 / 3.6, ["body-centre"], acceleration=True)
+        assert not np.allclose(data[:, 1], np.abs(H_damped[:, 0]), rtol=1e-3)
+
+
+def test_frf_table_defaults(capsys):
+    code, out, _ = run(["frf", "--variant", "none"], capsys)
+    assert code == 0
+    lines = out.strip().splitlines()
+    assert lines[0].split()[:2] == ["frequency_hz", "body-centre_abs"]
+    assert len(lines) == 1 + 400  # default grid 0.5:100:400 Hz
+    first = np.array(lines[1].split(), dtype=float)
+    H = track_frf(reduced.build(paper_vehicle("none")), [0.5], 200 / 3.6, ["body-centre"])[0, 0]
+    assert first[0] == 0.5 and first[1] == pytest.approx(abs(H), rel=1e-8)
+    assert float(lines[-1].split()[0]) == 100.0
+
+
+def test_frf_csv_replaces_an_existing_file(tmp_path, capsys):
+    path = tmp_path / "out.csv"
+    path.write_text("old\n")
+    code, _, _ = run(["frf", "--freq", "1:2:3", "--csv", str(path)], capsys)
+    assert code == 0
+    header, data = _read_csv(path)
+    assert data.shape == (3, 3)
+
+
+BAD = [
+    (["frf", "--freq", "1:2"], "frequency grid = '1:2'"),
+    (["frf", "--freq", "a:b:c"], "frequency grid"),
+    (["frf", "--freq", "5:1:10"], "0 <= START < STOP"),
+    (["frf", "--freq=-1:2:3"], "frequency grid"),
+    (["frf", "--freq", "0:10:0"], "integer N >= 1"),
+    (["frf", "--freq", "0:inf:10"], "frequency grid"),
+    (["frf", "--speed", "-5"], "speed = '-5' km/h must be finite and > 0"),
+    (["frf", "--speed", "nan"], "speed = 'nan'"),
+    (["frf", "--point", "roof"], "point = 'roof' must be one of body-centre"),
+    (["frf", "--point", "30"], "point xc = 30.0 m must be in [0, lc = 26.4] m"),
+    (["frf", "--variant", "spring", "--point", "bar-centre"], "point 'bar-centre' needs the bar coordinates"),
+    (["frf", "--csv", "/no/such/folder/x.csv"], "does not exist"),
+    (["modes", "--kz", "0"], "fastening vertical stiffness kz = 0.0 must be finite and in (0, ∞)"),
+    (["modes", "--kz", "abc"], "--kz"),
+    (["modes", "--K", "0"], "K = kx/k = 0.0 must be in (0, ∞]"),
+    (["modes", "--K", "x"], "K = 'x' must be a number > 0 or 'inf'"),
+    (["modes", "--bar-length", "30"], "bar length l = 30.0 m must be shorter than the body"),
+    (["modes", "--bar-length", "-2"], "bar length l = -2.0 must be finite and in (0, ∞)"),
+    (["modes", "--bar-length", "6.08", "--modal-values", "table"], "modal_values = 'table'"),
+    (["modes", "--body-modes", "0"], "number of modes = '0' must be an integer >= 1"),
+    (["modes", "--bar-modes", "1.5"], "number of modes = '1.5'"),
+    (["modes", "--basis", "bogus"], "invalid choice: 'bogus'"),
+    (["modes", "--variant", "both"], "invalid choice: 'both'"),
+    (["frf", "--damped", "--undamped"], "not allowed with argument"),
+    ([], "required"),
+]
+
+
+@pytest.mark.parametrize("argv, message", BAD, ids=[" ".join(a) for a, _ in BAD])
+def test_bad_input_is_refused_before_any_work(argv, message, capsys, monkeypatch, tmp_path):
+    def no_work(*a, **k):
+        raise AssertionError("the model was built despite bad input")
+
+    monkeypatch.setattr(rcli, "build", no_work)
+    monkeypatch.chdir(tmp_path)
+    try:
+        code = rcli.cli(argv)
+    except SystemExit as e:  # argparse's own refusals
+        code = e.code
+    out, err = capsys.readouterr()
+    assert code == 2
+    assert message in err, err
+    assert out == "" and os.listdir(tmp_path) == []
+
+
+def test_parse_grid():
+    np.testing.assert_array_equal(rcli.parse_grid("0.5:100:400"), np.linspace(0.5, 100, 400))
+    np.testing.assert_array_equal(rcli.parse_grid("3:3:1"), [3.0])
+    assert math.isclose(rcli.parse_grid("0:1:11")[1], 0.1)
+
+
+def test_basis_choices_come_from_the_library():
+    assert reduced.BASES[0] == "modal"
+    parser = rcli.build_parser()
+    sub = next(a for a in parser._actions if a.dest == "command")
+    for name in ("modes", "frf"):
+        basis = next(a for a in sub.choices[name]._actions if a.dest == "basis")
+        assert tuple(basis.choices) == reduced.BASES

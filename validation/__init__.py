@@ -1,0 +1,1 @@
+"""Validation harness: the reduced and the full carriage model side by side (python -m validation.run_all)."""

@@ -1,0 +1,58 @@
+"""Figure helpers: matplotlib (Agg) figures rendered to PNG bytes, one house style.
+
+Line style tells the model (solid: paper-faithful reduced, dashed: full model, dotted:
+converged reduced), colour tells the case.
+"""
+
+from __future__ import annotations
+
+import io
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+PAPER = dict(ls="-", lw=1.3)
+FULL = dict(ls="--", lw=1.3)
+CONVERGED = dict(ls=":", lw=1.5)
+COLOURS = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+DPI = 90
+
+
+def figure(nrows: int = 1, ncols: int = 1, *, width: float = 6.4, height: float = 3.6, **kw):
+    """(fig, axes array) sized per panel [inch]."""
+    kw.setdefault("layout", "constrained")
+    fig, axes = plt.subplots(nrows, ncols, figsize=(width * ncols, height * nrows), squeeze=False, **kw)
+    return fig, axes
+
+
+def png(fig) -> bytes:
+    """The figure as PNG bytes; closes it."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=DPI, bbox_inches="tight")
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def frf_axes(ax, title: str, *, acceleration: bool = False, log_x: bool = True):
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("|acceleration FRF| [(m/s²)/m]" if acceleration else "|displacement FRF| [m/m]")
+    ax.set_yscale("log")
+    if log_x:
+        ax.set_xscale("log")
+    ax.set_xlim(0.5, 100.0)
+    ax.set_title(title, fontsize=9)
+    ax.grid(True, which="both", alpha=0.3)
+
+
+def legend(ax, **kw):
+    h, lab = ax.get_legend_handles_labels()
+    if h:
+        ax.legend(**{"fontsize": 7, **kw})
+
+
+def missing_note(ax, text: str):
+    """Writes on the axes that a model's curves are absent (never a fake curve)."""
+    ax.text(0.02, 0.02, text, transform=ax.transAxes, fontsize=7, color="crimson", va="bottom",
+            bbox=dict(fc="white", ec="crimson", alpha=0.8))

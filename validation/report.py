@@ -1,0 +1,144 @@
+"""results.json and the self-contained report.html (figures embedded as base64 PNG)."""
+
+from __future__ import annotations
+
+import base64
+import html
+import math
+from typing import Iterable
+
+import numpy as np
+
+from .study import Result
+
+SCHEMA_VERSION = 1
+
+
+def jsonable(x):
+    """Plain JSON values: numpy scalars/arrays converted, NaN and ±inf as None."""
+    if isinstance(x, dict):
+        return {str(k): jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [jsonable(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return jsonable(x.tolist())
+    if isinstance(x, (np.bool_, bool)):
+        return bool(x)
+    if isinstance(x, (np.integer,)):
+        return int(x)
+    if isinstance(x, (float, np.floating)):
+        v = float(x)
+        return v if math.isfinite(v) else None
+    return x
+
+
+def results_json(results: Iterable[Result], *, meta: dict, headline: dict) -> dict:
+    results = list(results)
+    checks = [dict(c.as_dict(), study=r.name) for r in results for c in r.checks]
+    return jsonable({
+        "schema_version": SCHEMA_VERSION,
+        **meta,
+        "passed": all(c["passed"] for c in checks) and not any(r.error for r in results),
+        "checks": checks,
+        "headline": headline,
+        "missing": sorted({m for r in results for m in r.missing}),
+        "studies": [
+            {"name": r.name, "title": r.title, "seconds": r.seconds, "error": r.error,
+             "findings": r.findings, "missing": r.missing,
+             "figures": [f"figures/{f.name}.png" for f in r.figures],
+             "tables": [t.as_dict() for t in r.tables], "data": r.data}
+            for r in results
+        ],
+    })
+
+
+_CSS = """
+body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;margin:1.5em auto;max-width:1250px;
+color:#222;line-height:1.4;padding:0 1em}
+h1{font-size:1.5em}h2{font-size:1.2em;border-bottom:1px solid #ccc;margin-top:2em}h3{font-size:1em}
+table{border-collapse:collapse;margin:.6em 0;font-size:.85em}td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}
+th{background:#eee}td:first-child,th:first-child{text-align:left}
+.fail{background:#fdd}.pass{background:#dfd}.missing{color:#a00}.note{font-size:.85em;color:#555}
+img{max-width:100%;border:1px solid #ddd;margin:.4em 0}figure{margin:1em 0}figcaption{font-size:.85em;color:#444}
+.summary{background:#f6f8fa;border:1px solid #ddd;padding:.6em 1em}
+"""
+
+
+def _cell(v) -> str:
+    if v is None:
+        return "—"
+    if isinstance(v, float):
+        return html.escape(f"{v:.6g}")
+    return html.escape(str(v))
+
+
+def _table(title, columns, rows, note="", row_class=None) -> str:
+    out = [f"<h3>{html.escape(title)}</h3>" if title else "", "<table><tr>"]
+    out += [f"<th>{html.escape(str(c))}</th>" for c in columns]
+    out.append("</tr>")
+    for i, r in enumerate(rows):
+        cls = f' class="{row_class(i)}"' if row_class else ""
+        out.append(f"<tr{cls}>" + "".join(f"<td>{_cell(v)}</td>" for v in r) + "</tr>")
+    out.append("</table>")
+    if note:
+        out.append(f'<p class="note">{html.escape(note)}</p>')
+    return "".join(out)
+
+
+def _check_rows(checks):
+    return [[c["name"], c["value"], ("≤ " if c["kind"] == "max" else "≥ ") + f"{c['limit']:.4g}",
+             "passed" if c["passed"] else "FAILED", c["detail"]] for c in checks]
+
+
+def report_html(results: Iterable[Result], doc: dict, summary: list[str]) -> str:
+    """The whole report as one HTML string; every image is a data: URI."""
+    results = list(results)
+    checks = doc["checks"]
+    bad = [c for c in checks if not c["passed"]]
+    p = [f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
+         f"<title>Reduced vs full carriage model — validation report</title><style>{_CSS}</style></head><body>",
+         "<h1>How far can the reduced modal model be trusted? — validation report</h1>",
+         f"<p class='note'>Generated {html.escape(doc.get('generated_utc', ''))}; "
+         f"mode: {'quick subset' if doc.get('quick') else 'full run'}; thresholds version "
+         f"{html.escape(str(doc.get('thresholds_version')))}; total {doc.get('seconds', 0):.1f} s.</p>",
+         "<div class='summary'><h2 style='margin-top:.2em'>Summary of findings</h2><ul>"]
+    p += [f"<li>{html.escape(s)}</li>" for s in summary]
+    p.append("</ul>")
+    status = "PASSED" if doc["passed"] else "FAILED"
+    p.append(f"<p><b>CI gate: {status}</b> — {len(checks) - len(bad)} of {len(checks)} checks passed.</p>")
+    if doc["missing"]:
+        p.append("<p class='missing'><b>Not computed (pieces missing or failing):</b></p><ul class='missing'>")
+        p += [f"<li>{html.escape(m)}</li>" for m in doc["missing"]]
+        p.append("</ul>")
+    errs = [r for r in results if r.error]
+    if errs:
+        p.append("<p class='missing'><b>Studies that crashed:</b> " +
+                 html.escape(", ".join(r.name for r in errs)) + "</p>")
+    p.append("</div>")
+    if bad:
+        p.append(_table("Failed checks", ["check", "value", "limit", "", "detail"], _check_rows(bad),
+                        row_class=lambda i: "fail"))
+    p.append(_table("Studies and their run times", ["study", "title", "time [s]", "figures", "status"],
+                    [[r.name, r.title, round(r.seconds, 2), len(r.figures),
+                      "crashed" if r.error else ("incomplete" if r.missing else "ok")] for r in results]))
+    for r in results:
+        p.append(f"<h2 id='{html.escape(r.name)}'>{html.escape(r.title)}</h2>")
+        p.append(f"<p class='note'>study <code>{html.escape(r.name)}</code>, {r.seconds:.2f} s</p>")
+        if r.findings:
+            p.append("<ul>" + "".join(f"<li>{html.escape(s)}</li>" for s in r.findings) + "</ul>")
+        for m in r.missing:
+            p.append(f"<p class='missing'>Not computed: {html.escape(m)}</p>")
+        if r.error:
+            p.append(f"<pre class='missing'>{html.escape(r.error)}</pre>")
+        for f in r.figures:
+            b64 = base64.b64encode(f.png).decode("ascii")
+            p.append(f"<figure><img alt='{html.escape(f.title)}' src='data:image/png;base64,{b64}'>"
+                     f"<figcaption>{html.escape(f.title)}{' — ' + html.escape(f.caption) if f.caption else ''}"
+                     f"</figcaption></figure>")
+        for t in r.tables:
+            p.append(_table(t.title, t.columns, t.rows, t.note))
+    p.append("<h2>All checks</h2>")
+    p.append(_table("", ["check", "value", "limit", "", "detail"], _check_rows(checks),
+                    row_class=lambda i: "pass" if checks[i]["passed"] else "fail"))
+    p.append("</body></html>\n")
+    return "".join(p)

@@ -1,0 +1,92 @@
+"""Ride values vs speed on the ORE B176 track: r.m.s. acceleration and comfort index N = 6 aw.
+
+    python -m validation.ride [--model reduced|full] [vehicle options] [--point P]
+                              [--speeds START:STOP:STEP] [--level low|high]
+                              [--standard EN12299|ISO2631] [--band LO:HI] [--json]
+
+Spectral values (carriage.ride.spectral_ride) of the reduced model (reduced.build, one body
+and one bar mode, paper's table values) or the full model (models.build_linear, like-for-like
+parameters). Speeds in km/h, STOP included when on the step.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+import numpy as np
+
+from carriage.cli import add_vehicle_arguments, run, vehicle_from_args
+from carriage.linear import POINTS
+from carriage.ride import spectral_ride
+
+
+def parse_range(text: str, name: str = "speeds") -> np.ndarray:
+    """'START:STOP:STEP' (STOP included when on the grid) or a single value."""
+    try:
+        parts = [float(p) for p in text.split(":")]
+    except ValueError:
+        raise ValueError(f"--{name} = {text!r} must be START:STOP:STEP or one number") from None
+    if len(parts) == 1:
+        return np.array(parts)
+    if len(parts) != 3:
+        raise ValueError(f"--{name} = {text!r} must be START:STOP:STEP or one number")
+    a, b, s = parts
+    if not all(math.isfinite(x) for x in parts) or s <= 0 or b < a:
+        raise ValueError(f"--{name} = {text!r} needs finite START <= STOP and STEP > 0")
+    n = int(math.floor((b - a) / s + 1e-9)) + 1
+    return a + s * np.arange(n)
+
+
+def _band(text: str):
+    try:
+        lo, hi = (float(p) for p in text.split(":"))
+    except ValueError:
+        raise ValueError(f"--band = {text!r} must be LO:HI in Hz") from None
+    return lo, hi
+
+
+def build_model(args):
+    vehicle = vehicle_from_args(args)
+    if args.model == "full":
+        import models
+
+        return models.build_linear(vehicle.like_for_like())
+    import reduced
+
+    return reduced.build(vehicle, args.body_modes, args.bar_modes)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m validation.ride", description=__doc__.split("\n")[0])
+    p.add_argument("--model", choices=["reduced", "full"], default="reduced")
+    p.add_argument("--body-modes", type=int, default=1, help="reduced model: body bending modes (1)")
+    p.add_argument("--bar-modes", type=int, default=1, help="reduced model: bar bending modes (1)")
+    add_vehicle_arguments(p)
+    p.add_argument("--point", choices=list(POINTS), default="body-centre")
+    p.add_argument("--speeds", default="0:250:10", metavar="START:STOP:STEP", help="km/h (0:250:10)")
+    p.add_argument("--level", choices=["low", "high"], default="low", help="ORE B176 level (low)")
+    p.add_argument("--standard", choices=["EN12299", "ISO2631"], default="EN12299", help="Wb set")
+    p.add_argument("--band", default="0.5:100", metavar="LO:HI", help="integration band [Hz] (0.5:100)")
+    p.add_argument("--json", action="store_true", help='print {"points": [{speed_kmh, rms_acceleration, comfort_index}, ...]}')
+    args = p.parse_args(argv)
+    speeds = parse_range(args.speeds)
+    band = _band(args.band)
+    model = build_model(args)
+    r = spectral_ride(model, args.point, speeds, band_hz=band, level=args.level, standard=args.standard)
+    recs = r.as_records(0)
+    if args.json:
+        json.dump({"points": recs}, sys.stdout, indent=1)
+        sys.stdout.write("\n")
+        return 0
+    print(f"# {model.name}, {args.point}, ORE B176 {args.level}, Wb {args.standard}, {band[0]:g}-{band[1]:g} Hz")
+    print(f"{'speed [km/h]':>12}  {'r.m.s. acc. [m/s²]':>18}  {'comfort index N':>15}")
+    for x in recs:
+        print(f"{x['speed_kmh']:12.1f}  {x['rms_acceleration']:18.5f}  {x['comfort_index']:15.4f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(run(main))

@@ -1,0 +1,58 @@
+"""Helpers shared by the studies."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import cases
+from ..figures import missing_note
+
+
+def try_full(v, body_elements=None, bar_elements=None):
+    """(full model, "") or (None, reason): a missing or failing full model is never faked."""
+    try:
+        return cases.full(v, body_elements, bar_elements), ""
+    except cases.Unavailable as e:
+        return None, str(e)
+    except Exception as e:  # a crash in the full model is reported, not hidden
+        return None, f"full model failed for {cases.describe(v)}: {type(e).__name__}: {e}"
+
+
+def peak(f_hz, H, band=(3.0, 30.0)):
+    """(frequency [Hz], |H|) of the largest |H| within ``band`` (refined by a parabola in log|H|)."""
+    f = np.asarray(f_hz)
+    a = np.abs(np.asarray(H))
+    sel = np.flatnonzero((f >= band[0]) & (f <= band[1]))
+    k = sel[np.argmax(a[sel])]
+    if 0 < k < f.size - 1 and a[k - 1] > 0 and a[k + 1] > 0:
+        y0, y1, y2 = np.log(a[k - 1 : k + 2])
+        den = y0 - 2 * y1 + y2
+        if den < 0 and np.isclose(f[k + 1] - f[k], f[k] - f[k - 1]):
+            d = 0.5 * (y0 - y2) / den
+            return float(f[k] + d * (f[k + 1] - f[k])), float(np.exp(y1 - 0.25 * (y0 - y2) * d))
+    return float(f[k]), float(a[k])
+
+
+def note_missing(ax, why: str):
+    missing_note(ax, "full model not shown: " + why[:90])
+
+
+def fmt_k(K: float) -> str:
+    return "∞" if math.isinf(K) else f"{K:g}"
+
+
+def rel(a, b) -> float:
+    return float(a) / float(b) - 1.0
+
+
+def richardson(f20, f40, f80):
+    """(f∞ estimate, observed order p) from N = 20, 40, 80; f80 and nan if not in the asymptotic range."""
+    d1, d2 = f20 - f40, f40 - f80
+    if d1 == 0 or d2 == 0 or d1 * d2 < 0:
+        return f80, math.nan
+    p = math.log2(d1 / d2)
+    if not 0.5 <= p <= 4.0:
+        return f80, p
+    return f80 - d2 / (2**p - 1), p

@@ -1,0 +1,75 @@
+"""Item 5: Exudyn time integration on a random track against the spectral ride values of the
+full linear model (validation.timedomain does the work; one speed per study, so that --jobs
+runs the three speeds in parallel)."""
+
+from __future__ import annotations
+
+import functools
+
+from .. import cases
+from ..checks import at_most, missing
+from ..study import Context, Result, Table
+
+SPEEDS_KMH = (100.0, 160.0, 250.0)
+QUICK = dict(record_s=10.0, discard_s=6.0)  # shorter record for --quick (one speed)
+# Step of this study: the integrator reproduces the FRF at the warped frequency
+# ω(1 + (ωh)²/12); near a peak the response changes by about that shift over ζ. For the bars'
+# bounce (22.5 Hz, ζ = 0.0025) at the models' default 0.25 ms this is 4 % at the peak and
+# 1.1 % in r.m.s. at the bar centre (measured, 160 km/h) — above the 1 % time-vs-linear gate
+# on step error alone. 2⁻¹³ s (0.122 ms, exact in binary) cuts it fourfold (0.29 % measured).
+STEP_S = 2.0**-13
+
+
+def vehicle():
+    """The new ABB model, kz = 1 GN/m, K = ∞, like-for-like (the full model's parameters)."""
+    return cases.abb(1e9).like_for_like()
+
+
+def run_speed(ctx: Context, speed: float) -> Result:
+    res = Result(f"time-{speed:g}", f"Time vs spectral, {speed:g} km/h")
+    th = ctx.thresholds["timedomain"]
+    name = f"time vs spectral, {speed:g} km/h"
+    try:
+        from . import _td
+
+        case = _td.run_case(vehicle(), speed, step=STEP_S, **(QUICK if ctx.quick else {}))
+    except (ImportError, cases.Unavailable) as e:
+        why = f"the time-domain study (validation.timedomain / models.simulate) is not available: {e}"
+        res.missing.append(why)
+        res.checks += [missing(f"{name}: r.m.s. acceleration", th["rms_rel"], why),
+                       missing(f"{name}: comfort index", th["comfort_rel"], why)]
+        return res
+    rows = []
+    for p, r in case["points"].items():
+        res.checks.append(at_most(f"{name}, {p}: r.m.s. acceleration, time vs spectral", abs(r["rms_rel_error"]),
+                                  th["rms_rel"], f"time {r['rms_time']:.5g}, spectral {r['rms_spectral']:.5g} m/s²"))
+        res.checks.append(at_most(f"{name}, {p}: comfort index 6·aw, time vs spectral", abs(r["comfort_rel_error"]),
+                                  th["comfort_rel"], f"time {r['comfort_rms_time']:.4g}, spectral "
+                                                     f"{r['comfort_spectral']:.4g}"))
+        res.checks.append(at_most(f"{name}, {p}: Exudyn vs linear model, relative r.m.s. difference",
+                                  r["time_vs_linear_rel_rms_error"], th["time_vs_linear_rel"]))
+        rows.append([p, r["rms_time"], r["rms_spectral"], round(100 * r["rms_rel_error"], 3), r["comfort_rms_time"],
+                     r["comfort_spectral"], round(100 * r["comfort_rel_error"], 3), r["comfort_en12299_time"],
+                     round(100 * r["budget_quadrature"], 3), round(100 * r["budget_transient"], 3),
+                     round(100 * r["time_vs_linear_rel_rms_error"], 3)])
+    res.tables.append(Table(
+        f"Time (Exudyn) vs spectral (full linear model), {speed:g} km/h, {case['record_s']:g} s record, "
+        f"step {1e3 * case['step_s']:g} ms, wall {case['wall_s']:.1f} s",
+        ["point", "rms time [m/s²]", "rms spectral", "Δ [%]", "6·aw time", "6·aw spectral", "Δ [%]",
+         "N (EN 12299, 95th pct.)", "budget: quadrature [%]", "budget: transient [%]", "Exudyn vs linear [%]"], rows,
+        note="Track: one period of a spectral-representation ORE B176 (low) realisation; the budget terms are "
+             "the deterministic differences the linear model predicts (see validation/timedomain.py)."))
+    res.data = case
+    worst = max(abs(r["comfort_rel_error"]) for r in case["points"].values())
+    res.findings.append(f"Time vs spectral at {speed:g} km/h: comfort index within {100 * worst:.3f} % "
+                        f"at every point (gate {100 * th['comfort_rel']:g} %).")
+    return res
+
+
+def studies():
+    from ..study import Study
+
+    return tuple(
+        Study(f"time-{s:g}", f"Time (Exudyn) vs spectral ride values, {s:g} km/h",
+              functools.partial(run_speed, speed=s), s == SPEEDS_KMH[-1], cost=20)
+        for s in SPEEDS_KMH)

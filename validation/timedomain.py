@@ -1,0 +1,194 @@
+"""Time domain against the linear model and the spectral ride values: the full (Exudyn) model.
+
+For each speed V a spectral-representation track (carriage.track.random_track) of period
+L = V·record_s is generated for the band 0.5–100 Hz at that speed; the full model runs
+``discard_s + record_s`` seconds on it (models.simulate, profile faded in over ``fade``
+seconds), and three comparisons are made on the last ``record_s`` seconds, exactly one
+period of the track:
+
+1. time vs linear: the Exudyn acceleration history against the response of the same mesh's
+   linear model (models.build_linear) to the same, faded, input from rest (lsim): this
+   tests the time integration and the linearisation, and includes the start-up transient;
+2. time vs spectral: plain r.m.s. and the Wb-weighted r.m.s. (×6: the quantity spectral
+   N = 6 aw estimates) against carriage.ride.spectral_ride on the linear model. EN 12299's
+   N = 6·a95 (95th percentile of 5-s window r.m.s. values) is reported alongside: it is a
+   different statistic (above the r.m.s. of the windows), so it is not what 6 aw predicts.
+
+Why a periodic track and one period: the mean square of a steady-state linear response over
+one period is Σ_k |H(ω_k)|² S(Ω_k) ΔΩ for every seed (no statistical error); a finite record
+of a Gaussian process would have a relative standard error of the mean square of about
+1/√(B T) (B ≈ πζf: the bandwidth of the response's dominant peak): over 25 s, 0.35 for the
+body's bounce (ζ = 0.09 at 1.15 Hz), i.e. ~17 % on the r.m.s., and 0.5 for the bars' bounce
+(ζ = 0.0025 at 22.5 Hz) — useless for a 3 % check, or it would need hours of simulated
+record. What remains is deterministic and is reported as two budget terms, from the linear
+model alone:
+- "quadrature": the one-period sum against the spectral integral (harmonic spacing
+  Δf = 1/record_s against each peak's half-width ζf; error ≈ 2 e^{−2π ζf/Δf} of the peak's
+  share);
+- "transient": the linear response from rest against the steady state over the record
+  (start-up decay e^{−ζωt} of the lightly damped modes, t ≥ discard_s).
+
+Measured (new ABB model, kz = 1 GN/m, K = ∞, default mesh; 100/160/250 km/h, 25 s records
+after 15 s, step 0.25 ms): time vs spectral within 0.01 % (r.m.s. and 6 aw) at all four
+points, budget terms ≤ 0.003 %; Exudyn vs linear ≤ 0.09 % on the body, 0.05/1.11/0.82 % at
+the bar centre. The bar-centre figure is the integrator's period error (ωh)²/12 at the bars'
+bounce (22.5 Hz) amplified by its resonance (1/2ζ = 200); it converges at second order
+(250 km/h: 2.9/0.8/0.2 % at h = 0.5/0.25/0.125 ms; 160 km/h: 0.29 % at h = 2⁻¹³ s).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+
+import numpy as np
+
+from carriage.cli import add_vehicle_arguments, run, vehicle_from_args
+from carriage.comfort import wb_weight
+from carriage.ride import lsim_response, spectral_ride, steady_state_response, time_ride
+from carriage.track import random_track
+
+DEFAULT_SPEEDS_KMH = (100.0, 160.0, 250.0)
+POINTS = ("body-centre", "bogie1", "bogie2", "bar-centre")
+
+
+def fade_window(t, T):
+    """Raised cosine 0 → 1 over [0, T] [s] and its derivative: models.simulate's documented
+    fade-in (checked against Simulation.inputs in :func:`run_case`)."""
+    t = np.asarray(t, dtype=float)
+    if T <= 0:
+        return np.ones_like(t), np.zeros_like(t)
+    s = np.clip(t / T, 0.0, 1.0)
+    return 0.5 * (1 - np.cos(np.pi * s)), np.where((t > 0) & (t < T), 0.5 * np.pi / T * np.sin(np.pi * s), 0.0)
+
+
+def _rel_rms(a, b):
+    """‖a − b‖ / ‖b‖ (r.m.s.)."""
+    return float(np.sqrt(np.mean((a - b) ** 2) / np.mean(b**2)))
+
+
+def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: float = 15.0,
+             fade: float = 1.0, seed: int = 0, step: float | None = None, points=None,
+             lin=None, progress: bool = False) -> dict:
+    """One speed: simulate, then the time-vs-linear and time-vs-spectral comparisons.
+
+    Returns a dict per point with the r.m.s. acceleration [m/s²] and comfort indices of the
+    Exudyn record, the spectral values, the linear budget terms and the relative errors.
+    """
+    import models
+    from models.timedomain import DEFAULT_STEP, simulate
+
+    for name, val in (("speed_kmh", speed_kmh), ("record_s", record_s)):
+        if not (math.isfinite(val) and val > 0):
+            raise ValueError(f"{name} = {val!r} must be finite and > 0")
+    if not (math.isfinite(discard_s) and discard_s >= fade >= 0):
+        raise ValueError(f"discard_s = {discard_s!r} s must be finite and >= fade = {fade!r} s")
+    h = DEFAULT_STEP if step is None else float(step)
+    fs = 1.0 / h
+    V = speed_kmh / 3.6
+    lin = models.build_linear(vehicle) if lin is None else lin
+    points = [p for p in (points or POINTS) if p != "bar-centre" or lin.has_bars]
+    track = random_track(V * record_s, speed_kmh=speed_kmh, band_hz=(0.5, 100.0), seed=seed)
+    duration = discard_s + record_s
+    t0 = time.perf_counter()
+    sim = simulate(vehicle, track, V, duration, step=h, fade=fade, progress=progress)
+    wall = time.perf_counter() - t0
+    t = sim.t
+    i0, n_rec = int(round(discard_s * fs)), int(round(record_s * fs))
+    rec = slice(i0, i0 + n_rec)
+
+    # the same input, rebuilt: faded track under each axle, and its derivative
+    xi = V * t[:, None] + np.asarray(lin.axle_offsets)[None, :]
+    w, dw = fade_window(t, fade)
+    zt, st = track.elevation(xi), V * track.slope(xi)
+    z, zd = w[:, None] * zt, w[:, None] * st + dw[:, None] * zt
+    input_mismatch = float(np.max(np.abs(z - sim.inputs)) / np.max(np.abs(z)))
+    if input_mismatch > 1e-9:
+        raise RuntimeError(f"rebuilt wheelset inputs differ from the simulator's by {input_mismatch:.3g}")
+
+    a_lin = lsim_response(lin, t, z, zd, points)  # from rest, same input
+    a_ss = steady_state_response(lin, track, V, t[rec], points)
+    spec = spectral_ride(lin, points, [speed_kmh])
+    out = {"speed_kmh": float(speed_kmh), "record_s": record_s, "discard_s": discard_s, "fade_s": fade,
+           "step_s": h, "seed": seed, "track_period_m": track.period, "harmonics": int(track.harmonic.size),
+           "wall_s": wall, "points": {}}
+    for j, p in enumerate(points):
+        a = sim.acceleration[p]
+        tr = time_ride(a[: i0 + n_rec], fs, discard_s=discard_s)  # Wb runs from t = 0
+        aw_lin = wb_weight(a_lin[: i0 + n_rec, j], fs)[rec]
+        rms_ss = float(np.sqrt(np.mean(a_ss[:, j] ** 2)))
+        rms_lin = float(np.sqrt(np.mean(a_lin[rec, j] ** 2)))
+        s_rms, s_n = float(spec.rms_acceleration[0, j]), float(spec.comfort_index[0, j])
+        out["points"][p] = {
+            "time_vs_linear_rel_rms_error": _rel_rms(a[rec], a_lin[rec, j]),
+            "time_vs_linear_rel_rms_error_from_fade": _rel_rms(a[int(round(fade * fs)):i0 + n_rec],
+                                                               a_lin[int(round(fade * fs)):i0 + n_rec, j]),
+            "rms_time": tr.rms_acceleration,
+            "rms_spectral": s_rms,
+            "rms_rel_error": tr.rms_acceleration / s_rms - 1,
+            "comfort_rms_time": tr.comfort_index_rms,
+            "comfort_spectral": s_n,
+            "comfort_rel_error": tr.comfort_index_rms / s_n - 1,
+            "comfort_en12299_time": tr.comfort_index,
+            "comfort_linear_lsim": 6 * float(np.sqrt(np.mean(aw_lin**2))),
+            "budget_quadrature": rms_ss / s_rms - 1,
+            "budget_transient": rms_lin / rms_ss - 1,
+        }
+    return out
+
+
+def time_vs_spectral(vehicle, speeds_kmh=DEFAULT_SPEEDS_KMH, *, progress: bool = False, **kw) -> list[dict]:
+    """:func:`run_case` for each speed [km/h], one linear model for all."""
+    import models
+
+    lin = models.build_linear(vehicle)
+    cases = []
+    for v in speeds_kmh:
+        if progress:
+            print(f"validation.timedomain: {v:g} km/h", file=sys.stderr, flush=True)
+        cases.append(run_case(vehicle, float(v), lin=lin, progress=progress, **kw))
+    return cases
+
+
+def _table(cases) -> str:
+    lines = [f"{'km/h':>6} {'point':<12} {'lin err':>8} {'rms time':>9} {'rms spec':>9} {'err':>7} "
+             f"{'N time':>7} {'N spec':>7} {'err':>7} {'N95':>7} {'quad':>8} {'trans':>8}"]
+    for c in cases:
+        for p, r in c["points"].items():
+            lines.append(
+                f"{c['speed_kmh']:6.0f} {p:<12} {100 * r['time_vs_linear_rel_rms_error']:7.3f}% "
+                f"{r['rms_time']:9.5f} {r['rms_spectral']:9.5f} {100 * r['rms_rel_error']:6.2f}% "
+                f"{r['comfort_rms_time']:7.4f} {r['comfort_spectral']:7.4f} {100 * r['comfort_rel_error']:6.2f}% "
+                f"{r['comfort_en12299_time']:7.4f} {100 * r['budget_quadrature']:7.3f}% "
+                f"{100 * r['budget_transient']:7.3f}%")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m validation.timedomain", description=__doc__.split("\n")[0])
+    add_vehicle_arguments(p)
+    p.add_argument("--speeds", type=float, nargs="+", default=list(DEFAULT_SPEEDS_KMH), metavar="KMH")
+    p.add_argument("--record", type=float, default=25.0, metavar="S", help="record = track period [s] (25)")
+    p.add_argument("--discard", type=float, default=15.0, metavar="S", help="start-up discarded [s] (15)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--step", type=float, default=None, metavar="S",
+                   help="time step [s] (models.simulate's default, 2.5e-4)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.add_argument("--out", default=None, metavar="FILE", help="also write the JSON here (atomically)")
+    args = p.parse_args(argv)
+    vehicle = vehicle_from_args(args).like_for_like()
+    cases = time_vs_spectral(vehicle, args.speeds, record_s=args.record, discard_s=args.discard,
+                             seed=args.seed, step=args.step, progress=True)
+    if args.out:
+        from carriage.atomic import write_json
+
+        write_json(args.out, {"cases": cases})
+    print(json.dumps({"cases": cases}, indent=1) if args.json else _table(cases))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(run(main))
