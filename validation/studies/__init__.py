@@ -26,6 +26,8 @@ STUDIES: tuple[Study, ...] = (
           attribution.attribution_study, True, cost=4),
     Study("enriched", "Enriched basis (issue 6): error against DOF, and against the full model",
           enriched.enriched_study, False, cost=3),
+    Study("enriched-cases", "Enriched basis (issue 6) against the full model on every case of MODEL.md §5",
+          enriched.enriched_cases_study, True, cost=5),
 ) + time_spectral.studies()
 
 

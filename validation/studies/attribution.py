@@ -22,10 +22,10 @@ from dataclasses import replace
 import numpy as np
 
 from carriage.parameters import Variant, paper_vehicle
+from carriage.pairing import pair_modes
 
 from .. import cases
 from ..figures import COLOURS, figure, legend, png
-from carriage.pairing import pair_modes
 from ..study import Context, Figure, Result, Table
 from .common import richardson, try_full
 from .mesh import finest

@@ -4,9 +4,10 @@ the modal basis — error against number of DOF, and the enriched model against 
 from __future__ import annotations
 
 from carriage.parameters import Variant, paper_vehicle
+from carriage.pairing import pair_modes, unpaired
 
 from .. import cases
-from carriage.pairing import pair_modes, unpaired
+from ..checks import at_most, missing
 from ..figures import png
 from ..study import Context, Figure, Result, Table
 from .common import try_full
@@ -63,3 +64,69 @@ def enriched_study(ctx: Context) -> Result:
                 f"{best[3]:+.3f} % from the full model (modal N = 20, {rows[-1][1]} DOF: {rows[-1][3]:+.3f} %; "
                 f"paper-faithful: {rows[0][3]:+.3f} %).")
     return res
+
+
+QUICK_CASES = ("without ABBs", "ABBs-spring", "ABB kz=1e+09 K=inf l=5.28")
+
+
+def enriched_cases_study(ctx: Context) -> Result:
+    """Issue 6's gate: the enriched basis at its default size against the full model on every
+    case of MODEL.md §5 (like-for-like vehicles); the paper-sized modal basis beside it."""
+    res = Result("enriched-cases", "Enriched basis against the full model, every case")
+    try:
+        import reduced
+        from reduced.convergence import CASES, TOLERANCE, errors
+    except ImportError as e:
+        res.missing.append(f"the enriched basis (reduced.convergence) is not available: {e}")
+        return res
+    th = ctx.thresholds["enriched"]
+    chosen = [(n, v) for n, v in CASES if not ctx.quick or n in QUICK_CASES]
+    rows, worst = [], {"frequency": 0.0, "frf": 0.0, "comfort": 0.0}
+    for name, v in chosen:
+        full, why = try_full(v)
+        if full is None:
+            res.missing.append(why)
+            for key in worst:
+                res.checks.append(missing(f"enriched vs full, {name}: {key}", th[f"{key}_rel"], why))
+            continue
+        enr = errors(reduced.build(v, basis="enriched"), full)
+        plain = errors(reduced.build(v, basis="modal"), full)
+        for key in worst:
+            worst[key] = max(worst[key], enr[key])
+            res.checks.append(at_most(f"enriched vs full, {name}: {_WHAT[key]}", enr[key], th[f"{key}_rel"],
+                                      f"{enr['n_dof']} DOF; paper-sized modal basis ({plain['n_dof']} DOF): "
+                                      f"{plain[key]:.4g}"))
+        res.checks.append(at_most(f"enriched vs full, {name}: full-model modes < 30 Hz left unpaired",
+                                  enr["unpaired"], 0))
+        rows.append([name, enr["n_dof"], *(round(100 * enr[k], 4) for k in worst), enr["unpaired"],
+                     plain["n_dof"], *(_pct(plain[k]) for k in worst)])
+        if v.variant is Variant.NONE:
+            # "no worse than the plain one": against the modal basis of the same size
+            same = errors(reduced.build(v, basis="modal", body_modes=enr["n_dof"] - 6), full)
+            for key in worst:
+                res.checks.append(at_most(
+                    f"without ABBs: enriched minus same-size modal basis, {_WHAT[key]}",
+                    enr[key] - same[key], th["no_worse_abs"],
+                    f"enriched {enr[key]:.4g}, modal with {same['n_dof']} DOF {same[key]:.4g}"))
+    res.tables.append(Table(
+        "Enriched basis (default size) and the paper-sized modal basis against the full model",
+        ["case", "enriched DOF", "worst mode < 30 Hz [%]", "body-centre FRF [%]", "comfort index [%]",
+         "unpaired", "modal DOF", "modal: worst mode [%]", "modal: FRF [%]", "modal: comfort [%]"], rows,
+        note=f"Issue 6 tolerances: {100 * TOLERANCE['frequency']:g} % (modes), {100 * TOLERANCE['frf']:g} % "
+             f"(FRF relative norm, 0.5–30 Hz, 200 km/h), {100 * TOLERANCE['comfort']:g} % (comfort index, "
+             "10–250 km/h). 'inf': a full-model mode below 30 Hz has no partner in the model."))
+    res.data = {"rows": rows, "worst": worst}
+    if rows:
+        res.findings.append(
+            f"Enriched basis (9 DOF without bar coordinates, 16 with) on {len(rows)} cases against the full "
+            f"model: worst mode below 30 Hz {100 * worst['frequency']:.3f} %, body-centre FRF "
+            f"{100 * worst['frf']:.3f} %, comfort index {100 * worst['comfort']:.3f} %.")
+    return res
+
+
+_WHAT = {"frequency": "worst mode < 30 Hz, relative", "frf": "body-centre FRF relative norm",
+         "comfort": "comfort index, max relative error over speed"}
+
+
+def _pct(x: float):
+    return round(100 * x, 4) if x != float("inf") else "inf"

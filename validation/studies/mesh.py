@@ -7,11 +7,11 @@ import math
 import numpy as np
 
 from carriage.parameters import Variant, paper_vehicle
+from carriage.pairing import pair_modes
 
 from .. import cases
 from ..checks import at_most, missing
 from ..figures import COLOURS, figure, legend, png
-from carriage.pairing import pair_modes
 from ..study import Context, Figure, Result, Table
 from .common import try_full
 

@@ -10,11 +10,11 @@ import numpy as np
 from carriage.beam import FreeFreeModes
 from carriage.parameters import Variant, paper_vehicle
 from carriage.reference import PAPER_FREQUENCIES_HZ
+from carriage.pairing import pair_modes
 
 from .. import cases
 from ..checks import at_most
 from ..figures import COLOURS, FULL, PAPER, figure, frf_axes, legend, png
-from carriage.pairing import pair_modes
 from ..study import Context, Figure, Result, Table
 from .common import fmt_k, note_missing, peak, rel, try_full
 

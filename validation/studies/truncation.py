@@ -6,11 +6,11 @@ from __future__ import annotations
 import numpy as np
 
 from carriage.parameters import Variant, paper_vehicle
+from carriage.pairing import pair_modes, unpaired
 
 from .. import cases
 from ..checks import at_most, missing
 from ..figures import COLOURS, figure, legend, png
-from carriage.pairing import pair_modes, unpaired
 from ..study import Context, Figure, Result, Table
 from .common import peak, richardson, try_full
 
