@@ -1,6 +1,6 @@
 """Full (Exudyn) model in the time domain against its linear model and the spectral ride values.
 
-One short honest case (250 km/h, 6 s start-up + a 10 s record, ~8 s of Exudyn wall time);
+One short honest case (250 km/h, 6 s start-up + a 10 s record at 0.122 ms steps);
 the three-speed study with 25 s records is ``python -m validation.timedomain``.
 
 Track: a spectral-representation realisation whose period is the record (carriage.track):
@@ -27,9 +27,10 @@ def case():
 def test_time_vs_linear(case):
     """Exudyn history vs lsim of models.build_linear from rest, same faded input, within 1 %.
 
-    Measured at the default step 0.25 ms: ≤ 0.07 % on the body; 0.8 % at the bar centre,
+    At the models' default step 0.25 ms: ≤ 0.07 % on the body; 0.8 % at the bar centre,
     the generalized-α period error (ωh)²/12 at the bars' bounce (22.5 Hz) amplified by its
     resonance (1/2ζ = 200): 2.9 / 0.8 / 0.2 % at h = 0.5 / 0.25 / 0.125 ms (second order).
+    run_case uses validation.timedomain.STEP = 2⁻¹³ s, where this error is ~4× below 1 %.
     """
     assert set(case["points"]) == set(POINTS)
     for p, r in case["points"].items():

@@ -52,6 +52,13 @@ from carriage.ride import lsim_response, spectral_ride, steady_state_response, t
 from carriage.track import random_track
 
 DEFAULT_SPEEDS_KMH = (100.0, 160.0, 250.0)
+STEP = 2.0**-13
+"""Time step of these comparisons [s] (0.122 ms, exact in binary). The integrator reproduces
+the FRF at the warped frequency ω(1 + (ωh)²/12); near a lightly damped peak the response
+changes by about that shift over ζ. At the models' default 0.25 ms this is 1.1 % in r.m.s.
+at the bar centre (the bars' bounce, 22.5 Hz, ζ = 0.0025), above the 1 % time-vs-linear gate
+on step error alone; 2⁻¹³ s cuts it fourfold (0.29 % at 160 km/h). Fs = 8192 Hz also keeps
+the digital Wb within 0.1 % of the analogue up to 80 Hz."""
 POINTS = ("body-centre", "bogie1", "bogie2", "bar-centre")
 
 
@@ -71,7 +78,7 @@ def _rel_rms(a, b):
 
 
 def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: float = 15.0,
-             fade: float = 1.0, seed: int = 0, step: float | None = None, points=None,
+             fade: float = 1.0, seed: int = 0, step: float = STEP, points=None,
              lin=None, progress: bool = False) -> dict:
     """One speed: simulate, then the time-vs-linear and time-vs-spectral comparisons.
 
@@ -79,14 +86,14 @@ def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: fl
     Exudyn record, the spectral values, the linear budget terms and the relative errors.
     """
     import models
-    from models.timedomain import DEFAULT_STEP, simulate
+    from models.timedomain import simulate
 
     for name, val in (("speed_kmh", speed_kmh), ("record_s", record_s)):
         if not (math.isfinite(val) and val > 0):
             raise ValueError(f"{name} = {val!r} must be finite and > 0")
     if not (math.isfinite(discard_s) and discard_s >= fade >= 0):
         raise ValueError(f"discard_s = {discard_s!r} s must be finite and >= fade = {fade!r} s")
-    h = DEFAULT_STEP if step is None else float(step)
+    h = float(step)
     fs = 1.0 / h
     V = speed_kmh / 3.6
     lin = models.build_linear(vehicle) if lin is None else lin
@@ -174,8 +181,8 @@ def main(argv=None) -> int:
     p.add_argument("--record", type=float, default=25.0, metavar="S", help="record = track period [s] (25)")
     p.add_argument("--discard", type=float, default=15.0, metavar="S", help="start-up discarded [s] (15)")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--step", type=float, default=None, metavar="S",
-                   help="time step [s] (models.simulate's default, 2.5e-4)")
+    p.add_argument("--step", type=float, default=STEP, metavar="S",
+                   help=f"time step [s] (default {STEP:.6g}; see validation.timedomain.STEP)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--out", default=None, metavar="FILE", help="also write the JSON here (atomically)")
     args = p.parse_args(argv)

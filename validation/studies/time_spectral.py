@@ -12,12 +12,6 @@ from ..study import Context, Result, Table
 
 SPEEDS_KMH = (100.0, 160.0, 250.0)
 QUICK = dict(record_s=10.0, discard_s=6.0)  # shorter record for --quick (one speed)
-# Step of this study: the integrator reproduces the FRF at the warped frequency
-# ω(1 + (ωh)²/12); near a peak the response changes by about that shift over ζ. For the bars'
-# bounce (22.5 Hz, ζ = 0.0025) at the models' default 0.25 ms this is 4 % at the peak and
-# 1.1 % in r.m.s. at the bar centre (measured, 160 km/h) — above the 1 % time-vs-linear gate
-# on step error alone. 2⁻¹³ s (0.122 ms, exact in binary) cuts it fourfold (0.29 % measured).
-STEP_S = 2.0**-13
 
 
 def vehicle():
@@ -32,7 +26,7 @@ def run_speed(ctx: Context, speed: float) -> Result:
     try:
         from . import _td
 
-        case = _td.run_case(vehicle(), speed, step=STEP_S, **(QUICK if ctx.quick else {}))
+        case = _td.run_case(vehicle(), speed, **(QUICK if ctx.quick else {}))  # step: timedomain.STEP
     except (ImportError, cases.Unavailable) as e:
         why = f"the time-domain study (validation.timedomain / models.simulate) is not available: {e}"
         res.missing.append(why)
