@@ -163,15 +163,16 @@ def accuracy_table(cases=CASES, bases=("modal", "enriched"), comfort: bool = Tru
 
 
 def dof_error_curve(vehicle: Vehicle, modal_sizes=(1, 2, 3, 5, 10, 20), corrections=(0, 1, 2, 3),
-                    comfort: bool = True, progress=True):
+                    comfort: bool = True, progress=True, ref: LinearModel | None = None):
     """Error against number of DOF for both bases, for one vehicle.
 
     modal: n body (and, with bars, n bar) free-free modes for n in ``modal_sizes``;
     enriched: 2 body modes (2 clamped bar modes) plus r corrections for r in ``corrections``.
     Returns {"modal": [errors…], "enriched": [errors…]} sorted by n_dof (dicts of
     :func:`errors` with "size" = n or r; frequency error inf when a mode below 30 Hz is missing).
+    ref: the model to measure against (default: :func:`reference`, the FE model).
     """
-    ref = reference(vehicle)
+    ref = reference(vehicle) if ref is None else ref
     out = {"modal": [], "enriched": []}
     for n in modal_sizes:
         if progress:
@@ -186,7 +187,7 @@ def dof_error_curve(vehicle: Vehicle, modal_sizes=(1, 2, 3, 5, 10, 20), correcti
     return out
 
 
-def plot_dof_error(curves: dict, title: str):
+def plot_dof_error(curves: dict, title: str, against: str = "FE reference"):
     """Frequency, FRF and comfort error [%] against DOF for both bases in one matplotlib
     figure (returned); the tolerances as dashed lines, missing modes as crosses at top."""
     from matplotlib.figure import Figure
@@ -209,6 +210,6 @@ def plot_dof_error(curves: dict, title: str):
         ax.set_ylabel("relative error [%]")
         ax.set_title(name)
         ax.legend(fontsize=7)
-    fig.suptitle(f"{title}: reduced model vs FE reference, error against size")
+    fig.suptitle(f"{title}: reduced model vs {against}, error against size")
     fig.tight_layout()
     return fig

@@ -29,14 +29,16 @@ def enriched_study(ctx: Context) -> Result:
     f = cases.metric_grid()
     for v in _vehicles(ctx.quick):
         name = cases.describe(v)
-        curves = dof_error_curve(v.like_for_like(), comfort=not ctx.quick, progress=False)
-        data = png(plot_dof_error(curves, name))
-        tag = name.replace(" ", "_").replace("=", "").replace("–", "-").replace("∞", "inf")
-        res.figures.append(Figure(f"enriched_dof_error_{tag}", f"Error against DOF, modal vs enriched basis — {name}",
-                                  data, "reference: reduced.convergence's Hermite-FE model (axially rigid)"))
         full, why = try_full(v)
         if full is None:
             res.missing.append(why)
+        against = "the full model" if full is not None else "the FE reference (full model unavailable)"
+        curves = dof_error_curve(v.like_for_like(), comfort=not ctx.quick, progress=False, ref=full)
+        tag = name.replace(" ", "_").replace("=", "").replace("–", "-").replace("∞", "inf")
+        res.figures.append(Figure(f"enriched_dof_error_{tag}", f"Error against DOF, modal vs enriched basis — {name}",
+                                  png(plot_dof_error(curves, name, against)),
+                                  f"reference: {against}; the dashed lines are issue 6's tolerances"))
+        if full is None:
             continue
         mf = cases.modes(full)
         Hf = cases.frf(full, f, ["body-centre"], acceleration=True)[:, 0]
