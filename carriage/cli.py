@@ -76,6 +76,8 @@ def print_modes(modes: Modes, as_json: bool, damped: bool, file=None) -> None:
     for i, r in enumerate(modes.as_records(), 1):
         z = f"{r['damping_ratio']:13.4f}" if damped else f"{'—':>13}"
         file.write(f"{i:3d}  {r['frequency_hz']:14.4f}  {z}  {r['label']}\n")
+    if modes.overdamped:
+        file.write(f"({modes.overdamped} overdamped real eigenvalue pairs, without a frequency, left out)\n")
 
 
 def run(main, argv=None) -> int:

@@ -8,7 +8,7 @@ Axle 1 is the leading one (under bogie 1, the front bogie). Every analysis takes
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Callable, Mapping
 
 import numpy as np
@@ -110,6 +110,11 @@ class LinearModel:
                 raise ValueError(f"bar position x = {x!r} m must be in [0, {g['l']}]")
             return self.bar_rows(np.array([x]))[0]
         raise ValueError(f"where = {where!r} must be 'body' or 'bars'")
+
+    def undamped(self) -> "LinearModel":
+        """The same model without damping: C = 0 and P = 0 (the track's velocity input is
+        the primary dampers' force, which goes with them)."""
+        return replace(self, C=np.zeros_like(self.C), P=np.zeros_like(self.P), name=f"{self.name}, undamped")
 
     def static_input_response(self) -> np.ndarray:
         """q for a unit static displacement of every wheelset: K⁻¹ R 1 (n,)."""

@@ -8,7 +8,7 @@ relative phase of the two bogies.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
@@ -28,7 +28,8 @@ class Modes:
     frequency_hz: (k,) undamped natural frequency (damped modes: |λ|/2π) [Hz];
     damping_ratio: (k,) −Re λ/|λ| (zeros for undamped modes);
     shapes: (n, k) mode shapes (complex for damped modes), each scaled to unit max |entry|;
-    labels: (k,) physical names; energy: (k, parts) kinetic-energy shares of ``parts``.
+    labels: (k,) physical names; energy: (k, parts) kinetic-energy shares of ``parts``;
+    overdamped: number of real eigenvalue pairs left out (damped modes only).
     """
 
     frequency_hz: np.ndarray
@@ -37,6 +38,7 @@ class Modes:
     labels: tuple[str, ...]
     parts: tuple[str, ...]
     energy: np.ndarray
+    overdamped: int = 0
 
     def __len__(self) -> int:
         return self.frequency_hz.size
@@ -69,17 +71,18 @@ def undamped_modes(model: LinearModel, below_hz: float | None = None) -> Modes:
 def damped_modes(model: LinearModel) -> Modes:
     """Complex modes of the state-space form; one per conjugate pair (Im λ > 0).
 
-    Overdamped (real) eigenvalues are reported with damping ratio ≥ 1.
+    Real eigenvalues are overdamped motions with no frequency (here: stiffness-proportional
+    damping on the high modes of a fine mesh, far above the band); they are left out and
+    counted in ``Modes.overdamped`` (pairs).
     """
     lam, vec = state_space_eig(model)
     n = model.n
-    keep = lam.imag > 0
+    oscillating = lam.imag > 1e-9 * np.maximum(np.abs(lam), 1.0)
     real = np.abs(lam.imag) <= 1e-9 * np.maximum(np.abs(lam), 1.0)
-    lam_k = np.concatenate([lam[keep], lam[real]])
-    phi = np.concatenate([vec[:n, keep], vec[:n, real]], axis=1)
+    lam_k, phi = lam[oscillating], vec[:n, oscillating]
     mag = np.abs(lam_k)
-    zeta = np.where(mag > 0, -lam_k.real / np.where(mag > 0, mag, 1.0), 0.0)
-    return _finish(model, mag / (2 * np.pi), zeta, phi)
+    out = _finish(model, mag / (2 * np.pi), -lam_k.real / mag, phi)
+    return replace(out, overdamped=int(real.sum()) // 2)
 
 
 def state_space_eig(model: LinearModel):

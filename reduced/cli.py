@@ -3,21 +3,22 @@
 modes: a table of frequency [Hz], damping ratio and label, or ``{"modes": [...]}`` JSON.
 frf: the FRF of displacement [m/m] or acceleration [(m/s²)/m] at named points or body
 positions xc [m] to a harmonic track of unit amplitude at speed V, as magnitude and phase
-[deg] per point, printed as a table or written as CSV.
+[deg] per point, printed as a table or written as CSV. Phase convention: e^{+iωt}, relative
+to the track under the vehicle centre (axle j sees z̄_j = Z e^{iω s_j/V}).
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import io
 import math
 import os
 import sys
-import tempfile
-from dataclasses import replace
 
 import numpy as np
 
+from carriage.atomic import write_text
 from carriage.cli import add_vehicle_arguments, positive_int, print_modes, run, vehicle_from_args
 from carriage.frf import track_frf
 from carriage.linear import POINTS
@@ -100,7 +101,7 @@ def build_parser() -> argparse.ArgumentParser:
             d.add_argument("--damped", dest="damped", action="store_true", default=True,
                            help="with the model's damping (default)")
             d.add_argument("--undamped", dest="damped", action="store_false",
-                           help="damping matrix set to zero")
+                           help="without damping: C and the dampers' track input P set to zero")
             p.add_argument("--csv", metavar="PATH", help="write a CSV file instead of printing a table")
     return parser
 
@@ -126,18 +127,12 @@ def _check_csv(path: str) -> None:
 
 
 def write_csv(path: str, header: list[str], rows) -> None:
-    """Write a CSV atomically: a temporary file in the same folder, then os.replace."""
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=".csv", dir=folder)
-    try:
-        with os.fdopen(fd, "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(header)
-            w.writerows(rows)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    """Write a CSV atomically (carriage.atomic: a temporary file, then os.replace)."""
+    buf = io.StringIO(newline="")
+    w = csv.writer(buf)
+    w.writerow(header)
+    w.writerows(rows)
+    write_text(path, buf.getvalue())
 
 
 def _frf_table(freq, H, points, acceleration):
@@ -169,7 +164,7 @@ def main(argv=None) -> int:
         print_modes(modes, args.json, args.damped, file=sys.stdout)
         return 0
     if not args.damped:
-        model = replace(model, C=np.zeros_like(model.C))
+        model = model.undamped()
     H = track_frf(model, args.freq, args.speed / 3.6, points, acceleration=args.acceleration)
     header, rows = _frf_table(args.freq, H, points, args.acceleration)
     if args.csv:

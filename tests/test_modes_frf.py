@@ -217,3 +217,19 @@ def test_frf_equals_the_steady_state_of_an_exact_time_solution(f_hz):
     H_time = (y - 1j * ydot / w) * np.exp(-1j * w * T)
     H = track_frf(m, [f_hz], V200, points)[0]
     np.testing.assert_allclose(H_time, H, rtol=1e-9, atol=1e-11)
+
+
+@pytest.mark.parametrize("variant", ["none", "abb"])
+def test_undamped_frf_is_the_undamped_equation_solved_by_hand(variant):
+    """LinearModel.undamped(): (K − ω²M) q̄ = R z̄ — without the primary dampers' velocity
+    input P ż (keeping P would overstate |H| by |kzb + iωczb|/kzb, ×2.4 at 30 Hz)."""
+    m = model(variant)
+    f = np.array([1.0, 7.3, 30.0, 90.0])
+    V = 200 / 3.6
+    H = track_frf(m.undamped(), f, V, ["body-centre"])[:, 0]
+    row = m.point_rows("body-centre")
+    for k, fk in enumerate(f):
+        w = 2 * np.pi * fk
+        zbar = np.exp(1j * w * m.axle_offsets / V)
+        q = np.linalg.solve(m.K - w**2 * m.M, m.R @ zbar)
+        assert abs(row @ q - H[k]) <= 1e-10 * abs(row @ q)

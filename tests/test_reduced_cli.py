@@ -100,7 +100,7 @@ def test_frf_csv_matches_the_library(tmp_path, capsys, damped):
     np.testing.assert_allclose(data[:, 0], f, rtol=1e-10)
     m = reduced.build(paper_vehicle("abb"))
     if not damped:
-        m = replace(m, C=np.zeros_like(m.C))
+        m = m.undamped()
     H = track_frf(m, f, 160 / 3.6, ["body-centre", "bogie1", 7.5, "bar-centre"], acceleration=True)
     np.testing.assert_allclose(data[:, 1::2], np.abs(H), rtol=1e-8)  # 9 printed digits
     ph = np.degrees(np.angle(H))

@@ -91,8 +91,8 @@ def modes(model: LinearModel) -> Modes:
 
 
 def undamped(model: LinearModel) -> LinearModel:
-    """The same model with C = 0."""
-    return replace(model, C=np.zeros_like(model.C), name=model.name + " undamped")
+    """The same model without damping (C = 0, P = 0: LinearModel.undamped)."""
+    return model.undamped()
 
 
 def frf(model: LinearModel, f_hz, points, *, speed=PAPER_SPEED, damped=True, acceleration=False):
