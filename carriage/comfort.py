@@ -35,6 +35,12 @@ def _params(standard: str):
     return WB_PARAMETERS[standard]
 
 
+def check_standard(standard: str) -> str:
+    """``standard`` if it is a Wb parameter set (:data:`STANDARDS`), else ValueError naming it."""
+    _params(standard)
+    return standard
+
+
 def wb_sections(standard: str = "EN12299"):
     """Analogue sections [(b, a, f_corner [Hz]), …]: polynomials in s, highest power first."""
     p = _params(standard)
@@ -94,7 +100,7 @@ def wb_filter(fs: float, standard: str = "EN12299", *, tolerance: float = 0.02, 
 
     Raises ValueError when the magnitude departs from the analogue one by more than
     ``tolerance`` anywhere up to ``f_check`` [Hz] (the bilinear map's error grows as (f/fs)²;
-    at 80 Hz it is 0.1 % at 4 kHz).
+    at 80 Hz it is 1.4 % at 1 kHz, 0.34 % at 2 kHz, 0.085 % at 4 kHz for EN 12299).
     """
     _params(standard)
     fs = float(fs)

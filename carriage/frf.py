@@ -12,6 +12,8 @@ per frequency (:func:`wheelset_response`); a speed only enters as the phases
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .linear import LinearModel
@@ -47,6 +49,9 @@ def wheelset_response(model: LinearModel, omega, rows=None, method: str = "direc
     omega = np.asarray(omega, dtype=float)
     n = model.n
     rows = np.eye(n) if rows is None else np.asarray(rows, dtype=float)
+    if rows.ndim != 2 or rows.shape[1] != n or rows.shape[0] == 0:
+        raise ValueError(f"rows of shape {rows.shape} must be (p, n) = (p >= 1, {n}) output rows "
+                         f"over the model's {n} coordinates")
     if method == "modal":
         return _modal_response(model, omega, rows)
     if method != "direct":
@@ -104,9 +109,14 @@ def track_frf(model: LinearModel, freq_hz, speed, points, *, acceleration=False,
 
     points: named points or (p, n) rows; acceleration=True gives (m/s²)/m.
     """
-    if not np.isfinite(speed) or speed <= 0:
-        raise ValueError(f"speed V = {speed!r} m/s must be finite and > 0 for a harmonic track")
+    try:
+        V = float(speed) if np.ndim(speed) == 0 else math.nan
+    except (TypeError, ValueError):
+        V = math.nan
+    if not (math.isfinite(V) and V > 0):
+        raise ValueError(f"speed V = {speed!r} m/s must be finite and > 0, a single number, for a harmonic "
+                         "track (for several speeds use wheelset_response and track_phases)")
     omega = as_omega(freq_hz)
     H = wheelset_response(model, omega, output_rows(model, points), method=method)
-    out = np.einsum("fpj,fj->fp", H, track_phases(model, omega, speed))
+    out = np.einsum("fpj,fj->fp", H, track_phases(model, omega, V))
     return -(omega[:, None] ** 2) * out if acceleration else out

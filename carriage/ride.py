@@ -21,11 +21,11 @@ import numpy as np
 import scipy.linalg as sla
 from scipy import integrate, signal
 
-from .comfort import ComfortIndex, en12299_comfort, wb_magnitude, wb_weight
+from .comfort import ComfortIndex, check_standard, en12299_comfort, wb_magnitude, wb_weight
 from .frf import track_phases, wheelset_response
 from .linear import LinearModel
 from .modes import state_matrix
-from .track import _band, track_psd
+from .track import _band, check_level, track_psd_time
 
 _CHUNK_BYTES = 64 * 2**20
 MAX_GRID = 2_000_000  # frequency points of one sweep
@@ -69,17 +69,38 @@ def _method(model: LinearModel, method: str) -> str:
 
 
 # --- frequency grid ----------------------------------------------------------------------------
+def damped_peaks(model: LinearModel, band_hz) -> list[tuple[float, float]]:
+    """(frequency [Hz], damping ratio) of the resonant modes (ζ < 0.5) within a factor 2 of
+    the band; ValueError if one of them is undamped or unstable (ζ ≤ 1e-9), since its
+    response to a random track is unbounded."""
+    f_lo, f_hi = band_hz
+    lam = sla.eigvals(state_matrix(model))
+    lam = lam[lam.imag > 0]
+    out = []
+    for f, z in zip(np.abs(lam) / (2 * np.pi), -lam.real / np.abs(lam)):
+        if not (0.5 * f_lo < f < 2 * f_hi) or z >= 0.5:
+            continue
+        if not z > 1e-9:
+            raise ValueError(
+                f"{model.name} has an undamped or unstable mode at {f:.4g} Hz (damping ratio "
+                f"{z:.3g}): its r.m.s. response to a random track is unbounded; use a damped model"
+            )
+        out.append((float(f), float(z)))
+    return out
+
+
 def frequency_grid(model: LinearModel, band_hz, speeds_ms, *, points_per_width: int = 48,
                    points_per_period: int = 24) -> np.ndarray:
     """Integration grid [Hz] over the band that resolves every feature of the integrand.
 
     Base: uniform, ``points_per_period`` points per period V_min/Δs of the wheelbase filter
-    |Σ_j e^{iωs_j/V}|² at the lowest positive speed (Δs: axle spread), and at least 0.02 Hz.
+    |Σ_j e^{iωs_j/V}|² at the lowest positive speed (Δs: axle spread), and at most 0.02 Hz.
     Peaks: around each damped mode near the band, ``points_per_width`` points per half-power
     width 2ζf at the peak, spacing growing as cosh until it meets the base spacing, which
     takes over. With Simpson's rule the mean square of a ζ = 0.01 oscillator comes out to
     ~5e-7, the reduced model's sweep to ~1e-5 of a 400 001-point uniform grid
-    (tests/test_ride.py).
+    (tests/test_ride.py). Raises ValueError for an undamped or unstable mode near the band
+    (:func:`damped_peaks`).
     """
     f_lo, f_hi = band_hz
     v = np.asarray(speeds_ms, dtype=float)
@@ -93,16 +114,7 @@ def frequency_grid(model: LinearModel, band_hz, speeds_ms, *, points_per_width: 
     df = base[1] - base[0]
     keep = np.ones(base.size, dtype=bool)
     parts = []
-    lam = sla.eigvals(state_matrix(model))
-    lam = lam[lam.imag > 0]
-    for f, z in zip(np.abs(lam) / (2 * np.pi), -lam.real / np.abs(lam)):
-        if not (0.5 * f_lo < f < 2 * f_hi) or z >= 0.5:
-            continue
-        if not z > 1e-9:
-            raise ValueError(
-                f"{model.name} has an undamped or unstable mode at {f:.4g} Hz (damping ratio "
-                f"{z:.3g}): its r.m.s. response to a random track is unbounded; use a damped model"
-            )
+    for f, z in damped_peaks(model, (f_lo, f_hi)):
         # f + b sinh(s), b = ζf the half-width, uniform s with step ds: spacing b ds cosh(s),
         # width/ppw at the peak, growing smoothly until it meets the base spacing
         b, ds = z * f, 2.0 / points_per_width
@@ -173,14 +185,19 @@ def spectral_ride(
     f_lo, f_hi = _band(band_hz)
     v_kmh = _speeds(speeds_kmh)
     rows, labels = point_rows(model, points)
-    track_psd(np.zeros(1), level)  # validates level
-    wb_magnitude([1.0], standard)  # validates standard
+    check_level(level)
+    check_standard(standard)
     v = v_kmh / 3.6
     if n_freq is None:
         f = frequency_grid(model, (f_lo, f_hi), v)
     else:
-        if int(n_freq) != n_freq or n_freq < 2:
+        try:
+            ok = int(n_freq) == n_freq and n_freq >= 2
+        except (TypeError, ValueError, OverflowError):  # nan, inf, non-numbers
+            ok = False
+        if not ok:
             raise ValueError(f"n_freq = {n_freq!r} must be an integer >= 2")
+        damped_peaks(model, (f_lo, f_hi))  # the undamped-mode check of the adaptive grid
         f = np.linspace(f_lo, f_hi, int(n_freq))
     w = 2 * np.pi * f
     H = wheelset_response(model, w, rows, method=_method(model, method))  # (nf, p, 4), once
@@ -194,7 +211,7 @@ def spectral_ride(
         vv = v[idx]
         ph = track_phases(model, w, vv)  # (nvc, nf, 4)
         Hv = np.einsum("fpj,vfj->vfp", H, ph)
-        G = track_psd(w[None, :] / vv[:, None], level) / vv[:, None]  # (nvc, nf)
+        G = track_psd_time(w, vv, level)  # (nvc, nf)
         Ga = (w**4)[None, :, None] * np.abs(Hv) ** 2 * G[:, :, None]
         ms[idx] = integrate.simpson(Ga, x=w, axis=1)
         msw[idx] = integrate.simpson(Ga * wb2[None, :, None], x=w, axis=1)
@@ -231,6 +248,12 @@ def time_ride(acceleration, fs: float, *, standard: str = "EN12299", window_s: f
     (start-up transient of vehicle and filter) are then dropped from every quantity. The
     r.m.s. values use the whole remaining record; EN 12299's windows only whole windows.
     """
+    try:
+        fs = float(fs)
+    except (TypeError, ValueError):
+        raise ValueError(f"sample rate fs = {fs!r} Hz must be a finite number > 0") from None
+    if not (math.isfinite(fs) and fs > 0):
+        raise ValueError(f"sample rate fs = {fs!r} Hz must be finite and > 0")
     a = np.asarray(acceleration, dtype=float)
     if a.ndim != 1 or not np.all(np.isfinite(a)):
         raise ValueError("acceleration must be a 1-D array of finite values")
@@ -294,16 +317,16 @@ def wheelset_inputs(model: LinearModel, track, speed: float, t):
 def lsim_response(model: LinearModel, t, z, zdot, points="body-centre") -> np.ndarray:
     """Acceleration (nt, p) [m/s²] from rest (q = q̇ = 0 at t[0]) for sampled inputs z, ż (nt, 4).
 
-    State [q, q̇], inputs [z, ż] interpolated linearly between samples (scipy lsim);
-    q̈ = M⁻¹(−K q − C q̇ + R z + P ż).
+    State [q, q̇] (A of :func:`carriage.modes.state_matrix`), inputs [z, ż] interpolated
+    linearly between samples (scipy lsim); q̈ = M⁻¹(−K q − C q̇ + R z + P ż).
     """
     rows, _ = point_rows(model, points)
     n = model.n
-    Mi = np.linalg.inv(model.M)
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Mi @ model.K, -Mi @ model.C]])
-    B = np.vstack([np.zeros((n, 8)), Mi @ np.hstack([model.R, model.P])])
-    Cq = np.hstack([-rows @ Mi @ model.K, -rows @ Mi @ model.C])
-    D = rows @ Mi @ np.hstack([model.R, model.P])
+    A = state_matrix(model)
+    Mi_in = np.linalg.solve(model.M, np.hstack([model.R, model.P]))  # M⁻¹[R, P], (n, 8)
+    B = np.vstack([np.zeros((n, 8)), Mi_in])
+    Cq = rows @ A[n:]  # q̈ rows of the state derivative
+    D = rows @ Mi_in
     u = np.hstack([np.asarray(z, float), np.asarray(zdot, float)])
     _, y, _ = signal.lsim((A, B, Cq, D), u, np.asarray(t, float) - t[0])
     return np.asarray(y).reshape(len(t), -1)

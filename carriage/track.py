@@ -50,12 +50,25 @@ def track_psd(wavenumber, level: str = "low") -> np.ndarray:
     return A * wc**2 / ((w**2 + wr**2) * (w**2 + wc**2))
 
 
-def track_psd_time(omega, speed: float, level: str = "low") -> np.ndarray:
-    """One-sided PSD in time G(ω) = S(ω/V)/V [m²/(rad/s)] seen at speed V > 0 [m/s]."""
-    v = float(speed)
-    if not (math.isfinite(v) and v > 0):
-        raise ValueError(f"speed V = {speed!r} m/s must be finite and > 0")
-    return track_psd(np.asarray(omega, dtype=float) / v, level) / v
+def check_level(level: str) -> str:
+    """``level`` if it is an ORE B176 level (:data:`LEVELS`), else ValueError naming it."""
+    _level_constant(level)
+    return level
+
+
+def track_psd_time(omega, speed, level: str = "low") -> np.ndarray:
+    """One-sided PSD in time G(ω) = S(ω/V)/V [m²/(rad/s)] seen at speed V > 0 [m/s].
+
+    speed: one speed (result shaped like ω), or a 1-D array (nv,) of them (result (nv, *ω.shape)).
+    """
+    v = np.asarray(speed, dtype=float)
+    if v.ndim > 1 or v.size == 0 or np.any(~np.isfinite(v)) or np.any(v <= 0):
+        raise ValueError(f"speed V = {speed!r} m/s must be finite and > 0 (one speed or a 1-D array)")
+    w = np.asarray(omega, dtype=float)
+    if v.ndim == 0:
+        return track_psd(w / float(v), level) / float(v)
+    vb = v.reshape((-1,) + (1,) * w.ndim)
+    return track_psd(w[None, ...] / vb, level) / vb
 
 
 def wavenumber_band(band_hz=(0.5, 100.0), speed_kmh=(50.0, 250.0)) -> tuple[float, float]:

@@ -27,8 +27,9 @@ Defaults and their studies (benchmarks/bench_full.py; numbers for the paper's ve
 - Body axial stiffness BODY_AXIAL_STIFFNESS = 1e13 N, standing for the paper's axially
   rigid body: body bending 1 (spring) 9.871 / 10.251 / 10.298 / 10.3033 / 10.3038 /
   10.3038 Hz for EA = 1e10 … 1e15 N — 0.005 % below the rigid limit at 1e13 N; a real body
-  (EA ~ 1e10–1e11 N) would lose 0.5–4 % of the bars' stiffening. Larger EA only costs
-  round-off (eigenvalues' relative error ~ 1e-16 λmax/λ, 1e-7 at 1e13 N).
+  (EA ~ 1e10–1e11 N) would lower body bending 1 by 0.5 % (10.251 Hz at EA = 1e11 N) to
+  4.2 % (9.871 Hz at 1e10 N), i.e. lose 2.4 % to 20 % of the stiffening the bars add
+  (8.149 → 10.303 Hz). Larger EA only costs round-off (eigenvalues' relative error ~ 1e-16 λmax/λ, 1e-7 at 1e13 N).
 - Structural damping: bendingDamping = η·EI with η = cmc/kmc (body), cm/km (bars), the
   reduced model's c_n = η k_n: ζ = 0.015 on the body's first free-free bending mode
   (0.0025 on the bars'), growing ∝ frequency above (body: 0.041 at 22 Hz, 0.081 at 43 Hz,
@@ -44,7 +45,10 @@ Converged results (like-for-like, undamped, Hz): without ABBs 1.1732 / 1.5226 / 
 ABBs–spring body bending 10.303 Hz and new ABB model (kz = 1e9, K = ∞) 9.999 Hz, where the
 one-mode reduced model gives 14.10 and 13.52 Hz: the bars load the body through concentrated
 moments at the supports, which a modal series resolves slowly (reduced model with 10, 30,
-60 body modes: +2.6 %, +0.84 %, +0.41 % above the full model, ~1/N).
+60 body modes: +2.6 %, +0.84 %, +0.41 % above the full model, ~1/N). With the bars the
+full model also differs by the bars' longitudinal inertia, which the paper's bars lack
+(K = ∞, reduced model with 30 body + 10 bar modes): body pitch 1.5199 vs 1.5209 Hz
+(−0.07 % = −½·2m h²/Jc), body bending 2 21.831 vs the reduced plateau 21.898 Hz (−0.3 %).
 """
 
 from .linearise import build_linear

@@ -11,7 +11,10 @@ Modelling choices (MODEL.md §6; see models/__init__.py for their measured influ
   (an "axially rigid" body); bending damping η EcIc with η = cmc/kmc (c_n = η k_n on every
   bending mode, the reduced model's convention); no axial damping (the reduced model has none).
 - bar pair: ObjectANCFCable2D with 2ρ, 2EI, 2EA (the real bars' axial stiffness), bending
-  damping η 2EI with η = cm/km.
+  damping η 2EI with η = cm/km. Unlike the paper's (reduced) bars, these have longitudinal
+  inertia: in body pitch the bars move by h·θ, adding 2m h² to Jc (body pitch 1.5199 against
+  the reduced model's 1.5209 Hz, −0.07 % = −½·2m h²/Jc), and body bending 2 is 0.3 % lower
+  (21.831 against the reduced model's plateau 21.898 Hz, K = ∞).
 - supports: rigid offsets h below the body axis at l1, l2 — markers on the body element at
   local y = −h, which follow the section rotation.
 - fastening at each bar end (pair values): Cartesian spring 2kx (x), 2kz (y) between the
@@ -57,7 +60,8 @@ class FullSystem:
     Index arrays are global ODE2 coordinate indices. ``body_q[i]`` = [x, y, x', y'] of body
     node i at xc = body_x[i]; ``bar_q`` likewise for the bars at x = bar_x (x from the bar's
     rear end, at xc = l2); ``bogie_q[i]`` = [x, y, θ] of bogie i+1; ``wheelset_q[j]`` = [x, y].
-    ``held``: coordinates held at zero (longitudinal rigid motions, wheelset x);
+    ``wheelset_nodes``: the wheelsets' node numbers (axle 1 first), ``wheelset_constraints``
+    their prescribed-y CoordinateConstraints; ``held``: coordinates held at zero (longitudinal rigid motions, wheelset x);
     ``slaves``: {coordinate: {master: factor}} for the K = ∞ constraint.
     """
 
@@ -73,6 +77,7 @@ class FullSystem:
     held: list[int]
     slaves: dict[int, dict[int, float]]
     wheelset_constraints: list
+    wheelset_nodes: list
     body_elements: list
     bar_elements: list
     gravity: bool
@@ -289,7 +294,7 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
     return FullSystem(
         SC=SC, mbs=mbs, vehicle=v, body_x=xb, bar_x=xr, body_q=body_q, bar_q=bar_q,
         bogie_q=bogie_q, wheelset_q=wheelset_q, held=held, slaves=slaves,
-        wheelset_constraints=ws_constraints, body_elements=body_e, bar_elements=bar_e,
+        wheelset_constraints=ws_constraints, wheelset_nodes=wheelset_nodes, body_elements=body_e, bar_elements=bar_e,
         gravity=gravity,
         info={"body_axial_stiffness": body_axial_stiffness, "y_body": y_body, "eta_body": eta_body,
               "eta_bars": eta_bar if with_bars else None},

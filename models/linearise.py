@@ -25,6 +25,13 @@ from .shape import vertical_rows
 # Jacobian diverges on the stiff axial terms.
 _STATIC_RELATIVE_TOLERANCE = 1e-8
 _STATIC_ABSOLUTE_TOLERANCE = 1.0
+# Asymmetry of M, K, C before symmetrisation (see :func:`asymmetry`): round-off, measured
+# 1.4e-16–4e-16 in all variants with and without gravity (absolute: 7e-4–1e-3 N/m on K,
+# cancellation in the EA = 1e13 N axial terms). A follower stiffness of the gravity preloads
+# (weights 1e4–1e5 N, bar tension ~1 MN, over lever arms ~1 m: 1e4–1e6 N/m) would be at
+# least 1e-9 of its pair's scale (≤ max|K| ≈ 1e13 N/m), far above the bound; so the same
+# bound holds with gravity.
+ASYMMETRY_BOUND = 1e-12
 
 
 def static_equilibrium(fs: FullSystem) -> None:
@@ -52,10 +59,22 @@ def reduction(fs: FullSystem):
     col = {int(i): k for k, i in enumerate(free)}
     T = np.zeros((n, free.size))
     T[free, np.arange(free.size)] = 1.0
+    held = set(fs.held)
     for s, masters in fs.slaves.items():
         for m, f in masters.items():
-            T[s, col[m]] += f
+            if m not in held:  # a held master (a support at the body centre: its x) is zero
+                T[s, col[m]] += f
     return free, T
+
+
+def asymmetry(A) -> float:
+    """max |A_ij − A_ji| / s_ij with the pair's scale s_ij = √|A_ii A_jj| (max|A| where that
+    is zero): a follower stiffness in a soft pair is not hidden by the stiff axial entries."""
+    A = np.asarray(A, dtype=float)
+    d = np.sqrt(np.abs(np.diag(A)))
+    s = np.outer(d, d)
+    s[s == 0] = np.abs(A).max() or 1.0
+    return float(np.max(np.abs(A - A.T) / s))
 
 
 def linearise(fs: FullSystem) -> LinearModel:
@@ -68,7 +87,13 @@ def linearise(fs: FullSystem) -> LinearModel:
     if coupling > 0:
         raise AssertionError(f"wheelset mass coupling {coupling} (the wheelsets must be separate mass points)")
     M, K, C = (T.T @ A @ T for A in (Mf, Kf, Df))
-    M, K, C = (0.5 * (A + A.T) for A in (M, K, C))  # round-off symmetrisation
+    # symmetrise only round-off: every force is conservative or a symmetric damper (Cartesian
+    # connectors in the global frame, the ABB spring along its line), with gravity too
+    asym = {"M": asymmetry(M), "K": asymmetry(K), "C": asymmetry(C)}
+    bad = {k: a for k, a in asym.items() if not a < ASYMMETRY_BOUND}
+    if bad:
+        raise AssertionError(f"linearised matrices not symmetric to round-off: {bad} (bound {ASYMMETRY_BOUND})")
+    M, K, C = (0.5 * (A + A.T) for A in (M, K, C))
     P, R = -T.T @ Df[:, ws], -T.T @ Kf[:, ws]
     n_all = fs.n_ode2
     pos = {int(i): k for k, i in enumerate(free)}
@@ -134,7 +159,7 @@ def linearise(fs: FullSystem) -> LinearModel:
         info={
             "body_elements": nb, "bar_elements": nr, "body_nodes": fs.body_x.copy(),
             "bar_nodes": None if fs.bar_x is None else fs.bar_x.copy(),
-            "gravity": fs.gravity, "free_coordinates": free, "T": T,
+            "gravity": fs.gravity, "free_coordinates": free, "T": T, "asymmetry": asym,
             **fs.info,
         },
     )

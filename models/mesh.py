@@ -52,7 +52,9 @@ def graded_nodes(breaks: np.ndarray, n: int, name: str = "elements") -> np.ndarr
     ideal = n * lengths / lengths.sum()
     counts = np.maximum(1, np.floor(ideal).astype(int))
     while counts.sum() > n:  # minimum-one rule overshot: take from the most refined segment
-        k = int(np.argmax(counts - ideal))
+        # that has an element to spare (n >= nseg guarantees one): a segment must keep one,
+        # or its end point, an attachment point, would lose its node
+        k = int(np.argmax(np.where(counts > 1, counts - ideal, -np.inf)))
         counts[k] -= 1
     while counts.sum() < n:
         k = int(np.argmax(ideal - counts))

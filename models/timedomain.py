@@ -22,7 +22,8 @@ Initial conditions:
   faded in by a raised-cosine window over ``fade`` seconds (z_j(t) = w(t)·elevation); the
   transient of the fade dies with the modes' own damping (time constant 1/(ζω): 1.5 s for
   the body bounce, 0.6 s for its first bending mode, 2.8 s for the bars' bounce with
-  ζ = 0.0025 at 22.5 Hz).
+  ζ = 0.0025 at 22.5 Hz). fade = 0 is a step input: the wheelsets start on the profile
+  (displaced, and moving at V·slope) under a vehicle at rest in the reference state.
 - initial="steady-state": for a harmonic profile (attributes amplitude, wavelength and
   optionally phase), the run starts on the linear model's steady-state solution (positions
   and velocities of the same mesh's LinearModel at t = 0), so that a harmonic test needs no
@@ -86,12 +87,15 @@ class HarmonicProfile:
 class Simulation:
     """Time histories: t (nt,) [s]; displacement, acceleration: point name -> (nt,) [m],
     [m/s²] (vertical, points of carriage.linear.POINTS); inputs (nt, 4) wheelset
-    displacements [m]; info: step, wall time, ratio of simulated to wall time, …"""
+    displacements [m] requested (the sampled, faded profile); wheelset_displacement (nt, 4)
+    the wheelsets' vertical displacements [m] that Exudyn imposed (node sensors); info:
+    step, wall time, ratio of simulated to wall time, …"""
 
     t: np.ndarray
     displacement: dict
     acceleration: dict
     inputs: np.ndarray
+    wheelset_displacement: np.ndarray
     info: dict = field(default_factory=dict)
 
 
@@ -135,8 +139,8 @@ def simulate(vehicle: Vehicle, profile, speed: float, duration: float, *, step: 
     """Run the full model over ``duration`` [s] at ``speed`` [m/s] on ``profile``.
 
     profile: any object with vectorised elevation(ξ) [m] and slope(ξ) [m/m].
-    initial: "rest" (profile faded in over ``fade`` s) or "steady-state" (harmonic
-    profiles only; see the module docstring). progress: report to stderr.
+    initial: "rest" (profile faded in over ``fade`` s; fade = 0 is a step input) or
+    "steady-state" (harmonic profiles only; see the module docstring). progress: report to stderr.
     """
     V = _check_positive("speed V", speed, "m/s")
     T = _check_positive("duration", duration, "s")
@@ -162,11 +166,12 @@ def simulate(vehicle: Vehicle, profile, speed: float, duration: float, *, step: 
     offs = axle_offsets(vehicle)
     xi = V * t[:, None] + offs[None, :]
     z = np.asarray(profile.elevation(xi), dtype=float).reshape(xi.shape)
-    zd = V * np.asarray(profile.slope(xi), dtype=float).reshape(xi.shape)
+    zd0 = V * np.asarray(profile.slope(offs), dtype=float).reshape(offs.shape)  # at t = 0
     if initial == "rest":
         w, dw = _fade(t, fade)
-        z, zd = w[:, None] * z, w[:, None] * zd + dw[:, None] * z
-    if not np.all(np.isfinite(z)) or not np.all(np.isfinite(zd)):
+        zd0 = w[0] * zd0 + dw[0] * z[0]
+        z = w[:, None] * z
+    if not np.all(np.isfinite(z)) or not np.all(np.isfinite(zd0)):
         raise ValueError("profile gave non-finite elevation or slope")
 
     # sensors
@@ -177,12 +182,17 @@ def simulate(vehicle: Vehicle, profile, speed: float, duration: float, *, step: 
                 bodyNumber=elem, localPosition=[s, 0.0, 0.0], storeInternal=True,
                 writeToFile=False, outputVariableType=ovt))
 
+    # what Exudyn imposes on the wheelsets (y), to check against the profile
+    ws_sensors = [mbs.AddSensor(ei.SensorNode(
+        nodeNumber=nw, storeInternal=True, writeToFile=False,
+        outputVariableType=exu.OutputVariableType.Displacement)) for nw in fs.wheelset_nodes]
+
     mbs.Assemble()  # with the sensors; initial values are set afterwards (Assemble resets them)
 
     # initial state
     n = fs.n_ode2
     q0, v0 = np.zeros(n), np.zeros(n)
-    q0[fs.wheelset_y], v0[fs.wheelset_y] = z[0], zd[0]
+    q0[fs.wheelset_y], v0[fs.wheelset_y] = z[0], zd0
     if initial == "steady-state":
         q0_, v0_ = _steady_state_initial(lin, profile, V)
         _, Tm = reduction(fs)
@@ -238,12 +248,17 @@ def simulate(vehicle: Vehicle, profile, speed: float, duration: float, *, step: 
         data = np.asarray(mbs.GetSensorStoredData(sn))
         tt = data[:, 0]
         (disp if kind == "d" else acc)[name] = data[:, 2].copy()
+    ws = [np.asarray(mbs.GetSensorStoredData(sn)) for sn in ws_sensors]
+    for data in ws:
+        if data.shape[0] != tt.size or np.max(np.abs(data[:, 0] - tt)) > 0:
+            raise RuntimeError("wheelset sensor times differ from the output sensors'")
     if tt.size != t.size or np.max(np.abs(tt - t)) > 1e-6 * h:
         raise RuntimeError(f"sensor times do not match the step grid ({tt.size} vs {t.size} samples)")
     if progress:
         print(f"models.simulate: done, {T:.3f} s simulated in {wall:.1f} s wall", file=sys.stderr, flush=True)
     return Simulation(
         t=t, displacement=disp, acceleration=acc, inputs=z,
+        wheelset_displacement=np.column_stack([data[:, 2] for data in ws]),
         info={"step": h, "wall_time": wall, "realtime_ratio": T / wall, "initial": initial,
               "fade": fade if initial == "rest" else 0.0, "spectral_radius": SPECTRAL_RADIUS,
               "body_elements": fs.body_x.size - 1,

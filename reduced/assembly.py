@@ -35,6 +35,25 @@ class _Springs:
             self.P[:, axle] += c * d
 
 
+def _model_name(variant: str, n: int, body_kinds, bar_kinds) -> str:
+    """"reduced (abb, 1+1 bending)" when every flexible coordinate is a bending mode (the
+    modal basis), else the DOF count and the coordinates per kind of each basis, e.g.
+    "reduced (abb, 16 DOF: body 2 bending + 2 correction; bars 2 clamped + 2 correction)"."""
+    def flexible(kinds):  # kind without its number ("bending 2" → "bending"), rigid ones left out
+        return [k.rsplit(" ", 1)[0] if k.rsplit(" ", 1)[-1].isdigit() else k
+                for k in kinds if k not in ("bounce", "pitch")]
+
+    parts = {"body": flexible(body_kinds), **({"bars": flexible(bar_kinds)} if bar_kinds is not None else {})}
+    if all(k == "bending" for p in parts.values() for k in p):
+        return f"reduced ({variant}, {len(parts['body'])}+{len(parts.get('bars', []))} bending)"
+
+    def count(kinds):
+        order = list(dict.fromkeys(kinds))
+        return " + ".join(f"{kinds.count(k)} {k}" for k in order) or "rigid"
+
+    return f"reduced ({variant}, {n} DOF: " + "; ".join(f"{p} {count(k)}" for p, k in parts.items()) + ")"
+
+
 def build(
     vehicle: Vehicle, body_modes: int | None = None, bar_modes: int | None = None, *, basis: str = "modal",
     body=None, bars=None, corrections: int | None = None,
@@ -48,24 +67,29 @@ def build(
     replace the bases outright (any object with the interface of
     :class:`reduced.basis.ModalBasis`).
     """
+    # every count checked here, before any basis is built
     if basis not in BASES:
         raise ValueError(f"basis = {basis!r} must be one of {BASES}")
-    if basis == "enriched" and body is None:
-        from .enriched import enriched_bases
+    if corrections is not None and (basis != "enriched" or body is not None):
+        raise ValueError(f"corrections = {corrections!r} needs basis = 'enriched' without a given body basis")
+    enriched = basis == "enriched" and body is None
+    if enriched:
+        from .enriched import enriched_bases, enriched_counts
 
-        body, enriched_bars = enriched_bases(vehicle, body_modes, bar_modes, corrections)
+        counts = enriched_counts(vehicle, body_modes, bar_modes, corrections)
+    else:
+        body_modes = 1 if body_modes is None else body_modes
+        bar_modes = 1 if bar_modes is None else bar_modes
+        for name, val in (("body_modes", body_modes), ("bar_modes", bar_modes)):
+            try:
+                ok = int(val) == val and val >= 1
+            except (TypeError, ValueError, OverflowError):  # nan, inf, non-numbers
+                ok = False
+            if not ok:
+                raise ValueError(f"{name} = {val!r} must be an integer >= 1")
+    if enriched:
+        body, enriched_bars = enriched_bases(vehicle, *counts)
         bars = bars if bars is not None else enriched_bars
-    elif corrections is not None:
-        raise ValueError(f"corrections = {corrections!r} needs basis = 'enriched'")
-    body_modes = 1 if body_modes is None else body_modes
-    bar_modes = 1 if bar_modes is None else bar_modes
-    for name, val in (("body_modes", body_modes), ("bar_modes", bar_modes)):
-        try:
-            ok = int(val) == val and val >= 1
-        except (TypeError, ValueError, OverflowError):  # nan, inf, non-numbers
-            ok = False
-        if not ok:
-            raise ValueError(f"{name} = {val!r} must be an integer >= 1")
     v, c = vehicle, vehicle.carriage
     body = body if body is not None else body_basis(v, int(body_modes))
     with_bars = v.variant.has_bar_dofs
@@ -133,7 +157,6 @@ def build(
         M[ith[i], ith[i]] = c.Jb
 
     labels = body.labels + (bars.labels if with_bars else ()) + ("zb1", "zb2", "θb1", "θb2")
-    kinds = body.kinds + (bars.kinds if with_bars else ())
     components = {"body": np.arange(nb), "bogie1": np.array([izb[0], ith[0]]), "bogie2": np.array([izb[1], ith[1]])}
     if with_bars:
         components["bars"] = np.arange(nb, nb + nr)
@@ -167,6 +190,6 @@ def build(
         bogie_rows=bogie_rows,
         geometry=geometry,
         line_density={"body": c.rho_c, **({"bars": 2 * v.bars.rho} if with_bars else {})},
-        name=f"reduced ({v.variant.value}, {body.size - 2}+{bars.size - 2 if with_bars else 0} bending)",
+        name=_model_name(v.variant.value, n, body.kinds, bars.kinds if with_bars else None),
         info={"kinds": {"body": body.kinds, **({"bars": bars.kinds} if with_bars else {})}},
     )

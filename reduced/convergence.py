@@ -101,11 +101,13 @@ def mode_errors(model: LinearModel, ref: LinearModel, band_hz: float = 30.0, min
 
 
 def frf_error(model: LinearModel, ref: LinearModel, speed_kmh: float = 200.0,
-              band_hz=FRF_BAND_HZ, n: int = FRF_POINTS, point="body-centre") -> float:
-    """||H − H_ref||₂ / ||H_ref||₂ of the damped displacement FRF at ``point``."""
+              band_hz=FRF_BAND_HZ, n: int = FRF_POINTS, point="body-centre", acceleration=False) -> float:
+    """||H − H_ref||₂ / ||H_ref||₂ of the damped displacement FRF at ``point`` (the paper's
+    FRF; its norm is dominated by the rigid-body range below 2 Hz) or, with
+    ``acceleration``, of the acceleration FRF (ω² weights the bending range)."""
     f = np.linspace(band_hz[0], band_hz[1], n)
-    h0 = track_frf(ref, f, speed_kmh / 3.6, [point], method="modal")[:, 0]
-    h1 = track_frf(model, f, speed_kmh / 3.6, [point], method="modal")[:, 0]
+    h0 = track_frf(ref, f, speed_kmh / 3.6, [point], method="modal", acceleration=acceleration)[:, 0]
+    h1 = track_frf(model, f, speed_kmh / 3.6, [point], method="modal", acceleration=acceleration)[:, 0]
     return float(np.linalg.norm(h1 - h0) / np.linalg.norm(h0))
 
 
@@ -126,13 +128,15 @@ def _ref_comfort(ref: LinearModel, speeds: tuple) -> np.ndarray:
     return comfort_index(ref, np.array(speeds))
 
 
-def errors(model: LinearModel, ref: LinearModel, comfort: bool = True) -> dict:
-    """{"n_dof", "frequency" (worst), "frf", "comfort", "unpaired", "modes"} of ``model``."""
-    modes = mode_errors(model, ref)
+def errors(model: LinearModel, ref: LinearModel, comfort: bool = True, min_mac: float = 0.5) -> dict:
+    """{"n_dof", "frequency" (worst), "frf" (displacement), "frf_acceleration", "comfort",
+    "unpaired", "modes"} of ``model``."""
+    modes = mode_errors(model, ref, min_mac=min_mac)
     return {
         "n_dof": model.n,
         "frequency": max(m.error for m in modes),
         "frf": frf_error(model, ref),
+        "frf_acceleration": frf_error(model, ref, acceleration=True),
         "comfort": comfort_error(model, ref) if comfort else math.nan,
         "unpaired": sum(not math.isfinite(m.f_model) for m in modes),
         "modes": modes,
@@ -195,7 +199,7 @@ def plot_dof_error(curves: dict, title: str, against: str = "FE reference"):
     fig = Figure(figsize=(13, 4))
     axes = fig.subplots(1, 3, sharex=True)
     for ax, key, name in zip(axes, ("frequency", "frf", "comfort"),
-                             ("worst mode < 30 Hz", "body-centre FRF 0.5–30 Hz", "comfort index 0–250 km/h")):
+                             ("worst mode < 30 Hz", "body-centre displacement FRF 0.5–30 Hz", "comfort index 10–250 km/h")):
         for basis, marker in (("modal", "o"), ("enriched", "s")):
             pts = curves.get(basis, [])
             n = np.array([e["n_dof"] for e in pts], float)

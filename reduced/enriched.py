@@ -296,12 +296,23 @@ def select_corrections(vehicle, candidates: EnrichedBasis, bars, count: int,
     keep = np.sqrt(np.clip(w2, 0.0, None)) < 2 * np.pi * band_hz
     kinds = candidates.kinds
     ic = np.array([i for i, k in enumerate(kinds) if k.startswith("correction")], dtype=int)
-    count = _count("body corrections", count, 0, ic.size)
+    count = _count("corrections", count, 0, ic.size)
     kappa = np.diag(candidates.stiffness_matrix())[ic]
     Y = np.sqrt(kappa)[:, None] * phi[ic][:, keep]
     U, S, _ = np.linalg.svd(Y, full_matrices=False)
     D = U[:, :count] / np.sqrt(kappa)[:, None]
     return candidates.T[:, ic] @ D, S / (S[0] if S.size and S[0] > 0 else 1.0)
+
+
+def enriched_counts(vehicle, body_modes=None, bar_modes=None, corrections=None) -> tuple[int, int, int]:
+    """Validated (body_modes, bar_modes, corrections) of :func:`enriched_bases`, defaults
+    filled in; ValueError naming the parameter. Checked for every variant (bar_modes too)
+    before any work; corrections at most one per load of :func:`body_loads`."""
+    nm = _count("body_modes", 2 if body_modes is None else body_modes, 1)
+    nc = _count("bar_modes", 2 if bar_modes is None else bar_modes, 0)
+    default = 2 if vehicle.variant.has_bar_dofs else 1
+    r = _count("corrections", default if corrections is None else corrections, 0, len(body_loads(vehicle)))
+    return nm, nc, r
 
 
 def enriched_bases(vehicle, body_modes=None, bar_modes=None, corrections=None,
@@ -312,12 +323,10 @@ def enriched_bases(vehicle, body_modes=None, bar_modes=None, corrections=None,
     bar modes (default 2); corrections: body correction shapes (default 1 without bar
     coordinates, 2 with). Sizes by default: 9 DOF without bar coordinates, 16 with.
     """
+    nm, nc, r = enriched_counts(vehicle, body_modes, bar_modes, corrections)
     if not (np.isfinite(band_hz) and band_hz > 0):
         raise ValueError(f"band_hz = {band_hz!r} must be finite and > 0 Hz")
-    with_bars = vehicle.variant.has_bar_dofs
-    nm = _count("body_modes", 2 if body_modes is None else body_modes, 1)
-    bars = bar_craig_bampton(vehicle, 2 if bar_modes is None else bar_modes) if with_bars else None
-    r = (2 if with_bars else 1) if corrections is None else corrections
+    bars = bar_craig_bampton(vehicle, nc) if vehicle.variant.has_bar_dofs else None
     pool = body_candidates(vehicle, nm)
     T, weights = select_corrections(vehicle, pool, bars, r, band_hz)
     body = _body(vehicle, pool.raw, T)

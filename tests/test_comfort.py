@@ -57,11 +57,20 @@ def test_the_two_sets_differ_and_default_is_en12299():
 @pytest.mark.parametrize("std", list(SETS))
 @pytest.mark.parametrize("fs", [1000.0, 2000.0, 4000.0])
 def test_digital_filter_follows_analogue(std, fs):
+    # The bilinear map (pre-warped at each section's corner) bends the frequency axis by a
+    # relative O((f/fs)²), so the magnitude error up to 80 Hz scales as (2000/fs)². Measured
+    # (largest at 80 Hz): 0.0137 / 0.0034 / 0.00085 at 1/2/4 kHz for EN 12299, 0.0132 /
+    # 0.0033 / 0.00082 for ISO 2631, i.e. 0.00343 (2000/fs)²: bound 0.004 (2000/fs)², a 17 %
+    # margin; wb_filter's own 2 % check does not imply it
+    bound = 0.004 * (2000.0 / fs) ** 2
     sos = wb_filter(fs, std)
     f = np.geomspace(0.1, 80.0, 300)
     _, h = signal.sosfreqz(sos, worN=f, fs=fs)
-    assert np.max(np.abs(np.abs(h) / wb_magnitude(f, std) - 1)) < 0.02
-    assert wb_filter_error(sos, fs, std) < 0.02
+    assert np.max(np.abs(np.abs(h) / wb_magnitude(f, std) - 1)) < bound
+    err = wb_filter_error(sos, fs, std)
+    assert err < bound
+    # second order: not much below the (f/fs)² law either (80 Hz is inside the range checked)
+    assert err > 0.5 * bound
 
 
 @pytest.mark.parametrize("f0", [1.0, 6.0, 40.0, 80.0])

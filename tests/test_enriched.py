@@ -51,8 +51,14 @@ def test_static_shape_derivatives_and_free_ends():
         for o in (0, 1):
             num = (static_shape(L, kind, 12.0, x[1:-1] + h, o) - static_shape(L, kind, 12.0, x[1:-1] - h, o)) / (2 * h)
             assert np.allclose(num, static_shape(L, kind, 12.0, x[1:-1], o + 1), rtol=1e-6, atol=1e-9)
-        # free ends: no bending moment (self-equilibrated load with inertia relief)
-        assert np.allclose(static_shape(L, kind, 12.0, [0.0, L], 2), 0.0, atol=1e-12)
+        # free end x = L: no bending moment and no shear force, which holds only if the load
+        # and its inertia relief are self-equilibrated (w(0) = w'(0) = 0 fix x = 0 by
+        # construction, so x = 0 tells nothing). Shear by a one-sided difference of EI w'':
+        # its error h/2 |EI w''''| <= 1e-4/2 * 0.05 ~ 2.5e-6 (measured 1.4e-6), against the
+        # unit shear a force without inertia relief would leave
+        assert abs(static_shape(L, kind, 12.0, [L], 2)[0]) < 1e-12
+        curv = static_shape(L, kind, 12.0, [L - h, L], 2)
+        assert abs((curv[1] - curv[0]) / h) < 1e-5
 
 
 def test_clamped_modes_boundary_values_and_rayleigh_quotient():

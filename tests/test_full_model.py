@@ -19,8 +19,8 @@ import reduced
 from carriage.modes import undamped_modes
 from carriage.parameters import paper_vehicle
 from models.builder import build_free_body, build_system
-from models.linearise import linearise
-from models.mesh import DEFAULT_BAR_ELEMENTS, DEFAULT_BODY_ELEMENTS, body_nodes
+from models.linearise import ASYMMETRY_BOUND, asymmetry, linearise, reduction
+from models.mesh import DEFAULT_BAR_ELEMENTS, DEFAULT_BODY_ELEMENTS, body_breakpoints, body_nodes
 from models.studies import free_free_body, low_modes, tracked_frequencies
 
 VARIANTS = ("none", "spring", "abb")
@@ -74,6 +74,25 @@ def test_body_mesh_has_nodes_at_attachment_points():
     for p in (0.0, c.lc2, b.l2, 0.5 * c.lc, b.l1, c.lc1, c.lc):
         assert np.min(np.abs(x - p)) < 1e-12
     assert x.size == DEFAULT_BODY_ELEMENTS + 1
+
+
+def test_body_mesh_keeps_every_attachment_point():
+    """Short segments (ideal share < 1 element) get one each; the overshoot is taken only
+    from segments with elements to spare, for any count from the number of segments up."""
+    base = paper_vehicle("abb").like_for_like()
+    for l in (2.0, 5.28, 9.0, 13.2, 17.0, 18.8, 20.0, 26.0):
+        v = base.with_bar_length(l)
+        pts = body_breakpoints(v)
+        nseg = pts.size - 1
+        for n in range(nseg, nseg + 25):
+            x = body_nodes(v, n)
+            assert x.size == n + 1 and np.all(np.diff(x) > 0), (l, n)
+            assert np.all(np.min(np.abs(x[:, None] - pts[None, :]), axis=0) < 1e-12), (l, n)
+        with pytest.raises(ValueError, match=f"body_elements = {nseg - 1} must be an integer >= {nseg}"):
+            body_nodes(v, nseg - 1)
+    # the reported case: lc1 − l1 = 0.1 m and l2 − lc2 = 0.1 m, 7 elements on 6 segments
+    m = models.build_linear(base.with_bar_length(18.8), body_elements=7)
+    assert m.info["body_elements"] == 7
 
 
 # --- offset points follow the section rotation -----------------------------------------
@@ -197,6 +216,42 @@ def test_reduction_spans_the_constraints_null_space(var, K):
     assert np.count_nonzero(np.abs(G.T @ ws) > 0) == 4  # the four wheelset constraints
 
 
+def test_rigid_fastening_at_the_body_centre():
+    """A support at the body centre (l2 = lc/2), whose x is held: with K = ∞ the bar end's x
+    is h·y' there alone; the reduction still satisfies every constraint (Gᵀ T = 0)."""
+    from dataclasses import replace
+
+    v = paper_vehicle("abb").like_for_like()
+    v = replace(v, bars=replace(v.bars, l1=20.0, l2=0.5 * v.carriage.lc))
+    fs = build_system(v)
+    _, _, _, G = fs.mbs.ComputeLinearizedSystem(returnConstraintJacobian=True)
+    free, T = reduction(fs)
+    assert T.shape[1] == fs.n_ode2 - G.shape[1]
+    assert np.abs(G.T @ T).max() < 1e-12
+    ic = int(np.argmin(np.abs(fs.body_x - v.bars.l2)))
+    rear_x = int(fs.bar_q[0, 0])
+    assert int(fs.body_q[ic, 0]) in fs.held
+    np.testing.assert_array_equal(np.nonzero(T[rear_x])[0], [list(free).index(int(fs.body_q[ic, 3]))])
+    assert T[rear_x].sum() == v.bars.h
+    lin = linearise(fs)
+    assert "bars bounce" in undamped_modes(lin, below_hz=40.0).labels
+
+
+def test_traction_rod_coupling_entries(linear):
+    """The traction rod joins hc below the body axis to hb above the bogie centre along x:
+    its extension is −hb θb − hc y'(lc1) (+ x terms), so K[θb1, y'(lc1)] = +2kxc hc hb,
+    K[θb1, θb1] = 4kzb ab² + 2kxc hb², C[θb1, y'(lc1)] = +2cxc hc hb (the frequencies see
+    only the square of the coupling; the sign is the geometry's)."""
+    m = linear["none"]
+    c = paper_vehicle("none").carriage
+    lab = list(m.dof_labels)
+    tb, yp = lab.index("θb1"), lab.index(f"body y'({c.lc1:.4g})")
+    assert m.K[tb, yp] == pytest.approx(2 * c.kxc * c.hc * c.hb, rel=1e-9)
+    assert m.K[yp, tb] == m.K[tb, yp]
+    assert m.K[tb, tb] == pytest.approx(4 * c.kzb * c.ab**2 + 2 * c.kxc * c.hb**2, rel=1e-9)
+    assert m.C[tb, yp] == pytest.approx(2 * c.cxc * c.hc * c.hb, rel=1e-9)
+
+
 def test_input_matrices_rigid_lift(linear):
     """A unit static lift of all four wheelsets lifts everything rigidly (K⁻¹R1 = lift), and
     the same lift at unit velocity costs no damping force (C·lift = P1)."""
@@ -239,11 +294,23 @@ def test_linear_model_interface(linear):
         assert m.line_density == pytest.approx(r.line_density)
         assert m.bogie_rows.shape == (2, 2, m.n)
         assert len(m.dof_labels) == m.n
-        np.testing.assert_allclose(m.M, m.M.T, atol=0)
+        # asymmetry before the round-off symmetrisation, pair-scaled (measured ~2e-16)
+        assert set(m.info["asymmetry"]) == {"M", "K", "C"}
+        assert max(m.info["asymmetry"].values()) < ASYMMETRY_BOUND
         labels = undamped_modes(m).labels
         assert "carriage body axial" in labels  # the kHz axial modes are named as such
         if var == "abb":
             assert "bars axial" in labels
+
+
+def test_asymmetry_measure_sees_a_soft_pair():
+    """A 1e-3 N/m follower term between two 1e6 N/m coordinates is 1e-9 of their scale, far
+    above the bound, though 1e-16 of the 1e13 N/m axial entries."""
+    A = np.diag([1e13, 1e6, 1e6])
+    assert asymmetry(A) == 0.0
+    A[1, 2] += 1e-3
+    assert asymmetry(A) == pytest.approx(1e-9)
+    assert np.abs(A - A.T).max() / np.abs(A).max() < ASYMMETRY_BOUND  # max|A| would hide it
 
 
 def test_bad_input():
@@ -262,15 +329,20 @@ def test_bad_input():
 # --- against the reduced model, and the modelling choices -----------------------------
 
 def test_without_abbs_full_and_reduced_agree(linear):
-    """Without ABBs the one-mode reduced model is nearly exact (no concentrated loads on the
-    body): like-for-like (integrated modal values, Jc = mc lc²/12) every mode below 12 Hz
-    within 0.5 % (measured: 0.03 % at most)."""
+    """Without ABBs the one-mode reduced model is nearly exact: like-for-like (integrated
+    modal values, Jc = mc lc²/12) every mode below 12 Hz within 0.5 % (the issue's
+    requirement). The secondary suspensions are concentrated loads on the body, but soft
+    (2kzc = 1.2 MN/m against the bending mode's modal stiffness ~ 5e8 N/m), so the static
+    correction the higher modes would add is small: measured 0.03 % at most; checked to
+    0.1 % as well."""
     full = undamped_modes(linear["none"])
     red = undamped_modes(reduced.build(paper_vehicle("none").like_for_like(), 1))
     low = red.frequency_hz < 12.0
     assert low.sum() == 7
     for f, lab in zip(red.frequency_hz[low], np.array(red.labels)[low]):
-        assert full.frequency_hz[full.find(lab)] == pytest.approx(f, rel=5e-3), lab
+        ff = full.frequency_hz[full.find(lab)]
+        assert ff == pytest.approx(f, rel=5e-3), lab  # the requirement
+        assert ff == pytest.approx(f, rel=1e-3), lab  # what the truncation allows
 
 
 def test_bars_break_the_one_mode_model(linear):
@@ -291,6 +363,43 @@ def test_bars_break_the_one_mode_model(linear):
         assert full < r30 < r1
         assert r1 / full - 1 > 0.3  # the one-mode model overestimates by more than 30 %
         assert r30 / full - 1 < 0.01
+
+
+@pytest.mark.parametrize("kz,K,labels", [
+    (1e6, 1.0, ("bars bounce", "bars pitch", "bars bending 1")),
+    (1e7, 0.2, ("carriage body bending 1", "bars bounce")),
+])
+def test_soft_fastening_full_and_reduced_agree(kz, K, labels):
+    """Soft fastenings pass little of the concentrated support loads to the body, so the
+    reduced model with 30 body + 10 bar modes (like-for-like) is close: within 0.1 %. The
+    difference is body-mode truncation, from above and ∝ 1/N (measured for body bending 1 at
+    kz = 1e7, K = 0.2: +0.19 / +0.098 / +0.066 / +0.034 % with 10 / 20 / 30 / 60 modes;
+    bars bounce at kz = 1e6, K = 1: +0.10 / +0.057 / +0.039 / +0.022 %); 30 modes: ≤ 0.07 %
+    measured. Bars pitch and bending 1 agree to 0.01 % (bar truncation and the full model's
+    bar mesh, 1e-4)."""
+    v = paper_vehicle("abb", kz=kz, K=K).like_for_like()
+    full = tracked_frequencies(models.build_linear(v), labels)
+    r30 = tracked_frequencies(reduced.build(v, 30, 10), labels)
+    assert set(full) == set(r30) == set(labels)
+    for lab in labels:
+        assert r30[lab] == pytest.approx(full[lab], rel=1e-3), lab
+    lead = labels[0] if kz == 1e7 else "bars bounce"  # truncation-dominated: from above, ∝ 1/N
+    r60 = tracked_frequencies(reduced.build(v, 60, 10), (lead,))[lead]
+    e30, e60 = r30[lead] / full[lead] - 1, r60 / full[lead] - 1
+    assert 0 < e60 < e30
+    assert 0.4 < e60 / e30 < 0.65
+
+
+def test_bars_longitudinal_inertia_lowers_the_body_pitch(linear):
+    """The full model's bars have longitudinal inertia, the reduced model's none: in body
+    pitch the bars (2m) move by h·θ, adding 2m h² to Jc, so the full model is lower by
+    ½·2m h²/Jc = 0.069 % (reduced with 30 modes: truncation on pitch < 1e-5)."""
+    v = paper_vehicle("abb").like_for_like()
+    lab = "carriage body pitch"
+    full = tracked_frequencies(linear["abb"], (lab,))[lab]
+    r30 = tracked_frequencies(reduced.build(v, 30, 10), (lab,))[lab]
+    predicted = -0.5 * 2 * v.bars.m * v.bars.h**2 / v.Jc
+    assert full / r30 - 1 == pytest.approx(predicted, rel=0.02)
 
 
 def test_mesh_convergence_with_bars(capsys):
@@ -331,8 +440,11 @@ def test_gravity_choice_does_not_move_the_vehicle_modes(var):
     than 0.1 % (measured: body pitch 0.05 % at most). Connectors are Cartesian (global frame)
     and the ABB spring acts along its line: no preload follower stiffness."""
     v = paper_vehicle(var).like_for_like()
+    lin_g = models.build_linear(v, gravity=True)
+    # the preloads give no follower stiffness: asymmetry at round-off (measured ≤ 4e-16)
+    assert max(lin_g.info["asymmetry"].values()) < ASYMMETRY_BOUND
     a = low_modes(models.build_linear(v), 20.0)
-    b = low_modes(models.build_linear(v, gravity=True), 20.0)
+    b = low_modes(lin_g, 20.0)
     low = a.frequency_hz < 12.0
     assert low.sum() == 7
     assert a.labels[: low.sum()] == b.labels[: low.sum()]

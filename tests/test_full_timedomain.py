@@ -38,9 +38,13 @@ CASES = [("abb", 5.0, 2.0), ("abb", 5.0, 8.0), ("abb", 5.0, 14.0), ("abb", math.
 def test_harmonic_steady_state_against_frf(abb, var, K, f):
     """Exudyn's generalized-α run (nonlinear ANCF) started on the linear steady state stays
     on it: complex amplitude of displacement and acceleration at the four points within
-    0.5 % of the linear model's FRF (the step's frequency error (ωh)²/12 is 1e-5 at 14 Hz;
-    measured 0.03 % at most). A wrong FRF or a wrong time model would start a transient
-    that the fit over the last two of four periods would show."""
+    0.1 % of the linear model's FRF. The step's frequency warp (ωh)²/12 is 1e-6 at 2 Hz,
+    1.3e-5 at 8 Hz, 4e-5 at 14 Hz; times the FRF's slope it predicts |H(ω̃)/H(ω) − 1| up to
+    0.3e-5 / 0.85e-4 / 2.75e-4; measured 1.1e-5 / 0.93e-4 / 3.3e-4 (the rest: the start on
+    the unwarped steady state and ρ∞ = 0.9). 1e-3 is 3× the largest; a one-step lag of the
+    input would be a phase error ωh = 3.1e-3 at 2 Hz (1.3e-2 at 8 Hz) and fail. A wrong FRF
+    or a wrong time model would start a transient that the fit over the last two of four
+    periods would show."""
     if (var, K) == ("abb", 5.0):
         v, lin = abb
     else:  # K = ∞: the exact longitudinal constraint; spring: the bars as a spring 2k
@@ -55,10 +59,13 @@ def test_harmonic_steady_state_against_frf(abb, var, K, f):
     for i, p in enumerate(pts):
         for series, H in ((sim.displacement[p], Hd[i]), (sim.acceleration[p], Ha[i])):
             Y = _harmonic_amplitude(sim.t, series, f, 2) / Z
-            assert abs(Y / H - 1) < 5e-3, (p, f, abs(Y / H - 1))
-    # the prescribed wheelset motion is the profile under each axle
+            assert abs(Y / H - 1) < 1e-3, (p, f, abs(Y / H - 1))
+    # what Exudyn imposed on the wheelsets (node sensors) is the profile under each axle at
+    # the same instant: the constraint is exact (index 3), measured 1e-20 m; a one-step lag
+    # would be Z ωh ≈ 3e-6 m at 2 Hz
     xi = V * sim.t[:, None] + lin.axle_offsets[None, :]
-    np.testing.assert_allclose(sim.inputs, prof.elevation(xi), rtol=0, atol=1e-15)
+    assert sim.wheelset_displacement.shape == (sim.t.size, 4)
+    np.testing.assert_allclose(sim.wheelset_displacement, prof.elevation(xi), rtol=0, atol=1e-15)
 
 
 def test_rest_start_fades_the_profile_in(capsys):
@@ -67,15 +74,22 @@ def test_rest_start_fades_the_profile_in(capsys):
     sim = simulate(v, prof, V, 0.2, fade=0.1, initial="rest", progress=True, body_elements=12)
     assert sim.t[1] - sim.t[0] == pytest.approx(DEFAULT_STEP)
     assert set(sim.displacement) == {"body-centre", "bogie1", "bogie2"}
-    assert np.all(sim.inputs[0] == 0.0)
+    assert np.all(sim.wheelset_displacement[0] == 0.0)
     lin = models.build_linear(v, 12)
-    late = sim.t >= 0.1
-    xi = V * sim.t[late, None] + lin.axle_offsets[None, :]
-    np.testing.assert_allclose(sim.inputs[late], prof.elevation(xi), atol=1e-15)
+    # imposed by Exudyn (node sensors): the faded profile during the fade (a window
+    # w = ½(1 − cos πt/T) between 0 and 1, strictly inside at mid-fade), the profile after it
+    xi = V * sim.t[:, None] + lin.axle_offsets[None, :]
+    w = 0.5 * (1 - np.cos(np.pi * np.clip(sim.t / 0.1, 0, 1)))
+    np.testing.assert_allclose(sim.wheelset_displacement, w[:, None] * prof.elevation(xi), rtol=0, atol=1e-15)
+    np.testing.assert_array_equal(sim.inputs, w[:, None] * prof.elevation(xi))
     assert sim.displacement["body-centre"][0] == 0.0
     assert np.max(np.abs(sim.acceleration["bogie1"])) > 0
     assert sim.info["realtime_ratio"] > 0
     assert "models.simulate" in capsys.readouterr().err
+    # fade = 0: a step input, the wheelsets start on the profile under a vehicle at rest
+    step = simulate(v, prof, V, 4 * DEFAULT_STEP, fade=0.0, initial="rest", body_elements=12)
+    np.testing.assert_allclose(step.wheelset_displacement, prof.elevation(xi[:5]), rtol=0, atol=1e-15)
+    assert step.displacement["body-centre"][0] == 0.0
 
 
 def test_bad_input():
@@ -99,7 +113,9 @@ def test_bad_input():
 def test_from_rest_settles_on_the_frf():
     """Without the steady-state start: from rest, profile faded in over 1 s, no bars (their
     rigid modes are nearly undamped); the slowest mode seen at the body, bounce with
-    ζω = 0.66 1/s, has decayed to e^{-6} after 10 s. Same 0.5 % as above."""
+    ζω = 0.66 1/s, has decayed to e^{-6} after 10 s. Measured 5.3e-4 (body centre), 4.5e-4
+    (bogie): the warp accounts for ≤ 1e-4 at 8 Hz, the rest is what is left of the fade's
+    transient; 2e-3 is ~4× that and still fails a one-step input lag (ωh = 1.3e-2)."""
     v = paper_vehicle("none").like_for_like()
     lin = models.build_linear(v)
     f = 8.0
@@ -108,7 +124,7 @@ def test_from_rest_settles_on_the_frf():
     H = track_frf(lin, [f], V, ["body-centre", "bogie1"], acceleration=True)[0]
     for i, p in enumerate(("body-centre", "bogie1")):
         Y = _harmonic_amplitude(sim.t, sim.acceleration[p], f, 2) / Z
-        assert abs(Y / H[i] - 1) < 5e-3, (p, abs(Y / H[i] - 1))
+        assert abs(Y / H[i] - 1) < 2e-3, (p, abs(Y / H[i] - 1))
 
 
 def test_step_error_is_the_integrators_frequency_warp(abb):

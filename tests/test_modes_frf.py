@@ -187,6 +187,13 @@ def test_bad_frequency_and_speed():
         track_frf(m, [1.0], 0.0, ["body-centre"])
     with pytest.raises(ValueError, match="method"):
         wheelset_response(m, [1.0], method="spectral")
+    with pytest.raises(ValueError, match=r"speed V = .* must be finite and > 0, a single number"):
+        track_frf(m, [1.0], np.array([10.0, V200]), ["body-centre"])  # not numpy's truth-value error
+    with pytest.raises(ValueError, match="speed V"):
+        track_frf(m, [1.0], "fast", ["body-centre"])
+    for bad in (m.point_rows("body-centre"), np.ones((1, m.n + 1)), np.ones((0, m.n))):
+        with pytest.raises(ValueError, match=rf"rows of shape .* must be \(p, n\) = \(p >= 1, {m.n}\)"):
+            wheelset_response(m, [1.0], bad)
 
 
 @pytest.mark.parametrize("f_hz", [1.3, 8.0])

@@ -230,3 +230,36 @@ def test_table_and_integrated_modal_values_differ_only_slightly():
     f_i = undamped_modes(reduced.build(replace(v, modal_values="integrated"))).frequency_hz
     np.testing.assert_allclose(f_t, f_i, rtol=1e-4)
     assert not np.allclose(f_t, f_i, rtol=1e-9)
+
+
+def test_model_names_count_coordinates_by_kind():
+    # the modal basis: its flexible coordinates are all bending modes
+    assert reduced.build(paper_vehicle("abb")).name == "reduced (abb, 1+1 bending)"
+    assert reduced.build(paper_vehicle("none"), 3).name == "reduced (none, 3+0 bending)"
+    # the enriched bases: corrections and the bars' Craig–Bampton shapes are not bending modes
+    m = reduced.build(paper_vehicle("abb"), basis="enriched")
+    assert m.n == 16
+    assert m.name == "reduced (abb, 16 DOF: body 2 bending + 2 correction; bars 2 clamped + 2 correction)"
+    assert reduced.build(paper_vehicle("spring"), basis="enriched").name == (
+        "reduced (spring, 9 DOF: body 2 bending + 1 correction)")
+
+
+@pytest.mark.parametrize("variant", ["none", "abb"])
+def test_enriched_counts_rejected_before_any_work(variant, monkeypatch):
+    import reduced.enriched as en
+
+    def no_work(*args, **kwargs):
+        raise AssertionError("a basis was built before the counts were checked")
+
+    for name in ("body_candidates", "bar_craig_bampton", "select_corrections", "_body"):
+        monkeypatch.setattr(en, name, no_work)
+    v = paper_vehicle(variant)
+    for kw, name in (({"corrections": -1}, "corrections"), ({"corrections": 99}, "corrections"),
+                     ({"corrections": 1.5}, "corrections"), ({"bar_modes": -1}, "bar_modes"),
+                     ({"bar_modes": float("nan")}, "bar_modes"), ({"body_modes": 0}, "body_modes")):
+        with pytest.raises(ValueError, match=rf"^{name} = "):
+            reduced.build(v, basis="enriched", **kw)
+    with pytest.raises(ValueError, match="^corrections = "):
+        reduced.build(v, corrections=1)  # the modal basis has none
+    with pytest.raises(ValueError, match="^bar_modes = "):
+        reduced.build(v, bar_modes=0)  # modal bars need a bending mode, checked for every variant

@@ -10,9 +10,11 @@ import reduced
 from carriage.comfort import wb_magnitude
 from carriage.frf import track_frf
 from carriage.linear import LinearModel
+from carriage.modes import damped_modes
 from carriage.parameters import paper_vehicle
 from carriage.ride import (
     lsim_response,
+    point_rows,
     spectral_ride,
     steady_state_response,
     time_ride,
@@ -120,6 +122,12 @@ def test_bad_inputs(abb):
     undamped = LinearModel(**{**undamped.__dict__, "C": np.zeros_like(undamped.C), "P": np.zeros_like(undamped.P)})
     with pytest.raises(ValueError, match="undamped"):
         spectral_ride(undamped, "body-centre", [100.0])
+    with pytest.raises(ValueError, match="undamped"):  # the uniform grid checks it too
+        spectral_ride(undamped, "body-centre", [100.0], n_freq=2001)
+    with pytest.raises(ValueError, match="n_freq"):
+        spectral_ride(abb, "body-centre", [100.0], n_freq=float("nan"))
+    with pytest.raises(ValueError, match="standard"):
+        spectral_ride(abb, "body-centre", [100.0], standard="ISO9999")
 
 
 @pytest.fixture(scope="module")
@@ -143,10 +151,24 @@ def test_lsim_from_rest_reaches_the_steady_state(abb):
     al = lsim_response(abb, t, z, zd, POINTS)
     ass = steady_state_response(abb, tr, V, t, POINTS)
     tail = t >= 20.0
-    err = np.sqrt(np.mean((al[tail] - ass[tail]) ** 2, axis=0) / np.mean(ass[tail] ** 2, axis=0))
-    # start-up transient e^{-ζωt}: the slowest mode (bars, 27.9 Hz, ζ = 0.0011) decays by
-    # e^{-0.19·20} ≈ 0.02 in 20 s; first-order-hold inputs at 4 kHz add ~1e-4
-    assert np.all(err < 0.01), err
+    rms = np.sqrt(np.mean(ass[tail] ** 2, axis=0))
+    err = np.sqrt(np.mean((al[tail] - ass[tail]) ** 2, axis=0)) / rms
+    # Start-up transient: from rest, the error is the free response to minus the steady state
+    # at t = 0, each mode decaying as e^{-ζωt}. The slowest mode seen at these (centre)
+    # points is the bars' bounce (27.9 Hz, ζ = 0.0011, ζω = 0.19 /s): e^{-0.19·20} = 0.022
+    # at t = 20 s (the others: body bounce 2.7e-6, bars' bending 7.6e-4, the rest < 1e-9).
+    # Its transient, at most the bar centre's steady r.m.s. at the start, is seen at point p
+    # scaled by the mode shape φ(p)/φ(bar centre): the tolerance at p is
+    # e^{-ζω·20 s} |φ(p)/φ(bar centre)| rms(bar centre)/rms(p) = 0.022 (bar centre),
+    # 2.4e-3 (body centre), 3.9e-5 (bogies). Measured 2.6e-3, 2.9e-4, 6e-6: the same factor
+    # ~8 below at every point, the bars' transient starting at ~0.12 of the r.m.s. The
+    # first-order hold of the inputs at 4 kHz is below the 6e-6 of the bogies.
+    m = damped_modes(abb)
+    k = m.labels.index("bars bounce")
+    phi = point_rows(abb, POINTS)[0] @ m.shapes[:, k]
+    decay = math.exp(-2 * np.pi * m.frequency_hz[k] * m.damping_ratio[k] * 20.0)
+    tol = decay * np.abs(phi / phi[3]) * rms[3] / rms
+    assert np.all(err < tol), (err, tol)
 
 
 def test_time_record_of_one_period_reproduces_the_spectral_sum(abb, periodic_case):
@@ -159,9 +181,11 @@ def test_time_record_of_one_period_reproduces_the_spectral_sum(abb, periodic_cas
     discrete = 0.5 * np.sum((tr.amplitude[:, None] * np.abs(Ha)) ** 2, axis=0)
     np.testing.assert_allclose(ms_time, discrete, rtol=1e-8)
     # … which is the midpoint rule of the spectral integral on Δf = V/L = 0.0139 Hz: the
-    # narrowest peak (half-width ζf = 0.031 Hz) makes an error ~ e^{-2π ζf/Δf} ≈ 1e-6 of its share
+    # narrowest peak (half-width ζf = 0.031 Hz) makes an error ~ e^{-2π ζf/Δf} ≈ 1e-6 of its
+    # share; the spectral value's adaptive grid adds ≤ 3e-6 (test_adaptive_grid_converged).
+    # Measured 1.1e-6 (bogies) to 7.7e-6 (body centre); 5e-5 leaves a factor 6
     spec = spectral_ride(abb, POINTS, [200.0])
-    np.testing.assert_allclose(np.sqrt(ms_time), spec.rms_acceleration[0], rtol=2e-3)
+    np.testing.assert_allclose(np.sqrt(ms_time), spec.rms_acceleration[0], rtol=5e-5)
 
 
 def test_time_ride_against_spectral(abb, periodic_case):
@@ -171,7 +195,8 @@ def test_time_ride_against_spectral(abb, periodic_case):
     for p in range(len(POINTS)):
         # the Wb filter starts from rest at t = 0 and has settled after 20 s
         r = time_ride(a[: int(20 * fs) + n_rec, p], fs, discard_s=20.0)
-        assert r.rms_acceleration == pytest.approx(spec.rms_acceleration[0, p], rel=2e-3)
+        # the same record as above (quadrature errors ~1e-6, measured 1.1e-6 to 7.7e-6)
+        assert r.rms_acceleration == pytest.approx(spec.rms_acceleration[0, p], rel=5e-5)
         # digital Wb within 0.35 % of the analogue at 2 kHz up to 80 Hz, plus the quadrature
         assert r.comfort_index_rms == pytest.approx(spec.comfort_index[0, p], rel=5e-3)
         # EN 12299: the 95th percentile of window values lies above their quadratic mean
@@ -195,6 +220,9 @@ def test_time_domain_bad_inputs(abb):
         time_ride(np.zeros(100), 1000.0, discard_s=1.0)
     with pytest.raises(ValueError, match="shorter than one window"):
         time_ride(np.zeros(1000), 1000.0)
+    for fs in (float("nan"), 0.0, -1000.0, float("inf"), "fast"):
+        with pytest.raises(ValueError, match="sample rate fs"):
+            time_ride(np.zeros(1000), fs)
 
 
 def test_cli_json(capsys):

@@ -42,12 +42,13 @@ def test_time_vs_spectral(case):
     for p, r in case["points"].items():
         # deterministic budget of the design, from the linear model: one-period sum vs the
         # integral (Δf = 0.1 Hz against the bars' half-width 0.056 Hz) and the start-up
-        # transient left after 6 s; each must leave most of the 3 % to the time integration
+        # transient left after 6 s; with the 1 % time-vs-linear bound, the triangle inequality
+        # |rms(a) − rms(s)| ≤ rms(a − l) + |rms(l) − rms(s)| keeps the total within the issue's 3 %
         assert abs(r["budget_quadrature"]) < 0.01, p
         assert abs(r["budget_transient"]) < 0.01, p
         assert abs(r["rms_rel_error"]) < 0.03, p
         # 6 × Wb-weighted r.m.s. over the record against spectral N = 6 aw (digital Wb within
-        # 0.1 % of the analogue at 4 kHz)
+        # 0.1 % of the analogue at 8192 Hz)
         assert abs(r["comfort_rel_error"]) < 0.03, p
         # EN 12299's 6·a95 over the two whole 5-s windows is a different statistic: reported
         assert np.isfinite(r["comfort_en12299_time"]) and r["comfort_en12299_time"] > 0

@@ -18,7 +18,7 @@ import sys
 
 import numpy as np
 
-from carriage.cli import add_vehicle_arguments, run, vehicle_from_args
+from carriage.cli import add_vehicle_arguments, positive_int, run, vehicle_from_args
 from carriage.linear import POINTS
 from carriage.ride import spectral_ride
 
@@ -61,9 +61,13 @@ def build_model(args):
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m validation.ride", description=__doc__.split("\n")[0])
-    p.add_argument("--model", choices=["reduced", "full"], default="reduced")
-    p.add_argument("--body-modes", type=int, default=1, help="reduced model: body bending modes (1)")
-    p.add_argument("--bar-modes", type=int, default=1, help="reduced model: bar bending modes (1)")
+    p.add_argument("--model", choices=["reduced", "full"], default="reduced",
+                   help="reduced (default) or full: the Exudyn model, always like-for-like (integrated "
+                        "modal values, Jc = mc lc²/12), so --modal-values, --jc and the mode counts do not apply")
+    p.add_argument("--body-modes", type=positive_int("number of modes"), default=1,
+                   help="reduced model: body bending modes (1)")
+    p.add_argument("--bar-modes", type=positive_int("number of modes"), default=1,
+                   help="reduced model: bar bending modes (1)")
     add_vehicle_arguments(p)
     p.add_argument("--point", choices=list(POINTS), default="body-centre")
     p.add_argument("--speeds", default="0:250:10", metavar="START:STOP:STEP", help="km/h (0:250:10)")

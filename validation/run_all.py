@@ -1,7 +1,9 @@
-"""``python -m validation.run_all [--quick] [--out DIR] [--jobs N]``: the validation harness.
+"""``python -m validation.run_all [--quick] [--out DIR] [--jobs N] [--only STUDY …] [--thresholds TOML]``:
+the validation harness.
 
 Runs every study (reduced vs paper vs full model), writes DIR/report.html, DIR/figures/*.png
-and DIR/results.json atomically, prints progress and timings to stderr, and exits 1 with a
+and DIR/results.json atomically (PNGs of an earlier run that this one did not write are
+removed from DIR/figures), prints progress and timings to stderr, and exits 1 with a
 table of the failed checks when a check of the CI gate fails (2 on bad arguments).
 """
 
@@ -109,9 +111,13 @@ def run(args) -> int:
     results.sort(key=lambda r: order[r.name])
 
     out = Path(args.out)
+    written = set()
     for r in results:
         for f in r.figures:
-            atomic.write_bytes(out / "figures" / f"{f.name}.png", f.png)
+            written.add(atomic.write_bytes(out / "figures" / f"{f.name}.png", f.png).name)
+    for old in (out / "figures").glob("*.png"):  # figures of an earlier run: not this report's
+        if old.name not in written:
+            old.unlink()
     headline, summary = headline_and_summary(results)
     meta = {
         "generated_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),

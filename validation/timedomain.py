@@ -3,7 +3,7 @@
 For each speed V a spectral-representation track (carriage.track.random_track) of period
 L = V·record_s is generated for the band 0.5–100 Hz at that speed; the full model runs
 ``discard_s + record_s`` seconds on it (models.simulate, profile faded in over ``fade``
-seconds), and three comparisons are made on the last ``record_s`` seconds, exactly one
+seconds), and two comparisons are made on the last ``record_s`` seconds, exactly one
 period of the track:
 
 1. time vs linear: the Exudyn acceleration history against the response of the same mesh's
@@ -29,11 +29,11 @@ model alone:
   (start-up decay e^{−ζωt} of the lightly damped modes, t ≥ discard_s).
 
 Measured (new ABB model, kz = 1 GN/m, K = ∞, default mesh; 100/160/250 km/h, 25 s records
-after 15 s, step 0.25 ms): time vs spectral within 0.01 % (r.m.s. and 6 aw) at all four
-points, budget terms ≤ 0.003 %; Exudyn vs linear ≤ 0.09 % on the body, 0.05/1.11/0.82 % at
-the bar centre. The bar-centre figure is the integrator's period error (ωh)²/12 at the bars'
+after 15 s, step STEP = 2⁻¹³ s): time vs spectral within 0.005 % (r.m.s. and 6 aw) at all four
+points, budget terms ≤ 0.003 %; Exudyn vs linear ≤ 0.05 % on the body, 0.03/0.28/0.23 % at the
+bar centre. The bar-centre figure is the integrator's period error (ωh)²/12 at the bars'
 bounce (22.5 Hz) amplified by its resonance (1/2ζ = 200); it converges at second order
-(250 km/h: 2.9/0.8/0.2 % at h = 0.5/0.25/0.125 ms; 160 km/h: 0.29 % at h = 2⁻¹³ s).
+(250 km/h: 2.9/0.8/0.2 % at h = 0.5/0.25/0.125 ms; at 0.25 ms it reached 1.11 % at 160 km/h).
 """
 
 from __future__ import annotations
@@ -94,6 +94,8 @@ def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: fl
     if not (math.isfinite(discard_s) and discard_s >= fade >= 0):
         raise ValueError(f"discard_s = {discard_s!r} s must be finite and >= fade = {fade!r} s")
     h = float(step)
+    if not (math.isfinite(h) and 0 < h <= 1e-3):
+        raise ValueError(f"step = {step!r} s must be finite and in (0, 1e-3] (content to 100 Hz)")
     fs = 1.0 / h
     V = speed_kmh / 3.6
     lin = models.build_linear(vehicle) if lin is None else lin

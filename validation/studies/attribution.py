@@ -75,7 +75,7 @@ def attribute(ctx: Context, v) -> dict:
         "fine": fine_model,
     }
     f = {k: _freqs(m, full, mref, min_mac) for k, m in chain.items()}
-    rows = []
+    rows, dropped = [], []
     for j in range(len(mref)):
         if mref.frequency_hz[j] >= 30.0:
             break
@@ -88,7 +88,9 @@ def attribute(ctx: Context, v) -> dict:
             if mref.labels[j] in md.labels:
                 g[k] = float(md.frequency_hz[md.find(mref.labels[j])])
                 by_label.append(k)
-        if len(g) < len(chain):
+        if len(g) < len(chain):  # not in every model of the chain (e.g. absent at N = 1): said, not hidden
+            dropped.append({"label": mref.labels[j], "full_hz": float(mref.frequency_hz[j]),
+                            "absent_in": [k for k in chain if k not in g]})
             continue
         finf, order = richardson(g["l20"], g["l40"], g["l80"])
         ff = float(mref.frequency_hz[j])
@@ -104,7 +106,8 @@ def attribute(ctx: Context, v) -> dict:
                      "reduced80_hz": g["l80"], "reduced_inf_hz": finf, "order": order, "parts": parts,
                      "class": cls, "largest": big, "paired_by_label": by_label,
                      "truncation_shrinks": bool(all(a >= b for a, b in zip(trunc_err, trunc_err[1:])))})
-    return {"vehicle": cases.describe(v), "variant": v.variant.value, "rows": rows, "missing": ""}
+    return {"vehicle": cases.describe(v), "variant": v.variant.value, "rows": rows, "dropped": dropped,
+            "missing": ""}
 
 
 def attribution_study(ctx: Context) -> Result:
@@ -160,6 +163,11 @@ def attribution_study(ctx: Context) -> Result:
                                      "axial stiffness back to the full model's; finest → default mesh. Where a "
                                      "model's mode has no MAC partner, the mode of the same label is used "
                                      "(listed in the last column: the shapes differ, not only the frequency)."))
+        if a["dropped"]:
+            res.findings.append(
+                f"{name}: not attributed (absent from part of the chain) — " + "; ".join(
+                    f"{d['label']} ({d['full_hz']:.3f} Hz; none in: {', '.join(d['absent_in'])})" for d in a["dropped"])
+                + ". See the truncation study for these modes.")
         res.data[name] = a
         res.data["bending"].append(head)
     if bars:

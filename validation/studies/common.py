@@ -47,12 +47,16 @@ def rel(a, b) -> float:
     return float(a) / float(b) - 1.0
 
 
+RICHARDSON_ORDERS = (0.5, 4.0)  # observed orders accepted as asymptotic (theory: ~1 for point moments)
+
+
 def richardson(f20, f40, f80):
-    """(f∞ estimate, observed order p) from N = 20, 40, 80; f80 and nan if not in the asymptotic range."""
+    """(f∞ estimate, observed order p) from N = 20, 40, 80; (f80, p) — no extrapolation — when p
+    is outside RICHARDSON_ORDERS, (f80, nan) when the differences do not shrink monotonically."""
     d1, d2 = f20 - f40, f40 - f80
     if d1 == 0 or d2 == 0 or d1 * d2 < 0:
         return f80, math.nan
     p = math.log2(d1 / d2)
-    if not 0.5 <= p <= 4.0:
+    if not RICHARDSON_ORDERS[0] <= p <= RICHARDSON_ORDERS[1]:
         return f80, p
     return f80 - d2 / (2**p - 1), p

@@ -58,12 +58,13 @@ def enriched_study(ctx: Context) -> Result:
                                 ["model", "DOF", "body bending [Hz]", "error [%]", "worst mode < 30 Hz [%]",
                                  "full modes < 30 Hz unpaired", "body-centre acc. FRF rel. norm"], rows))
         res.data[name] = rows
-        enr = [r for r in rows if r[0].startswith("enriched") and r[3] is not None]
+        default = reduced.build(v.like_for_like(), basis="enriched")
+        enr = [r for r in rows if r[0].startswith("enriched") and r[1] == default.n and r[3] is not None]
         if enr:
-            best = min(enr, key=lambda r: (abs(r[3]), r[1]))
+            d = enr[0]
             res.findings.append(
-                f"{name}: enriched basis, {best[0]} ({best[1]} DOF): body bending {best[2]:.4f} Hz, "
-                f"{best[3]:+.3f} % from the full model (modal N = 20, {rows[-1][1]} DOF: {rows[-1][3]:+.3f} %; "
+                f"{name}: enriched basis at its default size ({d[0]}, {d[1]} DOF): body bending {d[2]:.4f} Hz, "
+                f"{d[3]:+.3f} % from the full model (modal N = 20, {rows[-1][1]} DOF: {rows[-1][3]:+.3f} %; "
                 f"paper-faithful: {rows[0][3]:+.3f} %).")
     return res
 
@@ -75,15 +76,17 @@ def enriched_cases_study(ctx: Context) -> Result:
     """Issue 6's gate: the enriched basis at its default size against the full model on every
     case of MODEL.md §5 (like-for-like vehicles); the paper-sized modal basis beside it."""
     res = Result("enriched-cases", "Enriched basis against the full model, every case")
+    th = ctx.thresholds["enriched"]
     try:
         import reduced
         from reduced.convergence import CASES, TOLERANCE, errors
     except ImportError as e:
-        res.missing.append(f"the enriched basis (reduced.convergence) is not available: {e}")
+        why = f"the enriched basis (reduced.convergence) is not available: {e}"
+        res.missing.append(why)
+        res.checks += [missing(f"enriched vs full: {_WHAT[k]}", th[f"{k}_rel"], why) for k in _WHAT]
         return res
-    th = ctx.thresholds["enriched"]
     chosen = [(n, v) for n, v in CASES if not ctx.quick or n in QUICK_CASES]
-    rows, worst = [], {"frequency": 0.0, "frf": 0.0, "comfort": 0.0}
+    rows, worst, worst_acc = [], {"frequency": 0.0, "frf": 0.0, "comfort": 0.0}, 0.0
     for name, v in chosen:
         full, why = try_full(v)
         if full is None:
@@ -91,8 +94,9 @@ def enriched_cases_study(ctx: Context) -> Result:
             for key in worst:
                 res.checks.append(missing(f"enriched vs full, {name}: {key}", th[f"{key}_rel"], why))
             continue
-        enr = errors(reduced.build(v, basis="enriched"), full)
-        plain = errors(reduced.build(v, basis="modal"), full)
+        mac = ctx.thresholds["pairing"]["min_mac"]
+        enr = errors(reduced.build(v, basis="enriched"), full, min_mac=mac)
+        plain = errors(reduced.build(v, basis="modal"), full, min_mac=mac)
         for key in worst:
             worst[key] = max(worst[key], enr[key])
             res.checks.append(at_most(f"enriched vs full, {name}: {_WHAT[key]}", enr[key], th[f"{key}_rel"],
@@ -100,11 +104,13 @@ def enriched_cases_study(ctx: Context) -> Result:
                                       f"{plain[key]:.4g}"))
         res.checks.append(at_most(f"enriched vs full, {name}: full-model modes < 30 Hz left unpaired",
                                   enr["unpaired"], 0))
-        rows.append([name, enr["n_dof"], *(round(100 * enr[k], 4) for k in worst), enr["unpaired"],
-                     plain["n_dof"], *(_pct(plain[k]) for k in worst)])
+        worst_acc = max(worst_acc, enr["frf_acceleration"])
+        rows.append([name, enr["n_dof"], *(round(100 * enr[k], 4) for k in worst),
+                     round(100 * enr["frf_acceleration"], 3), enr["unpaired"],
+                     plain["n_dof"], *(_pct(plain[k]) for k in worst), _pct(plain["frf_acceleration"])])
         if v.variant is Variant.NONE:
             # "no worse than the plain one": against the modal basis of the same size
-            same = errors(reduced.build(v, basis="modal", body_modes=enr["n_dof"] - 6), full)
+            same = errors(reduced.build(v, basis="modal", body_modes=enr["n_dof"] - 6), full, min_mac=mac)
             for key in worst:
                 res.checks.append(at_most(
                     f"without ABBs: enriched minus same-size modal basis, {_WHAT[key]}",
@@ -112,17 +118,24 @@ def enriched_cases_study(ctx: Context) -> Result:
                     f"enriched {enr[key]:.4g}, modal with {same['n_dof']} DOF {same[key]:.4g}"))
     res.tables.append(Table(
         "Enriched basis (default size) and the paper-sized modal basis against the full model",
-        ["case", "enriched DOF", "worst mode < 30 Hz [%]", "body-centre FRF [%]", "comfort index [%]",
-         "unpaired", "modal DOF", "modal: worst mode [%]", "modal: FRF [%]", "modal: comfort [%]"], rows,
+        ["case", "enriched DOF", "worst mode < 30 Hz [%]", "body-centre displacement FRF [%]",
+         "comfort index [%]", "acceleration FRF (not gated) [%]", "unpaired", "modal DOF",
+         "modal: worst mode [%]", "modal: displacement FRF [%]", "modal: comfort [%]",
+         "modal: acceleration FRF [%]"], rows,
         note=f"Issue 6 tolerances: {100 * TOLERANCE['frequency']:g} % (modes), {100 * TOLERANCE['frf']:g} % "
-             f"(FRF relative norm, 0.5–30 Hz, 200 km/h), {100 * TOLERANCE['comfort']:g} % (comfort index, "
-             "10–250 km/h). 'inf': a full-model mode below 30 Hz has no partner in the model."))
-    res.data = {"rows": rows, "worst": worst}
+             f"(relative norm of the paper's displacement FRF, 0.5–30 Hz, 200 km/h; its norm is dominated by "
+             f"the rigid-body range, so the acceleration FRF's norm, which weights the bending range, is shown "
+             f"beside it), {100 * TOLERANCE['comfort']:g} % (comfort index, 10–250 km/h). 'inf': a full-model "
+             "mode below 30 Hz has no partner in the model. Part of what remains is the bars' longitudinal "
+             "inertia, which only the full model has (body bending 2: ~0.3 %)."))
+    res.data = {"rows": rows, "worst": worst, "worst_acceleration_frf": worst_acc}
     if rows:
+        sizes = sorted({r[1] for r in rows})
         res.findings.append(
-            f"Enriched basis (9 DOF without bar coordinates, 16 with) on {len(rows)} cases against the full "
-            f"model: worst mode below 30 Hz {100 * worst['frequency']:.3f} %, body-centre FRF "
-            f"{100 * worst['frf']:.3f} %, comfort index {100 * worst['comfort']:.3f} %.")
+            f"Enriched basis at its default size ({' or '.join(map(str, sizes))} DOF) on {len(rows)} cases against "
+            f"the full model: worst mode below 30 Hz {100 * worst['frequency']:.3f} %, body-centre displacement "
+            f"FRF {100 * worst['frf']:.3f} %, comfort index {100 * worst['comfort']:.3f} % (gates 0.5 / 2 / 1 %); "
+            f"acceleration FRF, not gated: up to {100 * worst_acc:.2f} %.")
     return res
 
 

@@ -13,7 +13,7 @@ from carriage.reference import PAPER_FREQUENCIES_HZ
 from carriage.pairing import pair_modes
 
 from .. import cases
-from ..checks import at_most
+from ..checks import at_most, missing
 from ..figures import COLOURS, FULL, PAPER, figure, frf_axes, legend, png
 from ..study import Context, Figure, Result, Table
 from .common import fmt_k, note_missing, peak, rel, try_full
@@ -65,6 +65,11 @@ def modes_study(ctx: Context) -> Result:
             if pf is not None:
                 res.checks.append(at_most(f"reduced vs paper: {cases.describe(v)}, {lab}",
                                           abs(rel(f, pf)), tol, "relative frequency error"))
+        found = {PAPER_LABEL.get(lab) for f, lab in zip(md.frequency_hz, md.labels) if f <= 30.0}
+        for label, pf in ref.items():  # a paper value without a mode of ours fails, never vanishes
+            if label not in found:
+                res.checks.append(missing(f"reduced vs paper: {cases.describe(v)}, {label}", tol,
+                                          f"no mode of the reduced model is labelled as the paper's {label!r}"))
         res.tables.append(Table(
             f"Undamped modes below 30 Hz — {cases.describe(v)}",
             ["mode", "reduced, paper-faithful [Hz]", "paper [Hz]", "Δ vs paper [%]", "full model [Hz]",

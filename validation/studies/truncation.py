@@ -12,7 +12,7 @@ from .. import cases
 from ..checks import at_most, missing
 from ..figures import COLOURS, figure, legend, png
 from ..study import Context, Figure, Result, Table
-from .common import peak, richardson, try_full
+from .common import RICHARDSON_ORDERS, peak, richardson, try_full
 
 MODE_COUNTS = (1, 2, 3, 5, 10, 20)  # the issue's sequence
 EXTENDED = (40, 80)  # beyond it: the convergence rate and the "converged" model
@@ -222,9 +222,17 @@ def _checks(ctx, conv) -> list:
                 out.append(at_most(f"full vs reduced without ABBs: {p['label']}", abs(p["rel"]), lim,
                                    f"N = {nmax}, MAC {p['mac']:.3f}"))
     lim = th["converged"]["frequency_rel"]
-    for lab, (finf, order, ref) in extrapolated(conv).items():
+    ext = extrapolated(conv)
+    for lab, (finf, order, ref) in ext.items():
+        lo, hi = RICHARDSON_ORDERS
+        how = (f"Richardson from N = 20, 40, 80, observed order {order:.2f}" if lo <= order <= hi else
+               f"N = 80 value, not extrapolated (observed order {order:.2f} outside [{lo:g}, {hi:g}])")
         out.append(at_most(f"converged reduced (N→∞) vs full below 30 Hz: {name}, {lab}", abs(finf / ref - 1.0), lim,
-                           f"Richardson from N = 20, 40, 80, observed order {order:.2f}"))
+                           how))
+    for p in e["pairs"]:  # paired at N = 80 but not at 20 and 40: cannot be extrapolated, never dropped
+        if p["label"] not in ext:
+            out.append(missing(f"converged reduced (N→∞) vs full below 30 Hz: {name}, {p['label']}", lim,
+                               "paired at N = 80 but not at N = 20 and 40: no extrapolation"))
     out.append(at_most(f"converged reduced vs full: {name}, full-model modes below 30 Hz without a MAC partner",
                        len(e["unpaired"]), 0, ", ".join(e["unpaired"])))
     lim = th["converged"]["frf_rel_norm"]
@@ -254,6 +262,14 @@ def _study(ctx: Context, vehicles, name: str) -> Result:
                 f"{conv['vehicle']}: body bending error vs {conv['reference']}: paper-faithful "
                 f"{100 * d.get('paper', float('nan')):+.2f} %, N=1 {100 * d.get(1, float('nan')):+.2f} %, "
                 f"N=20 {100 * d.get(20, float('nan')):+.2f} %, N=80 {100 * d.get(80, float('nan')):+.2f} %.")
+        frf = {e["modes"]: e["frf"] for e in conv["entries"] if e.get("frf")}
+        if 80 in frf and "bar-centre" in frf[80]:
+            r = {n: frf[n]["bar-centre"]["rel_norm"] for n in (20, 80) if n in frf}
+            res.findings.append(
+                f"{conv['vehicle']}: the bar-centre acceleration FRF is not converged by the modal series — "
+                f"relative norm 0.5–30 Hz vs {conv['reference']} {r.get(20, float('nan')):.2f} at N = 20 and "
+                f"{r[80]:.2f} at N = 80 (the bars' lightly damped bounce, ζ = 0.0025, turns a small frequency "
+                f"error into a large FRF error; not gated).")
     return res
 
 
