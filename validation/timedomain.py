@@ -79,11 +79,13 @@ def _rel_rms(a, b):
 
 def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: float = 15.0,
              fade: float = 1.0, seed: int = 0, step: float = STEP, points=None,
-             lin=None, progress: bool = False) -> dict:
+             lin=None, progress: bool = False, series: bool = False) -> dict:
     """One speed: simulate, then the time-vs-linear and time-vs-spectral comparisons.
 
     Returns a dict per point with the r.m.s. acceleration [m/s²] and comfort indices of the
-    Exudyn record, the spectral values, the linear budget terms and the relative errors.
+    Exudyn record, the spectral values, the linear budget terms and the relative errors;
+    with ``series``, also "series": the record's t [s], fs [Hz] and, per point, the Exudyn
+    and linear (lsim) accelerations [m/s²] (arrays: not for JSON).
     """
     import models
     from models.timedomain import simulate
@@ -146,6 +148,9 @@ def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: fl
             "budget_quadrature": rms_ss / s_rms - 1,
             "budget_transient": rms_lin / rms_ss - 1,
         }
+    if series:
+        out["series"] = {"t": t[rec], "fs": fs, "exudyn": {p: sim.acceleration[p][rec] for p in points},
+                         "linear": {p: a_lin[rec, j] for j, p in enumerate(points)}}
     return out
 
 

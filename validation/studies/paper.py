@@ -65,6 +65,9 @@ def modes_study(ctx: Context) -> Result:
             if pf is not None:
                 res.checks.append(at_most(f"reduced vs paper: {cases.describe(v)}, {lab}",
                                           abs(rel(f, pf)), tol, "relative frequency error"))
+                res.checks.append(at_most(f"reduced vs paper to the printed digits: {cases.describe(v)}, {lab}",
+                                          abs(f - pf), ctx.thresholds["paper"]["printed_half_unit_hz"],
+                                          f"|f − f_paper| [Hz]: {f:.4f} vs {pf}"))
         found = {PAPER_LABEL.get(lab) for f, lab in zip(md.frequency_hz, md.labels) if f <= 30.0}
         for label, pf in ref.items():  # a paper value without a mode of ours fails, never vanishes
             if label not in found:
@@ -76,9 +79,13 @@ def modes_study(ctx: Context) -> Result:
              "MAC", "full − reduced [%]"], rows,
             note="" if full is not None else "full model: " + why))
         res.data["variants"][cases.describe(v)] = recs
-    worst = max((c.value for c in res.checks if c.value is not None), default=float("nan"))
+    relchecks = [c for c in res.checks if "printed digits" not in c.name]
+    worst = max((c.value for c in relchecks if c.value is not None), default=float("nan"))
+    worst_hz = max((c.value for c in res.checks if "printed digits" in c.name and c.value is not None),
+                   default=float("nan"))
     res.findings.append(f"Paper-faithful reduced model reproduces the paper's reported frequencies to "
-                        f"{100 * worst:.2f} % at worst ({len(res.checks)} values; gate {100 * tol:.1f} %).")
+                        f"{100 * worst:.2f} % at worst ({len(relchecks)} values; gate {100 * tol:.1f} %), i.e. to "
+                        f"{worst_hz:.4f} Hz: within the rounding of the paper's two printed decimals.")
     return res
 
 

@@ -6,9 +6,12 @@ from __future__ import annotations
 
 import functools
 
+import numpy as np
+
 from .. import cases
 from ..checks import at_most, missing
-from ..study import Context, Result, Table
+from ..figures import COLOURS, figure, legend, png
+from ..study import Context, Figure, Result, Table
 
 SPEEDS_KMH = (100.0, 160.0, 250.0)
 QUICK = dict(record_s=10.0, discard_s=6.0)  # shorter record for --quick (one speed)
@@ -26,7 +29,7 @@ def run_speed(ctx: Context, speed: float) -> Result:
     try:
         from . import _td
 
-        case = _td.run_case(vehicle(), speed, **(QUICK if ctx.quick else {}))  # step: timedomain.STEP
+        case = _td.run_case(vehicle(), speed, series=True, **(QUICK if ctx.quick else {}))  # step: timedomain.STEP
     except (ImportError, cases.Unavailable) as e:
         why = f"the time-domain study (validation.timedomain / models.simulate) is not available: {e}"
         res.missing.append(why)
@@ -53,11 +56,57 @@ def run_speed(ctx: Context, speed: float) -> Result:
          "N (EN 12299, 95th pct.)", "budget: quadrature [%]", "budget: transient [%]", "Exudyn vs linear [%]"], rows,
         note="Track: one period of a spectral-representation ORE B176 (low) realisation; the budget terms are "
              "the deterministic differences the linear model predicts (see validation/timedomain.py)."))
+    res.figures.append(Figure(f"time_{speed:g}kmh", f"Exudyn time history against the linear model, {speed:g} km/h",
+                              _figure(case.pop("series"), speed),
+                              "top: acceleration over 1 s of the record; bottom: periodogram of the whole record "
+                              "(one track period, so each bin is one harmonic of the track) against the spectral "
+                              "PSD of the full linear model"))
     res.data = case
     worst = max(abs(r["comfort_rel_error"]) for r in case["points"].values())
     res.findings.append(f"Time vs spectral at {speed:g} km/h: comfort index within {100 * worst:.3f} % "
                         f"at every point (gate {100 * th['comfort_rel']:g} %).")
     return res
+
+
+def _figure(series, speed: float) -> bytes:
+    """Histories (Exudyn vs lsim) and periodograms vs the spectral PSD at body centre and bars."""
+    from scipy.signal import periodogram
+
+    from carriage.frf import output_rows, track_phases, wheelset_response
+    from carriage.track import track_psd_time
+
+    lin = cases.full(vehicle())
+    pts = [p for p in ("body-centre", "bar-centre") if p in series["exudyn"]]
+    fig, axes = figure(2, len(pts), width=6.0, height=3.4)
+    t, fs = series["t"], series["fs"]
+    win = t < t[0] + 1.0
+    V = speed / 3.6
+    f = np.geomspace(0.5, 100.0, 3000)
+    w = 2 * np.pi * f
+    H = np.einsum("fpj,fj->fp", wheelset_response(lin, w, output_rows(lin, pts), method="modal"),
+                  track_phases(lin, w, V))
+    Ga_hz = 2 * np.pi * (w**4 * track_psd_time(w, V))[:, None] * np.abs(H) ** 2  # (m/s²)²/Hz
+    for k, p in enumerate(pts):
+        a, al = series["exudyn"][p], series["linear"][p]
+        ax = axes[0, k]
+        ax.plot(t[win], a[win], color=COLOURS[0], lw=1.0, label="Exudyn (time integration)")
+        ax.plot(t[win], al[win], color=COLOURS[1], ls="--", lw=1.0, label="linear model, lsim")
+        ax.plot(t[win], (a - al)[win], color="k", lw=0.8, label="difference")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("vertical acceleration [m/s²]")
+        ax.set_title(f"{p}: Exudyn vs linear model, {speed:g} km/h", fontsize=9)
+        legend(ax, fontsize=7)
+        ax = axes[1, k]
+        fp, P = periodogram(a, fs, window="boxcar")
+        sel = (fp >= 0.5) & (fp <= 100.0)
+        ax.loglog(fp[sel], P[sel], ".", ms=2, color=COLOURS[0], label="Exudyn record, periodogram")
+        ax.loglog(f, Ga_hz[:, k], color=COLOURS[1], lw=1.2, label="spectral PSD ω⁴|H|²G, linear model")
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel("acceleration PSD [(m/s²)²/Hz]")
+        ax.set_title(f"{p}: acceleration PSD, time vs frequency domain", fontsize=9)
+        ax.grid(True, which="both", alpha=0.3)
+        legend(ax, fontsize=7)
+    return png(fig)
 
 
 def studies():
