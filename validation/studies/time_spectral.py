@@ -26,11 +26,11 @@ def run_speed(ctx: Context, speed: float) -> Result:
     res = Result(f"time-{speed:g}", f"Time vs spectral, {speed:g} km/h")
     th = ctx.thresholds["timedomain"]
     name = f"time vs spectral, {speed:g} km/h"
-    try:
-        from . import _td
+    try:  # the step is validation.timedomain.STEP
+        from ..timedomain import run_case
 
-        case = _td.run_case(vehicle(), speed, series=True, **(QUICK if ctx.quick else {}))  # step: timedomain.STEP
-    except (ImportError, cases.Unavailable) as e:
+        case = run_case(vehicle(), speed, series=True, **(QUICK if ctx.quick else {}))
+    except ImportError as e:  # models (Exudyn) not importable
         why = f"the time-domain study (validation.timedomain / models.simulate) is not available: {e}"
         res.missing.append(why)
         res.checks += [missing(f"{name}: r.m.s. acceleration", th["rms_rel"], why),
