@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from carriage.modes import undamped_modes
 from carriage.parameters import Variant, paper_vehicle
 from carriage.pairing import pair_modes, unpaired
 
@@ -16,6 +17,7 @@ from .common import RICHARDSON_ORDERS, peak, richardson, try_full
 
 MODE_COUNTS = (1, 2, 3, 5, 10, 20)  # the sequence
 EXTENDED = (40, 80)  # beyond it: the convergence rate and the "converged" model
+CHECK_N = 160  # modes only: a second Richardson estimate from N = 40, 80, 160
 BAND = (0.5, 30.0)  # [Hz] of the FRF error metrics
 
 
@@ -76,7 +78,11 @@ def convergence(ctx: Context, v) -> dict:
         if rref is not None:
             e["ride"] = ride_errors(cases.ride(model, speeds), rref)
         entries.append(e)
-    return {"vehicle": cases.describe(v), "variant": v.variant.value, "reference": "full model" if full is not None
+    model = cases.reduced(v, CHECK_N)  # modes only (its FRF and ride values are not needed)
+    check = pair_modes(model, undamped_modes(model, below_hz=60.0), ref, mref, below_hz=30.0,
+                       min_mac=th["pairing"]["min_mac"])
+    return {"check_hz": {p.label: p.freq_a for p in check},
+            "vehicle": cases.describe(v), "variant": v.variant.value, "reference": "full model" if full is not None
             else f"reduced, {EXTENDED[-1]} modes (full model missing)", "full_missing": why, "ride_missing": ride_why,
             "points": points, "entries": entries}
 
@@ -223,7 +229,17 @@ def _checks(ctx, conv) -> list:
                                    f"N = {nmax}, MAC {p['mac']:.3f}"))
     lim = th["converged"]["frequency_rel"]
     ext = extrapolated(conv)
+    agree = th["converged"]["extrapolation_agreement_rel"]
     for lab, (finf, order, ref) in ext.items():
+        hz = {e["modes"]: p["hz"] for e in conv["entries"] for p in e["pairs"] if p["label"] == lab}
+        if lab in conv.get("check_hz", {}) and 40 in hz and 80 in hz:
+            finf2, order2 = richardson(hz[40], hz[80], conv["check_hz"][lab])
+            out.append(at_most(f"converged reduced: {name}, {lab}, Richardson estimates from N = 20/40/80 and "
+                               f"40/80/{CHECK_N} agree", abs(finf2 - finf) / ref, agree,
+                               f"f∞ {finf:.5f} vs {finf2:.5f} Hz (orders {order:.2f}, {order2:.2f})"))
+        else:
+            out.append(missing(f"converged reduced: {name}, {lab}, Richardson estimates agree", agree,
+                               f"mode not paired at N = 40, 80 and {CHECK_N}"))
         lo, hi = RICHARDSON_ORDERS
         how = (f"Richardson from N = 20, 40, 80, observed order {order:.2f}" if lo <= order <= hi else
                f"N = 80 value, not extrapolated (observed order {order:.2f} outside [{lo:g}, {hi:g}])")
