@@ -274,18 +274,24 @@ def _study(ctx: Context, vehicles, name: str) -> Result:
                 if p["label"] == "carriage body bending 1"]
         if bend:
             d = dict(bend)
+
+            def pct(key):
+                return f"{100 * d[key]:+.2f} %" if key in d else "no MAC partner"
+
             res.findings.append(
-                f"{conv['vehicle']}: body bending error vs {conv['reference']}: paper-faithful "
-                f"{100 * d.get('paper', float('nan')):+.2f} %, N=1 {100 * d.get(1, float('nan')):+.2f} %, "
-                f"N=20 {100 * d.get(20, float('nan')):+.2f} %, N=80 {100 * d.get(80, float('nan')):+.2f} %.")
+                f"{conv['vehicle']}: body bending error vs {conv['reference']}: paper-faithful {pct('paper')}, "
+                f"N=1 {pct(1)}, N=20 {pct(20)}, N=80 {pct(80)}.")
         frf = {e["modes"]: e["frf"] for e in conv["entries"] if e.get("frf")}
         if 80 in frf and "bar-centre" in frf[80]:
             r = {n: frf[n]["bar-centre"]["rel_norm"] for n in (20, 80) if n in frf}
+            lim = ctx.thresholds["converged"]["frf_rel_norm"]
+            verdict = ("not converged by the modal series even at N = 80" if r[80] > lim else
+                       "converging slowly")
             res.findings.append(
-                f"{conv['vehicle']}: the bar-centre acceleration FRF is not converged by the modal series — "
-                f"relative norm 0.5–30 Hz vs {conv['reference']} {r.get(20, float('nan')):.2f} at N = 20 and "
-                f"{r[80]:.2f} at N = 80 (the bars' lightly damped bounce, ζ = 0.0025, turns a small frequency "
-                f"error into a large FRF error; not gated).")
+                f"{conv['vehicle']}: bar-centre acceleration FRF {verdict} — relative norm 0.5–30 Hz vs "
+                f"{conv['reference']} {r.get(20, float('nan')):.2f} at N = 20, {r[80]:.2f} at N = 80 (the bars' "
+                f"lightly damped bounce, ζ = 0.0025, turns a small frequency error into a large FRF error; "
+                f"reported, not gated).")
     return res
 
 
