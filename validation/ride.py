@@ -21,6 +21,7 @@ import numpy as np
 from carriage.cli import add_vehicle_arguments, positive_int, run, vehicle_from_args
 from carriage.linear import POINTS
 from carriage.ride import spectral_ride
+from reduced.assembly import BASES
 
 
 def parse_range(text: str, name: str = "speeds") -> np.ndarray:
@@ -56,7 +57,7 @@ def build_model(args):
         return models.build_linear(vehicle.like_for_like())
     import reduced
 
-    return reduced.build(vehicle, args.body_modes, args.bar_modes)
+    return reduced.build(vehicle, args.body_modes, args.bar_modes, basis=args.basis)
 
 
 def main(argv=None) -> int:
@@ -64,10 +65,11 @@ def main(argv=None) -> int:
     p.add_argument("--model", choices=["reduced", "full"], default="reduced",
                    help="reduced (default) or full: the Exudyn model, always like-for-like (integrated "
                         "modal values, Jc = mc lc²/12), so --modal-values, --jc and the mode counts do not apply")
-    p.add_argument("--body-modes", type=positive_int("number of modes"), default=1,
-                   help="reduced model: body bending modes (1)")
-    p.add_argument("--bar-modes", type=positive_int("number of modes"), default=1,
-                   help="reduced model: bar bending modes (1)")
+    p.add_argument("--body-modes", type=positive_int("number of modes"), default=None,
+                   help="reduced model: body bending modes (modal basis: 1; enriched: its default)")
+    p.add_argument("--bar-modes", type=positive_int("number of modes"), default=None,
+                   help="reduced model: bar bending modes (modal basis: 1; enriched: its default)")
+    p.add_argument("--basis", choices=BASES, default="modal", help="reduced model: displacement basis (modal)")
     add_vehicle_arguments(p)
     p.add_argument("--point", choices=list(POINTS), default="body-centre")
     p.add_argument("--speeds", default="0:250:10", metavar="START:STOP:STEP", help="km/h (0:250:10)")
