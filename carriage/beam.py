@@ -11,6 +11,8 @@ from functools import lru_cache
 import numpy as np
 from scipy.optimize import brentq
 
+from .validate import integer
+
 
 def _sech(b):
     # 1/cosh b without overflow for large b
@@ -37,13 +39,7 @@ def _roots(n: int) -> tuple[float, ...]:
 
 def free_free_roots(n: int) -> np.ndarray:
     """The first ``n`` positive roots βl of cos βl cosh βl = 1 (4.730041, 7.853205, …)."""
-    try:
-        ok = int(n) == n and n >= 1
-    except (TypeError, ValueError, OverflowError):  # nan, inf, non-numbers
-        ok = False
-    if not ok:
-        raise ValueError(f"number of roots n = {n!r} must be an integer >= 1")
-    return np.array(_roots(int(n)))
+    return np.array(_roots(integer("number of roots n", n, 1)))
 
 
 class FreeFreeModes:

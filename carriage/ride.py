@@ -22,12 +22,12 @@ import scipy.linalg as sla
 from scipy import integrate, signal
 
 from .comfort import ComfortIndex, check_standard, en12299_comfort, wb_magnitude, wb_weight
-from .frf import track_phases, wheelset_response
+from .frf import _CHUNK_BYTES, track_phases, wheelset_response
 from .linear import LinearModel
 from .modes import state_matrix
 from .track import _band, check_level, track_psd_time
+from .validate import integer
 
-_CHUNK_BYTES = 64 * 2**20
 MAX_GRID = 2_000_000  # frequency points of one sweep
 
 
@@ -191,14 +191,9 @@ def spectral_ride(
     if n_freq is None:
         f = frequency_grid(model, (f_lo, f_hi), v)
     else:
-        try:
-            ok = int(n_freq) == n_freq and n_freq >= 2
-        except (TypeError, ValueError, OverflowError):  # nan, inf, non-numbers
-            ok = False
-        if not ok:
-            raise ValueError(f"n_freq = {n_freq!r} must be an integer >= 2")
+        n = integer("n_freq", n_freq, 2)
         damped_peaks(model, (f_lo, f_hi))  # the undamped-mode check of the adaptive grid
-        f = np.linspace(f_lo, f_hi, int(n_freq))
+        f = np.linspace(f_lo, f_hi, n)
     w = 2 * np.pi * f
     H = wheelset_response(model, w, rows, method=_method(model, method))  # (nf, p, 4), once
     wb2 = wb_magnitude(f, standard) ** 2

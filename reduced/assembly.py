@@ -12,6 +12,7 @@ import numpy as np
 
 from carriage.linear import LinearModel
 from carriage.parameters import Variant, Vehicle
+from carriage.validate import integer
 
 from .basis import bar_basis, body_basis
 
@@ -78,22 +79,15 @@ def build(
 
         counts = enriched_counts(vehicle, body_modes, bar_modes, corrections)
     else:
-        body_modes = 1 if body_modes is None else body_modes
-        bar_modes = 1 if bar_modes is None else bar_modes
-        for name, val in (("body_modes", body_modes), ("bar_modes", bar_modes)):
-            try:
-                ok = int(val) == val and val >= 1
-            except (TypeError, ValueError, OverflowError):  # nan, inf, non-numbers
-                ok = False
-            if not ok:
-                raise ValueError(f"{name} = {val!r} must be an integer >= 1")
+        body_modes = integer("body_modes", 1 if body_modes is None else body_modes, 1)
+        bar_modes = integer("bar_modes", 1 if bar_modes is None else bar_modes, 1)
     if enriched:
         body, enriched_bars = enriched_bases(vehicle, *counts)
         bars = bars if bars is not None else enriched_bars
     v, c = vehicle, vehicle.carriage
-    body = body if body is not None else body_basis(v, int(body_modes))
+    body = body if body is not None else body_basis(v, body_modes)
     with_bars = v.variant.has_bar_dofs
-    bars = (bars if bars is not None else bar_basis(v, int(bar_modes))) if with_bars else None
+    bars = (bars if bars is not None else bar_basis(v, bar_modes)) if with_bars else None
 
     nb = body.size
     nr = bars.size if with_bars else 0

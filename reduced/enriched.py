@@ -26,6 +26,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from carriage.beam import FreeFreeModes, free_free_roots
+from carriage.validate import integer
 
 from .basis import MatrixBasis
 
@@ -221,17 +222,6 @@ class EnrichedBasis(MatrixBasis):
 
 
 # --- the vehicle's bases ------------------------------------------------------------------
-def _count(name: str, value, low: int, high: int | None = None) -> int:
-    try:
-        ok = int(value) == value and value >= low and (high is None or value <= high)
-    except (TypeError, ValueError, OverflowError):
-        ok = False
-    if not ok:
-        rng = f">= {low}" if high is None else f"in [{low}, {high}]"
-        raise ValueError(f"{name} = {value!r} must be an integer {rng}")
-    return int(value)
-
-
 def body_loads(vehicle) -> tuple[tuple[str, float], ...]:
     """Loads on the body, (kind, xc): force and moment at lc1, lc2 (secondary suspension,
     traction rods); with bars, moment at l1, l2 (ABB axial spring, fastening rotation); with
@@ -249,7 +239,7 @@ def body_loads(vehicle) -> tuple[tuple[str, float], ...]:
 def body_candidates(vehicle, modes: int = 2) -> EnrichedBasis:
     """The body's rigid modes, ``modes`` free-free modes and the residual-flexibility shapes
     of every load of :func:`body_loads` (the pool the corrections are chosen from)."""
-    modes = _count("body free-free modes", modes, 1)
+    modes = integer("body free-free modes", modes, 1)
     c = vehicle.carriage
     raw = RawShapes(c.lc, free_modes=modes, loads=body_loads(vehicle))
     return _body(vehicle, raw, raw.columns("loads"))
@@ -272,7 +262,7 @@ def bar_craig_bampton(vehicle, clamped: int = 2) -> EnrichedBasis:
     further interface shapes (static deflections under end loads: the cubics) and
     ``clamped`` clamped–clamped modes. Twice one bar's mass and stiffness; modal values are
     integrated (the tables hold free-free values)."""
-    clamped = _count("bar clamped modes", clamped, 0)
+    clamped = integer("bar clamped modes", clamped, 0)
     b = vehicle.bars
     raw = RawShapes(b.l, clamped=clamped, cubic=True)
     groups = [("clamped", raw.columns("clamped")), ("correction", raw.columns("cubic"))]
@@ -296,7 +286,7 @@ def select_corrections(vehicle, candidates: EnrichedBasis, bars, count: int,
     keep = np.sqrt(np.clip(w2, 0.0, None)) < 2 * np.pi * band_hz
     kinds = candidates.kinds
     ic = np.array([i for i, k in enumerate(kinds) if k.startswith("correction")], dtype=int)
-    count = _count("corrections", count, 0, ic.size)
+    count = integer("corrections", count, 0, ic.size)
     kappa = np.diag(candidates.stiffness_matrix())[ic]
     Y = np.sqrt(kappa)[:, None] * phi[ic][:, keep]
     U, S, _ = np.linalg.svd(Y, full_matrices=False)
@@ -308,10 +298,10 @@ def enriched_counts(vehicle, body_modes=None, bar_modes=None, corrections=None) 
     """Validated (body_modes, bar_modes, corrections) of :func:`enriched_bases`, defaults
     filled in; ValueError naming the parameter. Checked for every variant (bar_modes too)
     before any work; corrections at most one per load of :func:`body_loads`."""
-    nm = _count("body_modes", 2 if body_modes is None else body_modes, 1)
-    nc = _count("bar_modes", 2 if bar_modes is None else bar_modes, 0)
+    nm = integer("body_modes", 2 if body_modes is None else body_modes, 1)
+    nc = integer("bar_modes", 2 if bar_modes is None else bar_modes, 0)
     default = 2 if vehicle.variant.has_bar_dofs else 1
-    r = _count("corrections", default if corrections is None else corrections, 0, len(body_loads(vehicle)))
+    r = integer("corrections", default if corrections is None else corrections, 0, len(body_loads(vehicle)))
     return nm, nc, r
 
 

@@ -48,6 +48,7 @@ import numpy as np
 
 from carriage.cli import add_vehicle_arguments, run, vehicle_from_args
 from carriage.comfort import wb_weight
+from carriage.linear import POINTS
 from carriage.ride import lsim_response, spectral_ride, steady_state_response, time_ride
 from carriage.track import random_track
 
@@ -59,7 +60,6 @@ changes by about that shift over ζ. At the models' default 0.25 ms this is 1.1 
 at the bar centre (the bars' bounce, 22.5 Hz, ζ = 0.0025), above the 1 % time-vs-linear gate
 on step error alone; 2⁻¹³ s cuts it fourfold (0.29 % at 160 km/h). Fs = 8192 Hz also keeps
 the digital Wb within 0.1 % of the analogue up to 80 Hz."""
-POINTS = ("body-centre", "bogie1", "bogie2", "bar-centre")
 
 
 def fade_window(t, T):

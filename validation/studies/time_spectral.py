@@ -9,11 +9,11 @@ import functools
 import numpy as np
 
 from .. import cases
+from ..timedomain import DEFAULT_SPEEDS_KMH, run_case
 from ..checks import at_most, missing
 from ..figures import COLOURS, figure, legend, png
 from ..study import Context, Figure, Result, Table
 
-SPEEDS_KMH = (100.0, 160.0, 250.0)
 QUICK = dict(record_s=10.0, discard_s=6.0)  # shorter record for --quick (one speed)
 
 
@@ -27,8 +27,6 @@ def run_speed(ctx: Context, speed: float) -> Result:
     th = ctx.thresholds["timedomain"]
     name = f"time vs spectral, {speed:g} km/h"
     try:  # the step is validation.timedomain.STEP
-        from ..timedomain import run_case
-
         case = run_case(vehicle(), speed, series=True, **(QUICK if ctx.quick else {}))
     except ImportError as e:  # models (Exudyn) not importable
         why = f"the time-domain study (validation.timedomain / models.simulate) is not available: {e}"
@@ -114,5 +112,5 @@ def studies():
 
     return tuple(
         Study(f"time-{s:g}", f"Time (Exudyn) vs spectral ride values, {s:g} km/h",
-              functools.partial(run_speed, speed=s), s == SPEEDS_KMH[-1], cost=20)
-        for s in SPEEDS_KMH)
+              functools.partial(run_speed, speed=s), s == DEFAULT_SPEEDS_KMH[-1], cost=20)
+        for s in DEFAULT_SPEEDS_KMH)
