@@ -41,7 +41,7 @@ def main():
     rows = []
     for name, make in makers.items():
         tb, model = _best(make)
-        tf, _ = _best(lambda: track_frf(model, f, 200 / 3.6, ["body-centre"]), repeat=1 if model.n > 50 else 3)
+        tf, _ = _best(lambda: track_frf(model, f, "body-centre", speed_kmh=200.0), repeat=1 if model.n > 50 else 3)
         rows.append((name, model.n, tb, tf))
     base = rows[0]
     print(f"{'model':28s} {'DOF':>4s} {'build [s]':>10s} {'x modal':>8s} {'FRF [s]':>9s} {'x modal':>8s}")

@@ -44,7 +44,7 @@ from bench_reduced import best_times  # noqa: E402  (interleaved repeats, best t
 
 import models  # noqa: E402
 import reduced  # noqa: E402
-from carriage.frf import as_omega, output_rows, track_frf, wheelset_response  # noqa: E402
+from carriage.frf import as_omega, track_frf, wheelset_response  # noqa: E402
 from carriage.modes import damped_modes  # noqa: E402
 from carriage.parameters import paper_vehicle  # noqa: E402
 from carriage.track import random_track  # noqa: E402
@@ -61,7 +61,7 @@ def bench_frf(repeat):
     for var in ("none", "spring", "abb"):
         lin = models.build_linear(paper_vehicle(var).like_for_like())
         pts = ["body-centre", "bogie1", "bogie2"] + (["bar-centre"] if lin.has_bars else [])
-        rows = output_rows(lin, pts)
+        rows, _ = lin.output_rows(pts)
         (td, tm), (Hd, Hm) = best_times(lambda: wheelset_response(lin, omega, rows, "direct"),
                                         lambda: wheelset_response(lin, omega, rows, "modal"), repeat)
         err = float(np.max(np.abs(Hm - Hd)) / np.max(np.abs(Hd)))
@@ -75,7 +75,7 @@ def bench_timedomain(quick):
     v = paper_vehicle("abb", K=5.0).like_for_like()
     dur = 2.0 if quick else 10.0
     track = random_track(V * dur, speed_kmh=200.0, band_hz=(0.5, 100.0), seed=1)
-    sim = simulate(v, track, V, dur, progress=True)
+    sim = simulate(v, track, speed_kmh=3.6 * V, duration_s=dur, progress=True)
     i = sim.info
     print(f"  abb K=5, {dur:g} s at 200 km/h on an ORE B176 (low) track: wall {i['wall_time']:.2f} s, "
           f"simulated/wall = {i['realtime_ratio']:.2f}, {int(round(dur / DEFAULT_STEP))} steps")
@@ -90,14 +90,15 @@ def bench_step(quick):
     for f in freqs:
         errs = []
         for h in (1e-3, 5e-4, 2.5e-4):
-            sim = simulate(v, HarmonicProfile(1e-3, V / f), V, 10.0 / f, step=h, initial="steady-state")
+            sim = simulate(v, HarmonicProfile(1e-3, V / f), speed_kmh=3.6 * V, duration_s=10.0 / f, step_s=h,
+                           initial="steady-state")
             w = 2 * np.pi * f
             sel = sim.t >= sim.t[-1] - 4 / f - 1e-9
             B = np.column_stack([np.cos(w * sim.t[sel]), -np.sin(w * sim.t[sel])])
             out = []
             for p in ("body-centre", "bar-centre"):
                 c = np.linalg.lstsq(B, sim.acceleration[p][sel], rcond=None)[0]
-                H = track_frf(lin, [f], V, [p], acceleration=True)[0, 0]
+                H = track_frf(lin, [f], p, speed_kmh=3.6 * V, acceleration=True)[p][0]
                 out.append(abs((c[0] + 1j * c[1]) / 1e-3 / H - 1))
             errs.append(max(out))
         print(f"  {f:6.1f}  " + "  ".join(f"{100 * e:12.3f} %" for e in errs))

@@ -23,7 +23,7 @@ import reduced  # noqa: E402
 from carriage.frf import track_phases, wheelset_response  # noqa: E402
 from carriage.parameters import paper_vehicle  # noqa: E402
 
-POINTS = ("body-centre", "bogie1", "bogie2", "bar-centre")
+from carriage.linear import POINTS  # noqa: E402
 
 
 def best_times(fa, fb, repeat: int):
@@ -70,7 +70,7 @@ def main(argv=None) -> int:
     p.add_argument("--repeat", type=int, default=7, help="runs of each way; the shortest counts")
     args = p.parse_args(argv)
     model = reduced.build(paper_vehicle("abb"), args.body_modes, args.bar_modes)
-    rows = np.array([model.point_rows(x) for x in POINTS])
+    rows, _ = model.output_rows(list(POINTS))
     print(f"model: {model.name}, {model.n} DOF, {len(POINTS)} output points, "
           f"shortest of {args.repeat} runs")
 
@@ -88,7 +88,7 @@ def main(argv=None) -> int:
           f"ratio to the loop ×{t_loop / t_modal:.1f} (max rel. difference {err:.1e})")
 
     omega = 2 * np.pi * np.linspace(0.5, 100.0, 4000)
-    speeds = np.arange(0.0, 251.0, 2.0) / 3.6  # 126 speeds, 0–250 km/h [m/s]
+    speeds = np.arange(0.0, 251.0, 2.0)  # 126 speeds, 0–250 km/h
     (t_once, t_each), (a, b) = best_times(
         lambda: sweep_as_phases(model, omega, rows, speeds),
         lambda: sweep_solve_per_speed(model, omega, rows, speeds), args.repeat)

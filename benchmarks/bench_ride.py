@@ -35,7 +35,7 @@ def per_speed(model, point, speeds_kmh, f, method):
         if vk == 0:
             continue
         V = vk / 3.6
-        Ha = track_frf(model, f, V, [point], acceleration=True, method=method)[:, 0]
+        Ha = track_frf(model, f, point, speed_kmh=vk, acceleration=True, method=method)[point]
         ga = np.abs(Ha) ** 2 * track_psd(w / V) / V
         a[i] = np.sqrt(integrate.simpson(ga, x=w))
         n[i] = 6 * np.sqrt(integrate.simpson(ga * wb2, x=w))

@@ -6,6 +6,8 @@ the permissions an ordinary open() would give it (mkstemp's are owner-only).
 
 from __future__ import annotations
 
+import csv
+import io
 import json
 import os
 import tempfile
@@ -44,3 +46,12 @@ def write_text(path, text: str) -> Path:
 def write_json(path, obj) -> Path:
     """JSON with NaN/inf rejected (results.json must be strict JSON)."""
     return write_text(path, json.dumps(obj, indent=1, allow_nan=False) + "\n")
+
+
+def write_csv(path, header, rows) -> Path:
+    """A CSV file (header row, then rows), written atomically."""
+    buf = io.StringIO(newline="")
+    w = csv.writer(buf)
+    w.writerow(header)
+    w.writerows(rows)
+    return write_text(path, buf.getvalue())

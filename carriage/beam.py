@@ -11,7 +11,7 @@ from functools import lru_cache
 import numpy as np
 from scipy.optimize import brentq
 
-from .validate import integer
+from .validate import integer, positive
 
 
 def _sech(b):
@@ -52,9 +52,7 @@ class FreeFreeModes:
     """
 
     def __init__(self, length: float, n: int):
-        if not np.isfinite(length) or length <= 0:
-            raise ValueError(f"beam length = {length!r} m must be finite and > 0")
-        self.length = float(length)
+        self.length = positive("beam length", length, "m")
         self.roots = free_free_roots(n)
         self.alpha = self.roots / self.length
         b = self.roots

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from dataclasses import replace
 
@@ -81,9 +82,32 @@ def print_modes(modes: Modes, as_json: bool, damped: bool, file=None) -> None:
 
 
 def run(main, argv=None) -> int:
-    """Run ``main(argv)``, turning ValueError into a one-line message and exit code 2."""
+    """Run ``main(argv)``: a ValueError becomes a one-line message and exit code 2, Ctrl-C one
+    line and 130, a closed output pipe (``| head``) a quiet exit."""
     try:
         return main(argv) or 0
     except ValueError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        # the reader has gone: send the rest of the output nowhere, so that the interpreter's
+        # final flush does not fail again
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 141
+
+
+def check_output_file(option: str, path: str) -> None:
+    """ValueError naming ``option`` unless ``path`` can be written as a new or replaced file."""
+    if not path:
+        raise ValueError(f"{option} must name a file, not an empty string")
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise ValueError(f"{option} {path!r}: folder {folder!r} does not exist")
+    if os.path.isdir(path):
+        raise ValueError(f"{option} {path!r} is a folder, not a file")
+    if not os.access(folder, os.W_OK):
+        raise ValueError(f"{option} {path!r}: folder {folder!r} is not writable")

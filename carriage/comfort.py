@@ -24,6 +24,7 @@ import numpy as np
 from scipy import signal
 
 from .reference import WB_PARAMETERS
+from .validate import array, number, positive
 
 STANDARDS = tuple(WB_PARAMETERS)
 _Q1 = 1.0 / math.sqrt(2.0)
@@ -64,8 +65,7 @@ def wb_sections(standard: str = "EN12299"):
 def wb_response(freq_hz, standard: str = "EN12299") -> np.ndarray:
     """Complex analogue Wb(i 2π f) at frequencies f [Hz] (dimensionless)."""
     f = np.asarray(freq_hz, dtype=float)
-    if np.any(~np.isfinite(f)) or np.any(f < 0):
-        raise ValueError("frequencies must be finite and >= 0 Hz")
+    array("frequencies freq_hz", f.ravel(), "Hz", nonempty=False)
     s = 2j * np.pi * f
     out = np.ones_like(s)
     for b, a, _ in wb_sections(standard):
@@ -103,9 +103,7 @@ def wb_filter(fs: float, standard: str = "EN12299", *, tolerance: float = 0.02, 
     at 80 Hz it is 1.4 % at 1 kHz, 0.34 % at 2 kHz, 0.085 % at 4 kHz for EN 12299).
     """
     _params(standard)
-    fs = float(fs)
-    if not (math.isfinite(fs) and fs > 2.0 * f_check):
-        raise ValueError(f"sample rate fs = {fs!r} Hz must be finite and > 2·f_check = {2 * f_check:g} Hz")
+    fs = number("sample rate fs (twice f_check at least)", fs, "Hz", low=2.0 * f_check)
     p = _params(standard)
     if not fs > 2.0 * p["f2"]:
         raise ValueError(f"sample rate fs = {fs!r} Hz must exceed twice the band limit f2 = {p['f2']:g} Hz")
@@ -154,10 +152,8 @@ def en12299_comfort(weighted, fs: float, window_s: float = 5.0) -> ComfortIndex:
     a = np.asarray(weighted, dtype=float)
     if a.ndim != 1 or not np.all(np.isfinite(a)):
         raise ValueError("weighted acceleration must be a 1-D array of finite values")
-    if not (math.isfinite(fs) and fs > 0):
-        raise ValueError(f"sample rate fs = {fs!r} Hz must be finite and > 0")
-    if not (math.isfinite(window_s) and window_s > 0):
-        raise ValueError(f"window_s = {window_s!r} s must be finite and > 0")
+    fs = positive("sample rate fs", fs, "Hz")
+    window_s = positive("window_s", window_s, "s")
     m = int(round(window_s * fs))
     nw = a.size // m if m > 0 else 0
     if nw < 1:

@@ -1,8 +1,8 @@
 """Frequency response of any :class:`~carriage.linear.LinearModel` to the track.
 
 Conventions: ω [rad/s]; z_j(t) = Re(z̄_j e^{iωt}); a harmonic track z(ξ) = Z cos(2πξ/Λ) at
-speed V [m/s] gives z̄_j = Z e^{iω s_j/V} with s_j the axle's offset ahead of the vehicle
-centre. Displacement FRFs are per metre of track amplitude (m/m); acceleration FRFs are
+speed V gives z̄_j = Z e^{iω s_j/V} with s_j the axle's offset ahead of the vehicle centre.
+Speeds in the API are km/h (keyword ``speed_kmh``), as on the command line. Displacement FRFs are per metre of track amplitude (m/m); acceleration FRFs are
 −ω² times the displacement ones ((m/s²)/m).
 
 The track-independent part, the receptance of outputs to each wheelset, is computed once
@@ -12,50 +12,52 @@ per frequency (:func:`wheelset_response`); a speed only enters as the phases
 
 from __future__ import annotations
 
-import math
+from dataclasses import dataclass
 
 import numpy as np
 
+from .atomic import write_csv
 from .linear import LinearModel
-from .modes import state_space_eig
+from .validate import array, number
 
 _CHUNK_BYTES = 64 * 2**20  # memory cap of one batched solve
+DIRECT_MAX_DOF = 20
+"""method="auto" solves directly up to this many coordinates and sums modes above: at 10 DOF
+a batched solve is cheapest; at the full model's ~120 DOF the modal sum is ~30× faster and
+agrees to ~1e-9 (benchmarks/bench_full.py)."""
+METHODS = ("auto", "direct", "modal")
 
 
 def as_omega(freq_hz) -> np.ndarray:
     """Angular frequencies [rad/s] of frequencies [Hz]; rejects non-finite or negative ones."""
-    f = np.atleast_1d(np.asarray(freq_hz, dtype=float))
-    if f.ndim != 1 or not np.all(np.isfinite(f)) or np.any(f < 0):
-        raise ValueError("frequencies must be a 1-D array of finite values >= 0 Hz")
-    return 2 * np.pi * f
+    return 2 * np.pi * array("frequencies freq_hz", freq_hz, "Hz")
 
 
-def output_rows(model: LinearModel, points) -> np.ndarray:
-    """(p, n) rows for a list of named points (see :meth:`LinearModel.point_rows`) or rows."""
-    if isinstance(points, np.ndarray) and points.ndim == 2:
-        return points
-    if isinstance(points, (str, float, int)):
-        points = [points]
-    return np.array([model.point_rows(p) for p in points])
+def choose_method(model: LinearModel, method: str = "auto") -> str:
+    """"direct" or "modal" for ``method`` ("auto": by :data:`DIRECT_MAX_DOF`)."""
+    if method not in METHODS:
+        raise ValueError(f"method = {method!r} must be one of {METHODS}")
+    if method == "auto":
+        return "direct" if model.n <= DIRECT_MAX_DOF else "modal"
+    return method
 
 
-def wheelset_response(model: LinearModel, omega, rows=None, method: str = "direct") -> np.ndarray:
+def wheelset_response(model: LinearModel, omega, rows=None, method: str = "auto") -> np.ndarray:
     """Transfer from each wheelset's displacement to the outputs, (nf, p, 4) complex.
 
     rows: (p, n) output rows; None gives all n coordinates.
-    method: "direct" solves (−ω²M + iωC + K) X = iωP + R at every ω, batched;
-    "modal" sums the state-space modes (one eigen-decomposition, then O(p·n) per ω).
+    method: "direct" solves (−ω²M + iωC + K) X = iωP + R at every ω, batched; "modal" sums
+    the state-space modes (one eigen-decomposition, then O(p·n) per ω); "auto" picks by size.
     """
     omega = np.asarray(omega, dtype=float)
     n = model.n
     rows = np.eye(n) if rows is None else np.asarray(rows, dtype=float)
-    if rows.ndim != 2 or rows.shape[1] != n or rows.shape[0] == 0:
-        raise ValueError(f"rows of shape {rows.shape} must be (p, n) = (p >= 1, {n}) output rows "
-                         f"over the model's {n} coordinates")
-    if method == "modal":
+    if rows.ndim != 2:
+        raise ValueError(f"rows of shape {rows.shape} must be (p, n) = (p >= 1, {n}) output rows over the "
+                         f"model's {n} coordinates")
+    rows = model.output_rows(rows)[0]
+    if choose_method(model, method) == "modal":
         return _modal_response(model, omega, rows)
-    if method != "direct":
-        raise ValueError(f"method = {method!r} must be 'direct' or 'modal'")
     out = np.empty((omega.size, rows.shape[0], 4), dtype=complex)
     chunk = max(1, int(_CHUNK_BYTES // (16 * n * (n + 4))))
     M, C, K, P, R = model.M, model.C, model.K, model.P, model.R
@@ -71,15 +73,13 @@ def wheelset_response(model: LinearModel, omega, rows=None, method: str = "direc
 
 
 def _modal_response(model: LinearModel, omega, rows) -> np.ndarray:
-    lam, V = state_space_eig(model)
+    lam, V = model.eig()
     n = model.n
-    Minv_in = np.linalg.solve(model.M, np.hstack([model.R, model.P]))
-    B = np.vstack([np.zeros((n, 8)), Minv_in])
-    G = np.linalg.solve(V, B)  # modal inputs, (2n, 8)
+    G = np.linalg.solve(V, model.state_space().B)  # modal inputs, (2n, 8): [z, ż]
     Cv = rows @ V[:n]  # modal outputs, (p, 2n)
     s = 1j * omega[:, None]
     poles = 1.0 / (s - lam[None, :])  # (nf, 2n)
-    # x̂ = V diag(1/(s−λ)) V⁻¹ [0; M⁻¹(R + sP)] ẑ
+    # x̂ = V diag(1/(s−λ)) V⁻¹ B [1; s] ẑ
     GR, GP = G[:, :4], G[:, 4:]
     # optimize=True contracts pairwise through BLAS (10× faster for 2n ~ 300 modes)
     t0 = np.einsum("pk,fk,kj->fpj", Cv, poles, GR, optimize=True)
@@ -87,15 +87,15 @@ def _modal_response(model: LinearModel, omega, rows) -> np.ndarray:
     return t0 + t1
 
 
-def track_phases(model: LinearModel, omega, speed) -> np.ndarray:
-    """e^{iω s_j/V} for each wheelset: (nf, 4), or (nv, nf, 4) for an array of speeds [m/s].
+def track_phases(model: LinearModel, omega, speed_kmh) -> np.ndarray:
+    """e^{iω s_j/V} for each wheelset: (nf, 4), or (nv, nf, 4) for a 1-D array of speeds [km/h].
 
     V = 0 is allowed (all phases 1; the track is then a single wavelength-free input).
     """
     omega = np.asarray(omega, dtype=float)
-    v = np.asarray(speed, dtype=float)
-    if np.any(~np.isfinite(v)) or np.any(v < 0):
-        raise ValueError(f"speed V = {speed!r} m/s must be finite and >= 0")
+    v = np.asarray(speed_kmh, dtype=float)
+    array("speed_kmh", v if v.ndim else v[None], "km/h")
+    v = v / 3.6
     with np.errstate(divide="ignore", invalid="ignore"):
         delay = np.where(v[..., None] > 0, model.axle_offsets / np.where(v > 0, v, 1.0)[..., None], 0.0)
     angle = omega[..., :, None] * delay[..., None, :] if v.ndim else np.outer(omega, delay)
@@ -104,19 +104,73 @@ def track_phases(model: LinearModel, omega, speed) -> np.ndarray:
     return out
 
 
-def track_frf(model: LinearModel, freq_hz, speed, points, *, acceleration=False, method="direct"):
-    """FRF of the outputs to a harmonic track of unit amplitude at speed V [m/s], (nf, p).
+@dataclass(frozen=True, eq=False)
+class FrequencyResponse:
+    """FRF of output points to a harmonic track of unit amplitude at one speed.
 
-    points: named points or (p, n) rows; acceleration=True gives (m/s²)/m.
+    freq_hz (nf,) [Hz]; response (nf, p) complex, per metre of track amplitude: [m/m] for
+    "displacement", [(m/s²)/m] for "acceleration"; points (p,) labels; speed_kmh [km/h];
+    model: the model's name. Phase convention e^{+iωt}, relative to the track under the
+    vehicle centre. ``H["body-centre"]`` is one point's column.
     """
-    try:
-        V = float(speed) if np.ndim(speed) == 0 else math.nan
-    except (TypeError, ValueError):
-        V = math.nan
-    if not (math.isfinite(V) and V > 0):
-        raise ValueError(f"speed V = {speed!r} m/s must be finite and > 0, a single number, for a harmonic "
-                         "track (for several speeds use wheelset_response and track_phases)")
+
+    freq_hz: np.ndarray
+    response: np.ndarray
+    points: tuple[str, ...]
+    quantity: str
+    speed_kmh: float
+    model: str = ""
+
+    @property
+    def unit(self) -> str:
+        return "(m/s2)/m" if self.quantity == "acceleration" else "m/m"
+
+    @property
+    def magnitude(self) -> np.ndarray:
+        return np.abs(self.response)
+
+    @property
+    def phase_deg(self) -> np.ndarray:
+        return np.degrees(np.angle(self.response + 0.0))  # + 0.0: no phase of −0
+
+    def __getitem__(self, point) -> np.ndarray:
+        """The (nf,) column of a point, by label or index."""
+        if isinstance(point, str):
+            if point not in self.points:
+                raise KeyError(f"point {point!r} is not among {self.points}")
+            point = self.points.index(point)
+        return self.response[:, point]
+
+    def table(self) -> tuple[list[str], list[list[str]]]:
+        """(header, rows): frequency, then magnitude and phase [deg] per point, as text."""
+        header = ["frequency_hz"]
+        for p in self.points:
+            header += [f"{p}_abs [{self.unit}]", f"{p}_phase_deg"]
+        mag, ph = self.magnitude, self.phase_deg
+        rows = [[f"{f:.10g}"] + [x for k in range(len(self.points)) for x in (f"{mag[i, k]:.8e}", f"{ph[i, k]:.4f}")]
+                for i, f in enumerate(self.freq_hz)]
+        return header, rows
+
+    def to_csv(self, path) -> None:
+        """Write :meth:`table` as CSV, atomically."""
+        write_csv(path, *self.table())
+
+
+def track_frf(model: LinearModel, freq_hz, points="body-centre", *, speed_kmh, acceleration=False,
+              method="auto") -> FrequencyResponse:
+    """FRF of the outputs to a harmonic track of unit amplitude at ``speed_kmh`` (> 0).
+
+    points: see :meth:`LinearModel.output_rows`; acceleration=True gives (m/s²)/m.
+    """
+    V = number("speed_kmh", speed_kmh, "km/h") if np.ndim(speed_kmh) == 0 else None
+    if V is None:
+        raise ValueError(f"speed_kmh = {speed_kmh!r} km/h must be a single number > 0 for a harmonic track "
+                         "(for several speeds use wheelset_response and track_phases)")
     omega = as_omega(freq_hz)
-    H = wheelset_response(model, omega, output_rows(model, points), method=method)
+    rows, labels = model.output_rows(points)
+    H = wheelset_response(model, omega, rows, method=method)
     out = np.einsum("fpj,fj->fp", H, track_phases(model, omega, V))
-    return -(omega[:, None] ** 2) * out if acceleration else out
+    if acceleration:
+        out = -(omega[:, None] ** 2) * out
+    return FrequencyResponse(omega / (2 * np.pi), out, labels, "acceleration" if acceleration else "displacement",
+                             V, model.name)

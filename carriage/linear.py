@@ -8,16 +8,78 @@ Axle 1 is the leading one (under bogie 1, the front bogie). Every analysis takes
 
 from __future__ import annotations
 
+import math
+import numbers
 from dataclasses import dataclass, field, replace
 from typing import Callable, Mapping
 
 import numpy as np
+import scipy.linalg as sla
 
 RowMap = Callable[[np.ndarray], np.ndarray]
 """Maps positions (m,) [m] to output rows (m, n): row @ q is the vertical displacement [m]."""
 
 # Named output points, as functions of the model's geometry.
 POINTS = ("body-centre", "bogie1", "bogie2", "bar-centre")
+
+
+def _is_located(p) -> bool:
+    """("body", xc) or ("bars", x)."""
+    return (isinstance(p, tuple) and len(p) == 2 and p[0] in ("body", "bars")
+            and isinstance(p[1], numbers.Real) and not isinstance(p[1], bool))
+
+
+def resolve_point(point, geometry: Mapping[str, float], has_bars: bool, name: str = "the model"):
+    """(where, x [m], label) of one output point (see :meth:`LinearModel.output_rows`), checked
+    against the geometry ("lc", "lc1", "lc2" and, with bars, "l") — the one place points are
+    resolved, usable before a model is built."""
+    g = geometry
+    if isinstance(point, str):
+        named = {"body-centre": ("body", 0.5 * g["lc"]), "bogie1": ("body", g["lc1"]),
+                 "bogie2": ("body", g["lc2"]), "bar-centre": ("bars", 0.5 * g.get("l", math.nan))}
+        if point not in named:
+            raise ValueError(f"point = {point!r} must be one of {', '.join(POINTS)}, a body position xc in m, "
+                             "or ('body', xc) / ('bars', x)")
+        (where, x), label = named[point], point
+    elif _is_located(point):
+        where, x = point[0], float(point[1])
+        label = f"{where} x={x:g} m"
+    elif isinstance(point, numbers.Real) and not isinstance(point, bool):
+        where, x = "body", float(point)
+        label = f"body x={x:g} m"
+    else:
+        raise ValueError(f"point = {point!r} must be one of {', '.join(POINTS)}, a body position xc in m, "
+                         "or ('body', xc) / ('bars', x)")
+    if where == "bars" and not has_bars:
+        raise ValueError(f"point {label!r} needs bar coordinates; {name} has none")
+    length = g["lc"] if where == "body" else g["l"]
+    if not (math.isfinite(x) and 0.0 <= x <= length):
+        what = "body position xc" if where == "body" else "bar position x"
+        raise ValueError(f"{what} = {x!r} m must be in [0, {length:g}] m")
+    return where, x, label
+
+
+@dataclass(frozen=True, eq=False)
+class StateSpace:
+    """ẋ = A x + B u, x = [q, q̇], u = [z, ż] (the four wheelsets, axle 1 first)."""
+
+    A: np.ndarray  # (2n, 2n)
+    B: np.ndarray  # (2n, 8)
+    n: int
+
+    def outputs(self, rows: np.ndarray, quantity: str = "displacement") -> tuple[np.ndarray, np.ndarray]:
+        """(C, D) of y = C x + D u for output rows (p, n): "displacement" [m], "velocity" [m/s] or
+        "acceleration" [m/s²] (q̈ = M⁻¹(R z + P ż − K q − C q̇))."""
+        n = self.n
+        rows = np.asarray(rows, dtype=float)
+        zero = np.zeros((rows.shape[0], n))
+        if quantity == "displacement":
+            return np.hstack([rows, zero]), np.zeros((rows.shape[0], 8))
+        if quantity == "velocity":
+            return np.hstack([zero, rows]), np.zeros((rows.shape[0], 8))
+        if quantity == "acceleration":
+            return rows @ self.A[n:], rows @ self.B[n:]
+        raise ValueError(f"quantity = {quantity!r} must be 'displacement', 'velocity' or 'acceleration'")
 
 
 @dataclass(frozen=True, eq=False)
@@ -53,6 +115,7 @@ class LinearModel:
     line_density: Mapping[str, float]
     name: str = "model"
     info: Mapping[str, object] = field(default_factory=dict)
+    _cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self):
         n = self.M.shape[0]
@@ -78,38 +141,54 @@ class LinearModel:
     def has_bars(self) -> bool:
         return self.bar_rows is not None
 
-    def point_rows(self, point: str | float, where: str = "body") -> np.ndarray:
-        """Output row (n,) for a named point or a position [m] on the body or the bars.
+    # --- outputs --------------------------------------------------------------------------
+    def output_rows(self, points) -> tuple[np.ndarray, tuple[str, ...]]:
+        """(rows (p, n), labels) of the vertical displacement [m] at ``points``.
 
-        Named points: "body-centre" (xc = lc/2), "bogie1" / "bogie2" (body above xc = lc1 /
-        lc2), "bar-centre" (x = l/2). A number is xc on the body (``where="body"``) or x on
-        the bars (``where="bars"``).
+        A point is a name of :data:`POINTS` ("body-centre": xc = lc/2; "bogie1" / "bogie2": the
+        body above xc = lc1 / lc2; "bar-centre": x = l/2), a body position xc [m] from the
+        body's rear end, or ("body", xc) / ("bars", x) with x [m] from the bars' rear end.
+        ``points`` is one point, a list of them, or a (p, n) array of rows (labels "row 1", …).
         """
-        g = self.geometry
-        if isinstance(point, str):
-            if point == "body-centre":
-                return self.body_rows(np.array([0.5 * g["lc"]]))[0]
-            if point == "bogie1":
-                return self.body_rows(np.array([g["lc1"]]))[0]
-            if point == "bogie2":
-                return self.body_rows(np.array([g["lc2"]]))[0]
-            if point == "bar-centre":
-                if not self.has_bars:
-                    raise ValueError(f"point 'bar-centre' needs bar coordinates; {self.name} has none")
-                return self.bar_rows(np.array([0.5 * g["l"]]))[0]
-            raise ValueError(f"point = {point!r} must be one of {POINTS} or a position in m")
-        x = float(point)
-        if where == "body":
-            if not 0.0 <= x <= g["lc"]:
-                raise ValueError(f"body position xc = {x!r} m must be in [0, {g['lc']}]")
-            return self.body_rows(np.array([x]))[0]
-        if where == "bars":
-            if not self.has_bars:
-                raise ValueError(f"bar position needs bar coordinates; {self.name} has none")
-            if not 0.0 <= x <= g["l"]:
-                raise ValueError(f"bar position x = {x!r} m must be in [0, {g['l']}]")
-            return self.bar_rows(np.array([x]))[0]
-        raise ValueError(f"where = {where!r} must be 'body' or 'bars'")
+        if isinstance(points, np.ndarray) and points.ndim == 2:
+            if points.shape[1] != self.n or points.shape[0] == 0:
+                raise ValueError(f"rows of shape {points.shape} must be (p, n) = (p >= 1, {self.n}) output "
+                                 f"rows over the model's {self.n} coordinates")
+            return np.asarray(points, dtype=float), tuple(f"row {i + 1}" for i in range(points.shape[0]))
+        if isinstance(points, (str, numbers.Real)) or _is_located(points):
+            points = [points]
+        rows, labels = [], []
+        for p in points:
+            row, label = self._point(p)
+            rows.append(row)
+            labels.append(label)
+        if not rows:
+            raise ValueError("points must name at least one output point")
+        return np.array(rows), tuple(labels)
+
+    def _point(self, point) -> tuple[np.ndarray, str]:
+        where, x, label = resolve_point(point, self.geometry, self.has_bars, self.name)
+        rows = self.body_rows if where == "body" else self.bar_rows
+        return rows(np.array([x]))[0], label
+
+    # --- state space ----------------------------------------------------------------------
+    def state_space(self) -> "StateSpace":
+        """ẋ = A x + B u with x = [q, q̇] (2n) and u = [z, ż] (8): the wheelset displacements [m]
+        and velocities [m/s]. Computed once per model; every time and frequency analysis uses it."""
+        if "ss" not in self._cache:
+            n = self.n
+            MiK, MiC = np.linalg.solve(self.M, self.K), np.linalg.solve(self.M, self.C)
+            A = np.block([[np.zeros((n, n)), np.eye(n)], [-MiK, -MiC]])
+            B = np.vstack([np.zeros((n, 8)), np.linalg.solve(self.M, np.hstack([self.R, self.P]))])
+            self._cache["ss"] = StateSpace(A, B, n)
+        return self._cache["ss"]
+
+    def eig(self) -> tuple[np.ndarray, np.ndarray]:
+        """Eigenvalues λ (2n,) [rad/s] and eigenvectors (2n, 2n) of the state matrix A, computed
+        once per model and shared by damped modes, the modal FRF and the ride grid."""
+        if "eig" not in self._cache:
+            self._cache["eig"] = sla.eig(self.state_space().A)
+        return self._cache["eig"]
 
     def undamped(self) -> "LinearModel":
         """The same model without damping: C = 0 and P = 0 (the track's velocity input is

@@ -16,6 +16,7 @@ import scipy.linalg as sla
 
 from .beam import FreeFreeModes
 from .linear import LinearModel
+from .validate import positive
 
 _PART_NAMES = {"body": "carriage body", "bars": "bars"}
 _PROJECTION_MODES = 12  # free-free bending shapes used to name a beam's deformation
@@ -60,6 +61,8 @@ class Modes:
 def undamped_modes(model: LinearModel, below_hz: float | None = None) -> Modes:
     """Solutions of K φ = ω² M φ, sorted by frequency; only those below ``below_hz`` [Hz]
     when given (labelling the hundreds of high modes of a fine mesh costs seconds)."""
+    if below_hz is not None:
+        below_hz = positive("below_hz", below_hz, "Hz")
     w2, phi = sla.eigh(model.K, model.M)
     freq = np.sqrt(np.clip(w2, 0.0, None)) / (2 * np.pi)
     if below_hz is not None:
@@ -75,7 +78,7 @@ def damped_modes(model: LinearModel) -> Modes:
     damping on the high modes of a fine mesh, far above the band); they are left out and
     counted in ``Modes.overdamped`` (pairs).
     """
-    lam, vec = state_space_eig(model)
+    lam, vec = model.eig()
     n = model.n
     oscillating = lam.imag > 1e-9 * np.maximum(np.abs(lam), 1.0)
     real = np.abs(lam.imag) <= 1e-9 * np.maximum(np.abs(lam), 1.0)
@@ -83,20 +86,6 @@ def damped_modes(model: LinearModel) -> Modes:
     mag = np.abs(lam_k)
     out = _finish(model, mag / (2 * np.pi), -lam_k.real / mag, phi)
     return replace(out, overdamped=int(real.sum()) // 2)
-
-
-def state_space_eig(model: LinearModel):
-    """Eigenvalues λ (2n,) [rad/s] and eigenvectors (2n, 2n) of x = [q, q̇]."""
-    A = state_matrix(model)
-    return sla.eig(A)
-
-
-def state_matrix(model: LinearModel) -> np.ndarray:
-    """A of ẋ = A x for x = [q, q̇] (inputs held at zero)."""
-    n = model.n
-    MiK = np.linalg.solve(model.M, model.K)
-    MiC = np.linalg.solve(model.M, model.C)
-    return np.block([[np.zeros((n, n)), np.eye(n)], [-MiK, -MiC]])
 
 
 def _finish(model, freq, zeta, phi) -> Modes:

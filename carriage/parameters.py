@@ -15,6 +15,7 @@ from functools import cached_property
 from typing import Literal
 
 from .beam import FreeFreeModes
+from .validate import number, positive
 
 
 class Variant(str, Enum):
@@ -31,19 +32,13 @@ class Variant(str, Enum):
 
 ModalValues = Literal["table", "integrated"]
 
-
-def _check(name: str, value, *, low: float = 0.0, inclusive: bool = False, high: float = math.inf):
-    """Raise ValueError naming ``name`` unless ``value`` is a finite number in (low, high)."""
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        v = math.nan  # not a number: the range message below
-    ok_low = v >= low if inclusive else v > low
-    if not (math.isfinite(v) and ok_low and v < high):
-        lo = "[" if inclusive else "("
-        hi = "∞)" if high == math.inf else f"{high:g})"
-        raise ValueError(f"{name} = {value!r} must be finite and in {lo}{low:g}, {hi}")
-    return v
+UNITS = {
+    "mc": "kg", "Jc": "kg m²", "EcIc": "N m²", "lc": "m", "lc1": "m", "lc2": "m", "mb": "kg", "Jb": "kg m²",
+    "ab": "m", "hc": "m", "hb": "m", "kzc": "N/m", "czc": "N s/m", "kxc": "N/m", "cxc": "N s/m", "kzb": "N/m",
+    "czb": "N s/m", "mmc": "kg", "kmc": "N/m", "cmc": "N s/m",
+    "E": "Pa", "d": "m", "rho": "kg/m", "l1": "m", "l2": "m", "h": "m", "mm": "kg", "km": "N/m", "cm": "N s/m",
+}
+"""The unit of every numeric parameter of :class:`Carriage` and :class:`Bars` (SI)."""
 
 
 @dataclass(frozen=True)
@@ -74,7 +69,7 @@ class Carriage:
 
     def __post_init__(self):
         for f in fields(self):
-            _check(f.name, getattr(self, f.name))
+            positive(f.name, getattr(self, f.name), UNITS[f.name])
         if not self.lc2 < self.lc1 < self.lc:
             raise ValueError(
                 f"secondary suspensions lc2 = {self.lc2!r} m, lc1 = {self.lc1!r} m must satisfy "
@@ -129,9 +124,9 @@ class Bars:
 
     def __post_init__(self):
         for name in ("E", "d", "rho", "l1", "l2", "h", "mm", "km", "cm"):
-            _check(name, getattr(self, name))
+            positive(name, getattr(self, name), UNITS[name])
         if self.length is not None:
-            _check("bar length l", self.length)
+            positive("bar length l", self.length, "m")
         if not self.l1 > self.l2:
             raise ValueError(f"bar supports l1 = {self.l1!r} m, l2 = {self.l2!r} m must satisfy l1 > l2")
         if not math.isclose(self.l, self.l1 - self.l2, rel_tol=1e-9):
@@ -187,13 +182,8 @@ class Fastening:
     K: float = math.inf
 
     def __post_init__(self):
-        _check("fastening vertical stiffness kz", self.kz)
-        try:
-            v = float(self.K)
-        except (TypeError, ValueError):
-            v = math.nan
-        if not (v > 0) or math.isnan(v):
-            raise ValueError(f"fastening stiffness ratio K = kx/k = {self.K!r} must be in (0, ∞]")
+        positive("fastening vertical stiffness kz", self.kz, "N/m")
+        number("fastening stiffness ratio K = kx/k", self.K, high=math.inf, high_inclusive=True)
 
 
 @dataclass(frozen=True)
@@ -234,6 +224,16 @@ class Vehicle:
                 )
 
     # --- derived values -------------------------------------------------------------
+    @property
+    def geometry(self) -> dict[str, float]:
+        """Named lengths [m] of :class:`carriage.linear.LinearModel`: "lc", "lc1", "lc2" and, with
+        bars (either bar variant), "l", "l1", "l2"."""
+        c, b = self.carriage, self.bars
+        g = {"lc": c.lc, "lc1": c.lc1, "lc2": c.lc2}
+        if self.variant is not Variant.NONE:
+            g.update(l=b.l, l1=b.l1, l2=b.l2)
+        return g
+
     @property
     def Jc(self) -> float:
         """Body pitch inertia used [kg m²]."""
@@ -301,7 +301,7 @@ class Vehicle:
     # --- convenience constructors ----------------------------------------------------
     def with_bar_length(self, l: float) -> "Vehicle":
         """Bars of length l, supports symmetric about the body centre (MODEL.md §5)."""
-        _check("bar length l", l)
+        positive("bar length l", l, "m")
         mid = 0.5 * self.carriage.lc
         if not l < self.carriage.lc:
             raise ValueError(f"bar length l = {l!r} m must be shorter than the body, lc = {self.carriage.lc!r} m")

@@ -21,51 +21,14 @@ import numpy as np
 import scipy.linalg as sla
 from scipy import integrate, signal
 
+from .atomic import write_csv
 from .comfort import ComfortIndex, check_standard, en12299_comfort, wb_magnitude, wb_weight
 from .frf import _CHUNK_BYTES, track_phases, wheelset_response
 from .linear import LinearModel
-from .modes import state_matrix
 from .track import _band, check_level, track_psd_time
-from .validate import integer
+from .validate import array, integer, positive
 
 MAX_GRID = 2_000_000  # frequency points of one sweep
-
-
-# --- output points ---------------------------------------------------------------------------
-def point_rows(model: LinearModel, points):
-    """(rows (p, n), labels) for points: a name ("body-centre", "bogie1", "bogie2",
-    "bar-centre"), a body position xc [m], or ("bars", x) / ("body", xc); or a list of them."""
-    def single(p):
-        return (isinstance(p, tuple) and len(p) == 2 and p[0] in ("body", "bars")
-                and isinstance(p[1], (int, float)))
-
-    if isinstance(points, (str, float, int)) or single(points):
-        points = [points]
-    rows, labels = [], []
-    for p in points:
-        if single(p):
-            where, x = p
-            rows.append(model.point_rows(float(x), where=where))
-            labels.append(f"{where} x={float(x):g} m")
-        else:
-            rows.append(model.point_rows(p))
-            labels.append(p if isinstance(p, str) else f"body x={float(p):g} m")
-    if not rows:
-        raise ValueError("points must name at least one output point")
-    return np.array(rows), tuple(labels)
-
-
-def _speeds(speeds_kmh) -> np.ndarray:
-    v = np.atleast_1d(np.asarray(speeds_kmh, dtype=float))
-    if v.ndim != 1 or v.size == 0 or np.any(~np.isfinite(v)) or np.any(v < 0):
-        raise ValueError(f"speeds_kmh = {speeds_kmh!r} must be a non-empty 1-D array of finite speeds >= 0 km/h")
-    return v
-
-
-def _method(model: LinearModel, method: str) -> str:
-    if method == "auto":
-        return "direct" if model.n <= 20 else "modal"
-    return method
 
 
 # --- frequency grid ----------------------------------------------------------------------------
@@ -74,7 +37,7 @@ def damped_peaks(model: LinearModel, band_hz) -> list[tuple[float, float]]:
     the band; ValueError if one of them is undamped or unstable (ζ ≤ 1e-9), since its
     response to a random track is unbounded."""
     f_lo, f_hi = band_hz
-    lam = sla.eigvals(state_matrix(model))
+    lam = sla.eigvals(model.state_space().A)
     lam = lam[lam.imag > 0]
     out = []
     for f, z in zip(np.abs(lam) / (2 * np.pi), -lam.real / np.abs(lam)):
@@ -89,7 +52,7 @@ def damped_peaks(model: LinearModel, band_hz) -> list[tuple[float, float]]:
     return out
 
 
-def frequency_grid(model: LinearModel, band_hz, speeds_ms, *, points_per_width: int = 48,
+def frequency_grid(model: LinearModel, band_hz, speeds_kmh, *, points_per_width: int = 48,
                    points_per_period: int = 24) -> np.ndarray:
     """Integration grid [Hz] over the band that resolves every feature of the integrand.
 
@@ -103,7 +66,7 @@ def frequency_grid(model: LinearModel, band_hz, speeds_ms, *, points_per_width: 
     (:func:`damped_peaks`).
     """
     f_lo, f_hi = band_hz
-    v = np.asarray(speeds_ms, dtype=float)
+    v = array("speeds_kmh", speeds_kmh, "km/h") / 3.6
     vpos = v[v > 0]
     spread = float(np.ptp(model.axle_offsets))
     df = 0.02
@@ -154,11 +117,34 @@ class RideValues:
     standard: str
     freq_hz: np.ndarray
 
-    def as_records(self, point: int = 0) -> list[dict]:
+    UNITS = {"speed_kmh": "km/h", "rms_acceleration": "m/s2", "weighted_rms": "m/s2", "comfort_index": "-"}
+
+    def _column(self, point) -> int:
+        if isinstance(point, str):
+            if point not in self.points:
+                raise KeyError(f"point {point!r} is not among {self.points}")
+            return self.points.index(point)
+        return int(point)
+
+    def as_records(self, point=0) -> list[dict]:
+        """[{"speed_kmh", "rms_acceleration", "comfort_index"}, …] of one point (label or index)."""
+        k = self._column(point)
         return [
             {"speed_kmh": float(v), "rms_acceleration": float(a), "comfort_index": float(n)}
-            for v, a, n in zip(self.speed_kmh, self.rms_acceleration[:, point], self.comfort_index[:, point])
+            for v, a, n in zip(self.speed_kmh, self.rms_acceleration[:, k], self.comfort_index[:, k])
         ]
+
+    def table(self) -> tuple[list[str], list[list[str]]]:
+        """(header, rows) as text: one row per (speed, point), units in the header."""
+        header = ["point"] + [f"{k} [{u}]" for k, u in self.UNITS.items()]
+        rows = [[p, f"{v:g}", f"{self.rms_acceleration[i, k]:.8e}", f"{self.weighted_rms[i, k]:.8e}",
+                 f"{self.comfort_index[i, k]:.6f}"]
+                for k, p in enumerate(self.points) for i, v in enumerate(self.speed_kmh)]
+        return header, rows
+
+    def to_csv(self, path) -> None:
+        """Write :meth:`table` as CSV, atomically."""
+        write_csv(path, *self.table())
 
 
 def spectral_ride(
@@ -174,28 +160,26 @@ def spectral_ride(
 ) -> RideValues:
     """Spectral r.m.s. acceleration and comfort index N = 6 aw for each speed and point.
 
-    points: see :func:`point_rows`; speeds_kmh (nv,) ≥ 0 (V = 0 gives exact zeros);
+    points: see :meth:`LinearModel.output_rows`; speeds_kmh (nv,) ≥ 0 (V = 0 gives exact zeros);
     band_hz: integration band [Hz]; level: ORE B176 "low" / "high"; standard: Wb set;
     n_freq: None for the adaptive grid of :func:`frequency_grid`, or the number of points of
-    a uniform grid over the band; method: of :func:`carriage.frf.wheelset_response`, or
-    "auto": "direct" up to 20 coordinates, "modal" above (same values to ~1e-9; for the
-    121-coordinate full model 25× faster).
+    a uniform grid over the band; method: of :func:`carriage.frf.wheelset_response`.
     Simpson's rule in ω on the grid.
     """
     f_lo, f_hi = _band(band_hz)
-    v_kmh = _speeds(speeds_kmh)
-    rows, labels = point_rows(model, points)
+    v_kmh = array("speeds_kmh", speeds_kmh, "km/h")
+    rows, labels = model.output_rows(points)
     check_level(level)
     check_standard(standard)
     v = v_kmh / 3.6
     if n_freq is None:
-        f = frequency_grid(model, (f_lo, f_hi), v)
+        f = frequency_grid(model, (f_lo, f_hi), v_kmh)
     else:
         n = integer("n_freq", n_freq, 2)
         damped_peaks(model, (f_lo, f_hi))  # the undamped-mode check of the adaptive grid
         f = np.linspace(f_lo, f_hi, n)
     w = 2 * np.pi * f
-    H = wheelset_response(model, w, rows, method=_method(model, method))  # (nf, p, 4), once
+    H = wheelset_response(model, w, rows, method=method)  # (nf, p, 4), once
     wb2 = wb_magnitude(f, standard) ** 2
     ms = np.zeros((v.size, rows.shape[0]))
     msw = np.zeros_like(ms)
@@ -203,7 +187,7 @@ def spectral_ride(
     chunk = max(1, int(_CHUNK_BYTES // (16 * f.size * 4)))
     for a in range(0, pos.size, chunk):
         idx = pos[a : a + chunk]
-        vv = v[idx]
+        vv = v_kmh[idx]
         ph = track_phases(model, w, vv)  # (nvc, nf, 4)
         Hv = np.einsum("fpj,vfj->vfp", H, ph)
         G = track_psd_time(w, vv, level)  # (nvc, nf)
@@ -243,12 +227,7 @@ def time_ride(acceleration, fs: float, *, standard: str = "EN12299", window_s: f
     (start-up transient of vehicle and filter) are then dropped from every quantity. The
     r.m.s. values use the whole remaining record; EN 12299's windows only whole windows.
     """
-    try:
-        fs = float(fs)
-    except (TypeError, ValueError):
-        raise ValueError(f"sample rate fs = {fs!r} Hz must be a finite number > 0") from None
-    if not (math.isfinite(fs) and fs > 0):
-        raise ValueError(f"sample rate fs = {fs!r} Hz must be finite and > 0")
+    fs = positive("sample rate fs", fs, "Hz")
     a = np.asarray(acceleration, dtype=float)
     if a.ndim != 1 or not np.all(np.isfinite(a)):
         raise ValueError("acceleration must be a 1-D array of finite values")
@@ -281,47 +260,42 @@ def _harmonic_sum(coef: np.ndarray, harmonic: np.ndarray, d_omega: float, t: np.
     return out
 
 
-def steady_state_response(model: LinearModel, track, speed: float, t, points="body-centre", *,
+def steady_state_response(model: LinearModel, track, t, points="body-centre", *, speed_kmh: float,
                           quantity: str = "acceleration", method: str = "auto") -> np.ndarray:
-    """Exact steady-state response (nt, p) of the model on a periodic track at speed V [m/s].
+    """Exact steady-state response (nt, p) of the model on a periodic track at times t [s].
 
     track: a :class:`~carriage.track.TrackRealisation` (period L); axle j is at
-    ξ_j = V t + s_j. quantity: "acceleration" [m/s²] or "displacement" [m].
+    ξ_j = V t + s_j, V = ``speed_kmh``/3.6. quantity: "acceleration" [m/s²] or "displacement" [m].
     """
-    V = float(speed)
-    if not (math.isfinite(V) and V > 0):
-        raise ValueError(f"speed V = {speed!r} m/s must be finite and > 0")
+    V = positive("speed_kmh", speed_kmh, "km/h") / 3.6
     if quantity not in ("acceleration", "displacement"):
         raise ValueError(f"quantity = {quantity!r} must be 'acceleration' or 'displacement'")
-    rows, _ = point_rows(model, points)
+    rows, _ = model.output_rows(points)
     w = V * track.wavenumber
-    H = wheelset_response(model, w, rows, method=_method(model, method))
-    Ht = np.einsum("fpj,fj->fp", H, track_phases(model, w, V))
+    H = wheelset_response(model, w, rows, method=method)
+    Ht = np.einsum("fpj,fj->fp", H, track_phases(model, w, 3.6 * V))
     if quantity == "acceleration":
         Ht = -(w**2)[:, None] * Ht
     coef = track.coefficients[:, None] * Ht
     return _harmonic_sum(coef, track.harmonic, V * track.d_wavenumber, t)
 
 
-def wheelset_inputs(model: LinearModel, track, speed: float, t):
-    """Wheelset displacements z (nt, 4) [m] and velocities ż = V·slope (nt, 4) [m/s]."""
-    xi = speed * np.asarray(t, dtype=float)[:, None] + np.asarray(model.axle_offsets)[None, :]
-    return track.elevation(xi), speed * track.slope(xi)
+def wheelset_inputs(model: LinearModel, track, t, *, speed_kmh: float):
+    """Wheelset displacements z (nt, 4) [m] and velocities ż = V·slope (nt, 4) [m/s] at times t [s]."""
+    V = positive("speed_kmh", speed_kmh, "km/h") / 3.6
+    xi = V * np.asarray(t, dtype=float)[:, None] + np.asarray(model.axle_offsets)[None, :]
+    return track.elevation(xi), V * track.slope(xi)
 
 
 def lsim_response(model: LinearModel, t, z, zdot, points="body-centre") -> np.ndarray:
     """Acceleration (nt, p) [m/s²] from rest (q = q̇ = 0 at t[0]) for sampled inputs z, ż (nt, 4).
 
-    State [q, q̇] (A of :func:`carriage.modes.state_matrix`), inputs [z, ż] interpolated
-    linearly between samples (scipy lsim); q̈ = M⁻¹(−K q − C q̇ + R z + P ż).
+    State space of :meth:`LinearModel.state_space`, inputs [z, ż] interpolated linearly between
+    samples (scipy lsim).
     """
-    rows, _ = point_rows(model, points)
-    n = model.n
-    A = state_matrix(model)
-    Mi_in = np.linalg.solve(model.M, np.hstack([model.R, model.P]))  # M⁻¹[R, P], (n, 8)
-    B = np.vstack([np.zeros((n, 8)), Mi_in])
-    Cq = rows @ A[n:]  # q̈ rows of the state derivative
-    D = rows @ Mi_in
+    rows, _ = model.output_rows(points)
+    ss = model.state_space()
+    Cq, D = ss.outputs(rows, "acceleration")
     u = np.hstack([np.asarray(z, float), np.asarray(zdot, float)])
-    _, y, _ = signal.lsim((A, B, Cq, D), u, np.asarray(t, float) - t[0])
+    _, y, _ = signal.lsim((ss.A, ss.B, Cq, D), u, np.asarray(t, float) - t[0])
     return np.asarray(y).reshape(len(t), -1)

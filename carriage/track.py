@@ -26,6 +26,7 @@ import numpy as np
 from scipy.fft import irfft, next_fast_len
 
 from .reference import ORE_B176
+from .validate import array, integer, positive
 
 LEVELS = tuple(ORE_B176["A"])
 MAX_GRID_POINTS = 2**24  # cap of the interpolation grid (memory: 4 arrays of 8 B each)
@@ -56,14 +57,15 @@ def check_level(level: str) -> str:
     return level
 
 
-def track_psd_time(omega, speed, level: str = "low") -> np.ndarray:
-    """One-sided PSD in time G(ω) = S(ω/V)/V [m²/(rad/s)] seen at speed V > 0 [m/s].
+def track_psd_time(omega, speed_kmh, level: str = "low") -> np.ndarray:
+    """One-sided PSD in time G(ω) = S(ω/V)/V [m²/(rad/s)] seen at speed V > 0 (``speed_kmh``).
 
-    speed: one speed (result shaped like ω), or a 1-D array (nv,) of them (result (nv, *ω.shape)).
+    speed_kmh: one speed (result shaped like ω), or a 1-D array (nv,) of them (result (nv, *ω.shape)).
     """
-    v = np.asarray(speed, dtype=float)
-    if v.ndim > 1 or v.size == 0 or np.any(~np.isfinite(v)) or np.any(v <= 0):
-        raise ValueError(f"speed V = {speed!r} m/s must be finite and > 0 (one speed or a 1-D array)")
+    v = np.asarray(speed_kmh, dtype=float)
+    if v.ndim > 1:
+        raise ValueError(f"speed_kmh must be one speed or a 1-D array, not of shape {v.shape}")
+    v = array("speed_kmh", v if v.ndim else v[None], "km/h", low_inclusive=False).reshape(v.shape) / 3.6
     w = np.asarray(omega, dtype=float)
     if v.ndim == 0:
         return track_psd(w / float(v), level) / float(v)
@@ -213,12 +215,9 @@ def random_track(
     track bit for bit. For a record of duration T at speed V to be non-repeating, take
     L ≥ V T + (axle spread, 21.56 m for the paper's vehicle).
     """
-    L = float(period)
-    if not (math.isfinite(L) and L > 0):
-        raise ValueError(f"track period L = {period!r} m must be finite and > 0")
+    L = positive("track period L", period, "m")
     _level_constant(level)
-    if int(points_per_wavelength) != points_per_wavelength or points_per_wavelength < 4:
-        raise ValueError(f"points_per_wavelength = {points_per_wavelength!r} must be an integer >= 4")
+    integer("points_per_wavelength", points_per_wavelength, 4)
     w_lo, w_hi = wavenumber_band(band_hz, speed_kmh)
     dw = 2 * np.pi / L
     # harmonics whose cell [Ω_k − ΔΩ/2, Ω_k + ΔΩ/2] meets the band; each carries the part of

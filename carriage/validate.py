@@ -1,15 +1,89 @@
-"""Input checks shared by every package: a ValueError naming the parameter and its range."""
+"""Input checks shared by every package: a ValueError naming the parameter and its range.
+
+Every check runs before any work, and its message names the parameter, the value given, the
+unit and the allowed range, e.g. ``speed_kmh = -5.0 km/h must be a finite number in [0, ∞)``.
+"""
 
 from __future__ import annotations
+
+import math
+import numbers
+
+import numpy as np
+
+
+def _interval(low: float, high: float, low_inclusive: bool, high_inclusive: bool) -> str:
+    lo = ("[" if low_inclusive else "(") + ("−∞" if low == -math.inf else f"{low:g}")
+    hi = ("∞" if high == math.inf else f"{high:g}") + ("]" if high_inclusive else ")")
+    return f"{lo}, {hi}"
+
+
+def number(name: str, value, unit: str = "", *, low: float = 0.0, high: float = math.inf,
+           low_inclusive: bool = False, high_inclusive: bool = False) -> float:
+    """``value`` as a float if it is a real, finite number in the interval; else ValueError.
+
+    The default interval is (0, ∞): a positive number. Strings, booleans and complex numbers
+    are refused (``"34000"`` is a typo in a script, not a mass).
+    """
+    ok = isinstance(value, numbers.Real) and not isinstance(value, bool)
+    v = float(value) if ok else math.nan
+    infinite_ok = high == math.inf and high_inclusive  # e.g. a stiffness ratio K ∈ (0, ∞]
+    ok = ok and (math.isfinite(v) or (infinite_ok and v == math.inf))
+    ok = ok and (v >= low if low_inclusive else v > low) and (v <= high if high_inclusive else v < high)
+    if not ok:
+        u = f" {unit}" if unit else ""
+        raise ValueError(f"{name} = {value!r}{u} must be a {'' if infinite_ok else 'finite '}number in "
+                         f"{_interval(low, high, low_inclusive, high_inclusive)}")
+    return v
+
+
+def positive(name: str, value, unit: str = "") -> float:
+    """A finite number > 0."""
+    return number(name, value, unit)
+
+
+def non_negative(name: str, value, unit: str = "") -> float:
+    """A finite number >= 0."""
+    return number(name, value, unit, low_inclusive=True)
 
 
 def integer(name: str, value, low: int, high: int | None = None) -> int:
     """``value`` as an int if it is a whole number in [low, high] (high None: no upper bound)."""
     try:
-        ok = int(value) == value and value >= low and (high is None or value <= high)
+        ok = (not isinstance(value, (bool, str)) and int(value) == value and value >= low
+              and (high is None or value <= high))
     except (TypeError, ValueError, OverflowError):  # nan, inf, non-numbers
         ok = False
     if not ok:
         rng = f">= {low}" if high is None else f"in [{low}, {high}]"
         raise ValueError(f"{name} = {value!r} must be an integer {rng}")
     return int(value)
+
+
+def array(name: str, value, unit: str = "", *, low: float = 0.0, low_inclusive: bool = True,
+          ndim: int = 1, nonempty: bool = True) -> np.ndarray:
+    """A float array of ``ndim`` dimensions (scalars promoted for ndim 1), every entry finite and
+    above ``low`` (>= by default): e.g. frequencies [Hz] or speeds [km/h]. The message names the
+    first offending entry."""
+    u = f" {unit}" if unit else ""
+    rng = _interval(low, math.inf, low_inclusive, False)
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} = {_short(value)} must be an array of numbers in {rng}") from None
+    if ndim == 1:
+        a = np.atleast_1d(a)
+    if a.ndim != ndim or (nonempty and a.size == 0):
+        raise ValueError(f"{name} must be a {'non-empty ' if nonempty else ''}{ndim}-D array, "
+                         f"not of shape {a.shape}")
+    bad = ~np.isfinite(a) | ~(a >= low if low_inclusive else a > low)
+    if np.any(bad):
+        i = tuple(int(k) for k in np.argwhere(bad)[0])
+        where = f"[{', '.join(map(str, i))}]" if a.ndim else ""
+        raise ValueError(f"{name}{where} = {float(a[i])!r}{u} must be a finite number in {rng}")
+    return a
+
+
+def _short(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."

@@ -3,7 +3,7 @@
 API
 - ``build_linear(vehicle, body_elements=None, bar_elements=None, *, gravity=False)`` ->
   :class:`carriage.linear.LinearModel` from Exudyn's own linearisation (models.linearise).
-- ``simulate(vehicle, profile, speed, duration, *, step=DEFAULT_STEP, body_elements=None,
+- ``simulate(vehicle, profile, *, speed_kmh, duration_s, step_s=DEFAULT_STEP, body_elements=None,
   bar_elements=None, initial="rest"|"steady-state", fade=1.0, progress=False)`` ->
   :class:`Simulation` (models.timedomain); :class:`HarmonicProfile` for harmonic tracks.
 - ``python -m models modes [--variant …] [--body-elements N] [--bar-elements N]``.

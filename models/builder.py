@@ -44,6 +44,7 @@ import exudyn as exu
 import exudyn.itemInterface as ei
 
 from carriage.parameters import Variant, Vehicle
+from carriage.validate import positive
 
 from .mesh import bar_nodes, body_nodes
 
@@ -147,8 +148,7 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
     """
     if not isinstance(vehicle, Vehicle):
         raise ValueError(f"vehicle = {vehicle!r} must be a carriage.parameters.Vehicle")
-    if not (math.isfinite(body_axial_stiffness) and body_axial_stiffness > 0):
-        raise ValueError(f"body_axial_stiffness = {body_axial_stiffness!r} N must be finite and > 0")
+    positive("body_axial_stiffness", body_axial_stiffness, "N")
     v, c, b = vehicle, vehicle.carriage, vehicle.bars
     xb = body_nodes(v, body_elements)
     with_bars = v.variant is Variant.ABB

@@ -140,9 +140,6 @@ def linearise(fs: FullSystem) -> LinearModel:
     for i in range(2):
         for name, j in zip(("xb", "zb", "θb"), fs.bogie_q[i]):
             labels_all[int(j)] = f"{name}{i + 1}"
-    geometry = {"lc": c.lc, "lc1": c.lc1, "lc2": c.lc2}
-    if v.variant is not Variant.NONE:
-        geometry.update(l=v.bars.l, l1=v.bars.l1, l2=v.bars.l2)
     nb = fs.body_x.size - 1
     nr = 0 if fs.bar_x is None else fs.bar_x.size - 1
     return LinearModel(
@@ -153,7 +150,7 @@ def linearise(fs: FullSystem) -> LinearModel:
         bar_rows=bar_rows,
         components=components,
         bogie_rows=bogie_rows,
-        geometry=geometry,
+        geometry=v.geometry,
         line_density={"body": c.rho_c, **({"bars": 2 * v.bars.rho} if fs.bar_q is not None else {})},
         name=f"full ({v.variant.value}, {nb}+{nr} ANCF elements)",
         info={

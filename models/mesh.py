@@ -12,18 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from carriage.validate import integer
+
 DEFAULT_BODY_ELEMENTS = 24
 DEFAULT_BAR_ELEMENTS = 8
-
-
-def _count(name: str, value, low: int) -> int:
-    try:
-        n = int(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} = {value!r} must be an integer >= {low}") from None
-    if n != value or n < low:
-        raise ValueError(f"{name} = {value!r} must be an integer >= {low}")
-    return n
 
 
 def body_breakpoints(vehicle) -> np.ndarray:
@@ -45,7 +37,7 @@ def graded_nodes(breaks: np.ndarray, n: int, name: str = "elements") -> np.ndarr
     lengths = np.diff(breaks)
     nseg = lengths.size
     try:
-        n = _count(name, n, nseg)
+        n = integer(name, n, nseg)
     except ValueError:
         raise ValueError(f"{name} = {n!r} must be an integer >= {nseg} (one element at least between "
                          f"consecutive attachment points {np.round(breaks, 4).tolist()} m)") from None
@@ -74,5 +66,5 @@ def body_nodes(vehicle, n: int | None = None) -> np.ndarray:
 def bar_nodes(vehicle, n: int | None = None) -> np.ndarray:
     """Bar node positions x [m] (from the bar's rear end) for ``n`` uniform elements."""
     n = DEFAULT_BAR_ELEMENTS if n is None else n
-    n = _count("bar_elements", n, 1)
+    n = integer("bar_elements", n, 1)
     return np.linspace(0.0, vehicle.bars.l, n + 1)

@@ -43,6 +43,7 @@ import exudyn as exu
 import exudyn.itemInterface as ei
 
 from carriage.parameters import Vehicle
+from carriage.validate import non_negative, number, positive
 
 from .builder import FullSystem, axle_offsets, build_system
 from .linearise import linearise, reduction
@@ -69,11 +70,8 @@ class HarmonicProfile:
 
     def __post_init__(self):
         for name in ("amplitude", "wavelength"):
-            val = getattr(self, name)
-            if not (math.isfinite(val) and val > 0):
-                raise ValueError(f"profile {name} = {val!r} m must be finite and > 0")
-        if not math.isfinite(self.phase):
-            raise ValueError(f"profile phase = {self.phase!r} rad must be finite")
+            positive(f"profile {name}", getattr(self, name), "m")
+        number("profile phase", self.phase, "rad", low=-math.inf)
 
     def elevation(self, xi):
         return self.amplitude * np.cos(2 * np.pi * np.asarray(xi, dtype=float) / self.wavelength + self.phase)
@@ -109,16 +107,6 @@ def _fade(t, T):
     return w, dw
 
 
-def _check_positive(name, value, unit):
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} = {value!r} {unit} must be a number") from None
-    if not (math.isfinite(v) and v > 0):
-        raise ValueError(f"{name} = {value!r} {unit} must be finite and > 0")
-    return v
-
-
 def _points(fs: FullSystem):
     """(name, element, local position) of the output points."""
     c, b = fs.vehicle.carriage, fs.vehicle.bars
@@ -133,29 +121,28 @@ def _points(fs: FullSystem):
     return out
 
 
-def simulate(vehicle: Vehicle, profile, speed: float, duration: float, *, step: float = DEFAULT_STEP,
+def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, step_s: float = DEFAULT_STEP,
              body_elements=None, bar_elements=None, initial: str = "rest", fade: float = 1.0,
              progress: bool = False) -> Simulation:
-    """Run the full model over ``duration`` [s] at ``speed`` [m/s] on ``profile``.
+    """Run the full model over ``duration_s`` [s] at ``speed_kmh`` [km/h] on ``profile``.
 
     profile: any object with vectorised elevation(ξ) [m] and slope(ξ) [m/m].
     initial: "rest" (profile faded in over ``fade`` s; fade = 0 is a step input) or
     "steady-state" (harmonic profiles only; see the module docstring). progress: report to stderr.
     """
-    V = _check_positive("speed V", speed, "m/s")
-    T = _check_positive("duration", duration, "s")
-    h = _check_positive("step", step, "s")
+    V = positive("speed_kmh", speed_kmh, "km/h") / 3.6
+    T = positive("duration_s", duration_s, "s")
+    h = positive("step_s", step_s, "s")
     if h > T:
-        raise ValueError(f"step = {step!r} s must not exceed duration = {duration!r} s")
+        raise ValueError(f"step_s = {step_s!r} s must not exceed duration_s = {duration_s!r} s")
     if initial not in ("rest", "steady-state"):
         raise ValueError(f"initial = {initial!r} must be 'rest' or 'steady-state'")
     if not (hasattr(profile, "elevation") and hasattr(profile, "slope")):
         raise ValueError(f"profile = {profile!r} must have elevation(xi) and slope(xi) methods")
     if initial == "steady-state" and not (hasattr(profile, "amplitude") and hasattr(profile, "wavelength")):
         raise ValueError("initial = 'steady-state' needs a harmonic profile (amplitude, wavelength, phase)")
-    fade = float(fade)
-    if initial == "rest" and not (math.isfinite(fade) and fade >= 0):
-        raise ValueError(f"fade = {fade!r} s must be finite and >= 0")
+    if initial == "rest":
+        fade = non_negative("fade", fade, "s")
 
     fs = build_system(vehicle, body_elements, bar_elements)
     mbs = fs.mbs

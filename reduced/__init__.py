@@ -1,8 +1,20 @@
-"""The paper's reduced modal model, generalised to any number of bending modes.
+"""The paper's reduced modal model, generalised to any number of modes and other bases.
 
-``build(vehicle, body_modes=1, bar_modes=1)`` returns a :class:`carriage.linear.LinearModel`.
+``build(vehicle, body_modes=None, bar_modes=None, *, basis="modal", **options)`` returns a
+:class:`carriage.linear.LinearModel`: :func:`reduced.bases.make_bases` makes the bases,
+:func:`reduced.assembly.assemble` assembles the vehicle on them.
 """
 
-from .assembly import BASES, build
+from carriage.linear import LinearModel
+from carriage.parameters import Vehicle
 
-__all__ = ["BASES", "build"]
+from .assembly import assemble
+from .bases import BASES, make_bases
+
+
+def build(vehicle: Vehicle, body_modes=None, bar_modes=None, *, basis: str = "modal", **options) -> LinearModel:
+    """The reduced model of ``vehicle`` on the named basis (:data:`reduced.bases.BASES`)."""
+    return assemble(vehicle, *make_bases(vehicle, basis, body_modes, bar_modes, **options))
+
+
+__all__ = ["BASES", "assemble", "build", "make_bases"]

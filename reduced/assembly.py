@@ -1,4 +1,4 @@
-"""Assembly of the reduced model by the point-spring rule of MODEL.md §2.
+"""Assembly of the reduced model by the point-spring rule (docs/model.md §2).
 
 Every spring or damper joins two material points; the relative displacement of its ends is
 a row d over the coordinates q (and the wheelset inputs z); it adds k dᵀd to K, c dᵀd to C.
@@ -12,12 +12,8 @@ import numpy as np
 
 from carriage.linear import LinearModel
 from carriage.parameters import Variant, Vehicle
-from carriage.validate import integer
 
-from .basis import bar_basis, body_basis
-
-BASES = ("modal", "enriched")
-"""Names accepted by ``build(..., basis=...)``."""
+from .basis import Basis
 
 
 class _Springs:
@@ -55,39 +51,26 @@ def _model_name(variant: str, n: int, body_kinds, bar_kinds) -> str:
     return f"reduced ({variant}, {n} DOF: " + "; ".join(f"{p} {count(k)}" for p, k in parts.items()) + ")"
 
 
-def build(
-    vehicle: Vehicle, body_modes: int | None = None, bar_modes: int | None = None, *, basis: str = "modal",
-    body=None, bars=None, corrections: int | None = None,
-) -> LinearModel:
-    """The reduced model of ``vehicle`` with the given numbers of bending modes.
+def assemble(vehicle: Vehicle, body: Basis, bars: Basis | None = None) -> LinearModel:
+    """The reduced model of ``vehicle`` on the given bases (docs/model.md §2).
 
-    basis: "modal" (the paper's rigid + free-free modes; body_modes, bar_modes default 1);
-    "enriched" (:mod:`reduced.enriched`: body_modes free-free modes, default 2, plus
-    ``corrections`` static correction shapes, default 1 without bar coordinates and 2 with;
-    bars by Craig–Bampton with bar_modes clamped modes, default 2); ``body`` / ``bars``
-    replace the bases outright (any object with the interface of
-    :class:`reduced.basis.ModalBasis`).
+    body: the body's basis; bars: the bar pair's, required exactly when the variant has bar
+    coordinates (the new ABB model). Bases are made by :func:`reduced.bases.make_bases`, or
+    are any object with the :class:`reduced.basis.Basis` interface.
     """
-    # every count checked here, before any basis is built
-    if basis not in BASES:
-        raise ValueError(f"basis = {basis!r} must be one of {BASES}")
-    if corrections is not None and (basis != "enriched" or body is not None):
-        raise ValueError(f"corrections = {corrections!r} needs basis = 'enriched' without a given body basis")
-    enriched = basis == "enriched" and body is None
-    if enriched:
-        from .enriched import enriched_bases, enriched_counts
-
-        counts = enriched_counts(vehicle, body_modes, bar_modes, corrections)
-    else:
-        body_modes = integer("body_modes", 1 if body_modes is None else body_modes, 1)
-        bar_modes = integer("bar_modes", 1 if bar_modes is None else bar_modes, 1)
-    if enriched:
-        body, enriched_bars = enriched_bases(vehicle, *counts)
-        bars = bars if bars is not None else enriched_bars
+    with_bars = vehicle.variant.has_bar_dofs
+    for name, basis, length in (("body", body, vehicle.carriage.lc),
+                                ("bars", bars, vehicle.bars.l if with_bars else None)):
+        if length is None:
+            if basis is not None:
+                raise ValueError(f"bars basis given, but variant {vehicle.variant.value!r} has no bar coordinates")
+            continue
+        if not isinstance(basis, Basis):
+            raise ValueError(f"{name} = {basis!r} must be a basis (reduced.basis.Basis)")
+        if not abs(basis.length - length) <= 1e-9 * length:
+            raise ValueError(f"{name} basis of length {basis.length!r} m does not fit the vehicle's {name}, "
+                             f"{length!r} m long")
     v, c = vehicle, vehicle.carriage
-    body = body if body is not None else body_basis(v, body_modes)
-    with_bars = v.variant.has_bar_dofs
-    bars = (bars if bars is not None else bar_basis(v, bar_modes)) if with_bars else None
 
     nb = body.size
     nr = bars.size if with_bars else 0
@@ -169,9 +152,6 @@ def build(
         out[:, ir] = bars.shape(x)
         return out
 
-    geometry = {"lc": c.lc, "lc1": c.lc1, "lc2": c.lc2}
-    if v.variant is not Variant.NONE:
-        geometry.update(l=v.bars.l, l1=v.bars.l1, l2=v.bars.l2)
     # axles relative to the body centre, which the body coordinates refer to
     shift = c.centre - 0.5 * c.lc
     return LinearModel(
@@ -182,7 +162,7 @@ def build(
         bar_rows=bar_rows if with_bars else None,
         components=components,
         bogie_rows=bogie_rows,
-        geometry=geometry,
+        geometry=v.geometry,
         line_density={"body": c.rho_c, **({"bars": 2 * v.bars.rho} if with_bars else {})},
         name=_model_name(v.variant.value, n, body.kinds, bars.kinds if with_bars else None),
         info={"kinds": {"body": body.kinds, **({"bars": bars.kinds} if with_bars else {})}},

@@ -1,72 +1,53 @@
-"""Displacement bases of a uniform beam for the reduced model.
+"""What a displacement basis of a beam is, for the reduced model.
 
 A basis expands the vertical displacement of a beam of length l, u(x, t) = Φ(x) q(t), and
-knows its mass, stiffness and structural damping matrices. The modal basis is the paper's:
-rigid bounce 1, rigid pitch (x − l/2) and free-free bending modes Y_n(x).
+knows its mass, stiffness and structural damping matrices. Its first two coordinates are the
+rigid bounce (Φ = 1) and pitch (Φ = x − l/2), so that the vehicle's inertia choices apply to
+them. :class:`Basis` is the interface :func:`reduced.assemble` needs; the modal basis
+(:mod:`reduced.modal`), the enriched bases (:mod:`reduced.enriched`) and the Hermite-FE
+basis (:mod:`reduced.febeam`) implement it, and :mod:`reduced.bases` names them.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from carriage.beam import FreeFreeModes
 
-
-@dataclass(frozen=True, eq=False)
-class ModalBasis:
-    """Rigid modes and the first ``n`` free-free bending modes of a uniform beam.
-
-    mass: total mass [kg]; pitch_inertia [kg m²] about the centre; modal_mass,
-    modal_stiffness, modal_damping: (n,) of the bending modes [kg, N/m, N s/m];
-    prefix: name of the coordinates ("c" for the body, "" for the bars).
-    """
-
-    modes: FreeFreeModes
-    mass: float
-    pitch_inertia: float
-    modal_mass: np.ndarray
-    modal_stiffness: np.ndarray
-    modal_damping: np.ndarray
-    prefix: str = ""
+@runtime_checkable
+class Basis(Protocol):
+    """A displacement basis u(x) = Φ(x) q of a beam on [0, length] [m]."""
 
     @property
-    def length(self) -> float:
-        return self.modes.length
+    def length(self) -> float: ...
 
     @property
     def size(self) -> int:
-        return 2 + self.modes.n
+        """Number of coordinates (rigid bounce and pitch first)."""
 
     @property
     def labels(self) -> tuple[str, ...]:
-        p = self.prefix
-        return (f"z{p}", f"θ{p}") + tuple(f"T{p}{i + 1}" for i in range(self.modes.n))
+        """A coordinate name each ("zc", "θc", "Tc1", …)."""
 
     @property
     def kinds(self) -> tuple[str, ...]:
-        """What each coordinate is: "bounce", "pitch", "bending 1", … (for mode labels)."""
-        return ("bounce", "pitch") + tuple(f"bending {i + 1}" for i in range(self.modes.n))
+        """What each coordinate is: "bounce", "pitch", "bending 1", "correction 1", …"""
 
     def shape(self, x) -> np.ndarray:
         """Φ(x), (len(x), size): vertical displacement per coordinate [m/unit]."""
-        x = np.atleast_1d(np.asarray(x, dtype=float))
-        return np.column_stack([np.ones_like(x), x - 0.5 * self.length, self.modes.shape(x)])
 
     def slope(self, x) -> np.ndarray:
         """Φ'(x), (len(x), size): section rotation per coordinate [rad/unit]."""
-        x = np.atleast_1d(np.asarray(x, dtype=float))
-        return np.column_stack([np.zeros_like(x), np.ones_like(x), self.modes.slope(x)])
 
     def mass_matrix(self) -> np.ndarray:
-        return np.diag(np.concatenate([[self.mass, self.pitch_inertia], self.modal_mass]))
+        """(size, size) [kg, kg m, kg m²]."""
 
     def stiffness_matrix(self) -> np.ndarray:
-        return np.diag(np.concatenate([[0.0, 0.0], self.modal_stiffness]))
+        """(size, size) [N/m …]."""
 
     def damping_matrix(self) -> np.ndarray:
-        return np.diag(np.concatenate([[0.0, 0.0], self.modal_damping]))
+        """(size, size) [N s/m …]: structural (Kelvin–Voigt) damping."""
 
 
 class MatrixBasis:
@@ -94,17 +75,3 @@ class MatrixBasis:
 
     def damping_matrix(self) -> np.ndarray:
         return self.eta * self._K
-
-
-def body_basis(vehicle, n: int) -> ModalBasis:
-    """The carriage body's modal basis with ``n`` bending modes."""
-    c = vehicle.carriage
-    m, k, d = vehicle.body_modal(n)
-    return ModalBasis(vehicle.body_modes(n), c.mc, vehicle.Jc, m, k, d, prefix="c")
-
-
-def bar_basis(vehicle, n: int) -> ModalBasis:
-    """The bar pair's modal basis (twice one bar) with ``n`` bending modes."""
-    b = vehicle.bars
-    m, k, d = vehicle.bar_modal(n)
-    return ModalBasis(vehicle.bar_modes(n), 2 * b.m, 2 * b.J, 2 * m, 2 * k, 2 * d, prefix="")

@@ -10,21 +10,18 @@ to the track under the vehicle centre (axle j sees z̄_j = Z e^{iω s_j/V}).
 from __future__ import annotations
 
 import argparse
-import csv
-import io
 import math
-import os
 import sys
 
 import numpy as np
 
-from carriage.atomic import write_text
-from carriage.cli import add_vehicle_arguments, positive_int, print_modes, run, vehicle_from_args
+from carriage.cli import add_vehicle_arguments, check_output_file, positive_int, print_modes, run, vehicle_from_args
 from carriage.frf import track_frf
-from carriage.linear import POINTS
+from carriage.linear import POINTS, resolve_point
 from carriage.modes import damped_modes, undamped_modes
 
-from .assembly import BASES, build
+from . import build
+from .bases import BASES
 
 
 _count = positive_int("number of modes")
@@ -82,8 +79,9 @@ def build_parser() -> argparse.ArgumentParser:
                        help="body free-free bending modes (default 1; enriched: 2)")
         g.add_argument("--bar-modes", type=_count, default=None, metavar="N",
                        help="bar bending modes (default 1; enriched: 2 clamped modes)")
-        g.add_argument("--basis", choices=BASES, default=BASES[0],
-                       help=f"displacement basis (default {BASES[0]})")
+        g.add_argument("--basis", choices=tuple(BASES), default="modal",
+                       help="displacement basis (default modal): " + "; ".join(
+                           f"{k.name}: {k.description}" for k in BASES.values()))
         if name == "modes":
             p.add_argument("--damped", action="store_true", help="damped (complex) modes")
             p.add_argument("--json", action="store_true", help='print {"modes": [...]} as JSON')
@@ -106,57 +104,15 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _check_points(vehicle, points) -> None:
-    lc = vehicle.carriage.lc
-    for p in points:
-        if p == "bar-centre" and not vehicle.variant.has_bar_dofs:
-            raise ValueError(f"point 'bar-centre' needs the bar coordinates of variant abb, "
-                             f"not variant {vehicle.variant.value!r}")
-        if not isinstance(p, str) and not 0.0 <= p <= lc:
-            raise ValueError(f"point xc = {p!r} m must be in [0, lc = {lc!r}] m")
-
-
-def _check_csv(path: str) -> None:
-    folder = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(folder):
-        raise ValueError(f"--csv {path!r}: folder {folder!r} does not exist")
-    if os.path.isdir(path):
-        raise ValueError(f"--csv {path!r} is a folder, not a file")
-    if not os.access(folder, os.W_OK):
-        raise ValueError(f"--csv {path!r}: folder {folder!r} is not writable")
-
-
-def write_csv(path: str, header: list[str], rows) -> None:
-    """Write a CSV atomically (carriage.atomic: a temporary file, then os.replace)."""
-    buf = io.StringIO(newline="")
-    w = csv.writer(buf)
-    w.writerow(header)
-    w.writerows(rows)
-    write_text(path, buf.getvalue())
-
-
-def _frf_table(freq, H, points, acceleration):
-    unit = "(m/s2)/m" if acceleration else "m/m"
-    header = ["frequency_hz"]
-    for p in points:
-        header += [f"{p}_abs [{unit}]", f"{p}_phase_deg"]
-    rows = []
-    for f, h in zip(freq, H):
-        row = [f"{f:.10g}"]
-        for v in h:
-            row += [f"{abs(v):.8e}", f"{math.degrees(np.angle(v + 0.0)):.4f}"]
-        rows.append(row)
-    return header, rows
-
-
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     vehicle = vehicle_from_args(args)
     if args.command == "frf":  # the remaining checks, before any work
         points = args.point or ["body-centre"]
-        _check_points(vehicle, points)
+        for p in points:
+            resolve_point(p, vehicle.geometry, vehicle.variant.has_bar_dofs, f"variant {vehicle.variant.value!r}")
         if args.csv:
-            _check_csv(args.csv)
+            check_output_file("--csv", args.csv)
     model = build(vehicle, args.body_modes, args.bar_modes, basis=args.basis)
     if args.command == "modes":
         modes = damped_modes(model) if args.damped else undamped_modes(model)
@@ -165,12 +121,12 @@ def main(argv=None) -> int:
         return 0
     if not args.damped:
         model = model.undamped()
-    H = track_frf(model, args.freq, args.speed / 3.6, points, acceleration=args.acceleration)
-    header, rows = _frf_table(args.freq, H, points, args.acceleration)
+    H = track_frf(model, args.freq, points, speed_kmh=args.speed, acceleration=args.acceleration)
     if args.csv:
-        write_csv(args.csv, header, rows)
-        print(f"wrote {len(rows)} frequencies × {len(points)} points to {args.csv}", file=sys.stderr)
+        H.to_csv(args.csv)
+        print(f"wrote {H.freq_hz.size} frequencies × {len(points)} points to {args.csv}", file=sys.stderr)
     else:
+        header, rows = H.table()
         widths = [max(len(h), 14) for h in header]
         print("  ".join(h.rjust(w) for h, w in zip(header, widths)))
         for row in rows:

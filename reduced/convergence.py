@@ -31,8 +31,9 @@ from carriage.modes import undamped_modes
 from carriage.pairing import pair_modes
 from carriage.parameters import Variant, Vehicle, paper_vehicle
 
-from .assembly import build
-from .febeam import bar_fe, body_fe
+from . import build
+from .assembly import assemble
+from .febeam import DEFAULT_MAX_ELEMENT, bar_fe, body_fe
 
 TOLERANCE = {"frequency": 0.005, "frf": 0.02, "comfort": 0.01}  # issue 6
 KZ = (1e7, 1e8, 1e9, 1e10)
@@ -40,7 +41,7 @@ K_RATIOS = (0.5, 1.0, 2.0, 5.0, math.inf)
 FRF_BAND_HZ = (0.5, 30.0)
 FRF_POINTS = 2951  # 0.01 Hz: ≥ 10 points per half-power width of the bars' modes (ζ = 0.0025)
 SPEEDS_KMH = np.arange(10.0, 251.0, 10.0)
-REFERENCE_ELEMENT = 0.5  # [m]: first 10 body frequencies within 1e-5 of closed form
+REFERENCE_ELEMENT = DEFAULT_MAX_ELEMENT  # [m]
 
 
 def _abb(kz, K, length=5.28) -> Vehicle:
@@ -74,8 +75,7 @@ and K = 0.5 for every kz (44 ABB cases)."""
 def reference(vehicle: Vehicle, max_element: float = REFERENCE_ELEMENT) -> LinearModel:
     """The FE-basis reference of ``vehicle`` (no modal truncation)."""
     bars = bar_fe(vehicle, max_element) if vehicle.variant.has_bar_dofs else None
-    m = build(vehicle, body=body_fe(vehicle, max_element), bars=bars)
-    return m
+    return assemble(vehicle, body_fe(vehicle, max_element), bars)
 
 
 @dataclass(frozen=True)
@@ -106,8 +106,8 @@ def frf_error(model: LinearModel, ref: LinearModel, speed_kmh: float = 200.0,
     FRF; its norm is dominated by the rigid-body range below 2 Hz) or, with
     ``acceleration``, of the acceleration FRF (ω² weights the bending range)."""
     f = np.linspace(band_hz[0], band_hz[1], n)
-    h0 = track_frf(ref, f, speed_kmh / 3.6, [point], method="modal", acceleration=acceleration)[:, 0]
-    h1 = track_frf(model, f, speed_kmh / 3.6, [point], method="modal", acceleration=acceleration)[:, 0]
+    h0 = track_frf(ref, f, point, speed_kmh=speed_kmh, method="modal", acceleration=acceleration)[point]
+    h1 = track_frf(model, f, point, speed_kmh=speed_kmh, method="modal", acceleration=acceleration)[point]
     return float(np.linalg.norm(h1 - h0) / np.linalg.norm(h0))
 
 

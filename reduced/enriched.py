@@ -26,8 +26,9 @@ import numpy as np
 import scipy.linalg as sla
 
 from carriage.beam import FreeFreeModes, free_free_roots
-from carriage.validate import integer
+from carriage.validate import integer, positive
 
+from .assembly import assemble
 from .basis import MatrixBasis
 
 LOAD_KINDS = ("force", "moment")
@@ -156,14 +157,13 @@ class EnrichedBasis(MatrixBasis):
     pitch_inertia [kg m²] replaces ρl³/12; eta [s]: damping = η × stiffness; scale
     {coordinate: (mass factor, stiffness factor)} multiplies diagonal entries (table values
     of a mode: table over integrated value, whatever the shape's normalisation).
-    Interface of :class:`reduced.basis.ModalBasis`.
+    Interface :class:`reduced.basis.Basis`.
     """
 
     def __init__(self, raw: RawShapes, rho: float, EI: float, groups, *, pitch_inertia=None,
                  eta=0.0, prefix="", scale=None):
-        for name, val in (("line density rho", rho), ("bending stiffness EI", EI)):
-            if not np.isfinite(val) or val <= 0:
-                raise ValueError(f"{name} = {val!r} must be finite and > 0")
+        positive("line density rho", rho, "kg/m")
+        positive("bending stiffness EI", EI, "N m²")
         self.raw, self.rho, self.EI, self.eta, self.prefix = raw, float(rho), float(EI), float(eta), prefix
         L = raw.length
         xq, wq = _quadrature(L, [a for _, a in raw.loads])
@@ -279,9 +279,7 @@ def select_corrections(vehicle, candidates: EnrichedBasis, bars, count: int,
     singular vectors of that (corrections × modes) array are the kept directions.
     Returns (T (raw.width, count) raw-column combinations, singular values / largest).
     """
-    from .assembly import build
-
-    model = build(vehicle, body=candidates, bars=bars)
+    model = assemble(vehicle, candidates, bars)
     w2, phi = sla.eigh(model.K, model.M)
     keep = np.sqrt(np.clip(w2, 0.0, None)) < 2 * np.pi * band_hz
     kinds = candidates.kinds
@@ -314,8 +312,7 @@ def enriched_bases(vehicle, body_modes=None, bar_modes=None, corrections=None,
     coordinates, 2 with). Sizes by default: 9 DOF without bar coordinates, 16 with.
     """
     nm, nc, r = enriched_counts(vehicle, body_modes, bar_modes, corrections)
-    if not (np.isfinite(band_hz) and band_hz > 0):
-        raise ValueError(f"band_hz = {band_hz!r} must be finite and > 0 Hz")
+    positive("band_hz", band_hz, "Hz")
     bars = bar_craig_bampton(vehicle, nc) if vehicle.variant.has_bar_dofs else None
     pool = body_candidates(vehicle, nm)
     T, weights = select_corrections(vehicle, pool, bars, r, band_hz)

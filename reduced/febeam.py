@@ -3,7 +3,7 @@
 The converged, truncation-free reference of the reduced model: the beam is meshed with
 nodes at its attachment points, and ALL its finite-element modes are kept, written as rigid
 bounce 1, rigid pitch (x − l/2) and the elastic modes (each scaled to modal mass ρl). With
-the interface of :class:`reduced.basis.ModalBasis` it plugs into :func:`reduced.build`; it is
+the interface :class:`reduced.basis.Basis` it plugs into :func:`reduced.assemble`; it is
 the axially rigid limit of the full model. Lengths in m, ρ in kg/m, EI in N m².
 """
 
@@ -12,15 +12,19 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
+from carriage.validate import integer, non_negative, positive
+
 from .basis import MatrixBasis
+
+DEFAULT_MAX_ELEMENT = 0.5
+"""[m] of the "fe" basis and of the truncation-free reference: the body's first ten free-free
+frequencies within 1e-5 of the closed form (tests/test_enriched.py)."""
 
 
 def mesh(length: float, breakpoints=(), max_element: float = 0.25) -> np.ndarray:
     """Node positions [m]: every breakpoint is a node, elements no longer than max_element."""
-    if not np.isfinite(length) or length <= 0:
-        raise ValueError(f"beam length = {length!r} m must be finite and > 0")
-    if not np.isfinite(max_element) or max_element <= 0:
-        raise ValueError(f"max_element = {max_element!r} m must be finite and > 0")
+    length = positive("beam length", length, "m")
+    max_element = positive("max_element", max_element, "m")
     b = np.asarray(breakpoints, dtype=float).ravel()
     if np.any(~np.isfinite(b)) or np.any(b < 0) or np.any(b > length):
         raise ValueError(f"breakpoints = {breakpoints!r} must lie in [0, {length}] m")
@@ -80,20 +84,17 @@ class FEBasis(MatrixBasis):
 
     def __init__(self, length, rho, EI, *, breakpoints=(), max_element=0.25, pitch_inertia=None,
                  eta=0.0, n_modes=None, prefix=""):
-        for name, val in (("line density rho", rho), ("bending stiffness EI", EI)):
-            if not np.isfinite(val) or val <= 0:
-                raise ValueError(f"{name} = {val!r} must be finite and > 0")
-        if not np.isfinite(eta) or eta < 0:
-            raise ValueError(f"damping factor eta = {eta!r} s must be finite and >= 0")
+        positive("line density rho", rho, "kg/m")
+        positive("bending stiffness EI", EI, "N m²")
+        non_negative("damping factor eta", eta, "s")
         self.nodes = mesh(length, breakpoints, max_element)
         self._length, self.rho, self.EI, self.eta, self.prefix = float(length), float(rho), float(EI), float(eta), prefix
         M, K = assemble(self.nodes, rho, EI)
         w2, vec = sla.eigh(K, M)
         elastic = vec[:, 2:]
         if n_modes is not None:
-            if int(n_modes) != n_modes or not 1 <= n_modes <= elastic.shape[1]:
-                raise ValueError(f"n_modes = {n_modes!r} must be an integer in [1, {elastic.shape[1]}]")
-            elastic = elastic[:, : int(n_modes)]
+            elastic = elastic[:, : integer(f"{'body' if prefix == 'c' else 'bar'} FE modes", n_modes, 1,
+                                             elastic.shape[1])]
         x = self.nodes
         rigid = np.zeros((2 * x.size, 2))
         rigid[0::2, 0] = 1.0

@@ -117,5 +117,5 @@ def test_bad_number_of_modes(n):
 
 @pytest.mark.parametrize("length", [0.0, -1.0, math.nan, math.inf])
 def test_bad_length(length):
-    with pytest.raises(ValueError, match=r"beam length = .* must be finite and > 0"):
+    with pytest.raises(ValueError, match=r"beam length = .* m must be a finite number in \(0, ∞\)"):
         FreeFreeModes(length, 1)

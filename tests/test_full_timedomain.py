@@ -12,7 +12,8 @@ from carriage.frf import track_frf
 from carriage.parameters import paper_vehicle
 from models.timedomain import DEFAULT_STEP, HarmonicProfile, simulate
 
-V = 200 / 3.6
+KMH = 200.0
+V = KMH / 3.6  # [m/s]
 Z = 1e-3  # track amplitude [m]: rotations ~1e-5 rad, so the ANCF's geometric nonlinearity is ~1e-10
 
 
@@ -51,11 +52,11 @@ def test_harmonic_steady_state_against_frf(abb, var, K, f):
         v = paper_vehicle(var, K=K).like_for_like() if var == "abb" else paper_vehicle(var).like_for_like()
         lin = models.build_linear(v)
     prof = HarmonicProfile(Z, V / f, phase=0.3)
-    sim = simulate(v, prof, V, 4.0 / f, initial="steady-state")
+    sim = simulate(v, prof, speed_kmh=KMH, duration_s=4.0 / f, initial="steady-state")
     pts = list(sim.displacement)
     assert pts == ["body-centre", "bogie1", "bogie2"] + (["bar-centre"] if var == "abb" else [])
-    Hd = track_frf(lin, [f], V, pts)[0] * np.exp(0.3j)
-    Ha = track_frf(lin, [f], V, pts, acceleration=True)[0] * np.exp(0.3j)
+    Hd = track_frf(lin, [f], pts, speed_kmh=KMH).response[0] * np.exp(0.3j)
+    Ha = track_frf(lin, [f], pts, speed_kmh=KMH, acceleration=True).response[0] * np.exp(0.3j)
     for i, p in enumerate(pts):
         for series, H in ((sim.displacement[p], Hd[i]), (sim.acceleration[p], Ha[i])):
             Y = _harmonic_amplitude(sim.t, series, f, 2) / Z
@@ -71,7 +72,8 @@ def test_harmonic_steady_state_against_frf(abb, var, K, f):
 def test_rest_start_fades_the_profile_in(capsys):
     v = paper_vehicle("none")
     prof = HarmonicProfile(Z, V / 5.0)
-    sim = simulate(v, prof, V, 0.2, fade=0.1, initial="rest", progress=True, body_elements=12)
+    sim = simulate(v, prof, speed_kmh=KMH, duration_s=0.2, fade=0.1, initial="rest", progress=True,
+                   body_elements=12)
     assert sim.t[1] - sim.t[0] == pytest.approx(DEFAULT_STEP)
     assert set(sim.displacement) == {"body-centre", "bogie1", "bogie2"}
     assert np.all(sim.wheelset_displacement[0] == 0.0)
@@ -87,7 +89,8 @@ def test_rest_start_fades_the_profile_in(capsys):
     assert sim.info["realtime_ratio"] > 0
     assert "models.simulate" in capsys.readouterr().err
     # fade = 0: a step input, the wheelsets start on the profile under a vehicle at rest
-    step = simulate(v, prof, V, 4 * DEFAULT_STEP, fade=0.0, initial="rest", body_elements=12)
+    step = simulate(v, prof, speed_kmh=KMH, duration_s=4 * DEFAULT_STEP, fade=0.0, initial="rest",
+                    body_elements=12)
     np.testing.assert_allclose(step.wheelset_displacement, prof.elevation(xi[:5]), rtol=0, atol=1e-15)
     assert step.displacement["body-centre"][0] == 0.0
 
@@ -95,19 +98,19 @@ def test_rest_start_fades_the_profile_in(capsys):
 def test_bad_input():
     v = paper_vehicle("none")
     prof = HarmonicProfile(Z, 10.0)
-    with pytest.raises(ValueError, match="speed"):
-        simulate(v, prof, 0.0, 1.0)
-    with pytest.raises(ValueError, match="duration"):
-        simulate(v, prof, V, -1.0)
+    with pytest.raises(ValueError, match="speed_kmh = 0.0 km/h"):
+        simulate(v, prof, speed_kmh=0.0, duration_s=1.0)
+    with pytest.raises(ValueError, match="duration_s = -1.0 s"):
+        simulate(v, prof, speed_kmh=KMH, duration_s=-1.0)
     with pytest.raises(ValueError, match="initial"):
-        simulate(v, prof, V, 1.0, initial="cold")
+        simulate(v, prof, speed_kmh=KMH, duration_s=1.0, initial="cold")
     with pytest.raises(ValueError, match="harmonic"):
-        simulate(v, object.__new__(type("P", (), {"elevation": None, "slope": None})), V, 1.0,
-                 initial="steady-state")
+        simulate(v, object.__new__(type("P", (), {"elevation": None, "slope": None})), speed_kmh=KMH,
+                 duration_s=1.0, initial="steady-state")
     with pytest.raises(ValueError, match="wavelength"):
         HarmonicProfile(Z, -1.0)
-    with pytest.raises(ValueError, match="step"):
-        simulate(v, prof, V, 1e-4, step=1e-3)
+    with pytest.raises(ValueError, match="step_s"):
+        simulate(v, prof, speed_kmh=KMH, duration_s=1e-4, step_s=1e-3)
 
 
 def test_from_rest_settles_on_the_frf():
@@ -120,8 +123,8 @@ def test_from_rest_settles_on_the_frf():
     lin = models.build_linear(v)
     f = 8.0
     prof = HarmonicProfile(Z, V / f)
-    sim = simulate(v, prof, V, 10.0, fade=1.0, initial="rest")
-    H = track_frf(lin, [f], V, ["body-centre", "bogie1"], acceleration=True)[0]
+    sim = simulate(v, prof, speed_kmh=KMH, duration_s=10.0, fade=1.0, initial="rest")
+    H = track_frf(lin, [f], ["body-centre", "bogie1"], speed_kmh=KMH, acceleration=True).response[0]
     for i, p in enumerate(("body-centre", "bogie1")):
         Y = _harmonic_amplitude(sim.t, sim.acceleration[p], f, 2) / Z
         assert abs(Y / H[i] - 1) < 2e-3, (p, abs(Y / H[i] - 1))
@@ -132,17 +135,17 @@ def test_step_error_is_the_integrators_frequency_warp(abb):
     0.5 % at h = 0.25 ms; that is the generalized-α/trapezoidal frequency warp: the Exudyn
     response equals the FRF at ω̃ = (2/h)tan(ωh/2) to 0.05 % (measured 0.01 %; the rest is
     the ρ∞ = 0.9 numerical damping, O((ωh)³))."""
-    from carriage.frf import output_rows, track_phases, wheelset_response
+    from carriage.frf import track_phases, wheelset_response
     from models.timedomain import warped_frequency
 
     v, lin = abb
     f = 50.0
     w = 2 * np.pi * f
     wt = float(warped_frequency(w))
-    sim = simulate(v, HarmonicProfile(Z, V / f), V, 10.0 / f, initial="steady-state")
+    sim = simulate(v, HarmonicProfile(Z, V / f), speed_kmh=KMH, duration_s=10.0 / f, initial="steady-state")
     pts = ["body-centre", "bogie1", "bar-centre"]
-    rows = output_rows(lin, pts)
-    phases = track_phases(lin, np.array([w]), V)[0]  # the inputs are sampled exactly
+    rows, _ = lin.output_rows(pts)
+    phases = track_phases(lin, np.array([w]), KMH)[0]  # the inputs are sampled exactly
     H_warped = wheelset_response(lin, np.array([wt]), rows)[0] @ phases
     H_exact = wheelset_response(lin, np.array([w]), rows)[0] @ phases
     for i, p in enumerate(pts):

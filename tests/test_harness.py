@@ -97,13 +97,6 @@ def test_absent_data_never_passes():
     assert "NO" in format_table([c])
 
 
-def test_checks_on_missing_full_model_fail():
-    th = load_thresholds()
-    conv = {"vehicle": "without ABBs", "variant": "none", "full_missing": "no models", "entries": []}
-    out = _checks(Context(False, th), conv)
-    assert out and all(not c.passed and c.value is None for c in out)
-
-
 def test_thresholds_file_is_versioned_and_positive():
     th = load_thresholds()
     assert isinstance(th["version"], int)

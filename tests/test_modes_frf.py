@@ -17,6 +17,15 @@ from carriage.parameters import paper_vehicle
 V200 = 200 / 3.6  # m/s
 
 
+def frf(m, f, speed_ms, points, **kw):
+    """track_frf's response (nf, p) at a speed given in m/s (the independent routes use m/s)."""
+    return track_frf(m, f, points, speed_kmh=3.6 * speed_ms, **kw).response
+
+
+def row(m, point):
+    return m.output_rows([point])[0][0]
+
+
 def model(variant="abb", nb=1, nr=1, **fastening):
     return reduced.build(paper_vehicle(variant, **fastening), nb, nr)
 
@@ -122,9 +131,9 @@ def test_batched_track_frf_equals_a_per_frequency_solve(variant):
     m = model(variant, nb=2)
     f = np.linspace(0.5, 100, 61)
     points = ["body-centre", "bogie1", "bogie2", 5.0] + (["bar-centre"] if m.has_bars else [])
-    H = track_frf(m, f, V200, points)
+    H = frf(m, f, V200, points)
     for j, p in enumerate(points):
-        ref = _per_frequency(m, f, V200, m.point_rows(p))
+        ref = _per_frequency(m, f, V200, row(m, p))
         np.testing.assert_allclose(H[:, j], ref, rtol=1e-10, atol=1e-12 * np.abs(ref).max())
 
 
@@ -133,8 +142,8 @@ def test_modal_and_direct_frf_agree(variant):
     m = model(variant, nb=3, nr=2)
     f = np.linspace(0.0, 100, 801)
     points = ["body-centre", "bogie1"] + (["bar-centre"] if m.has_bars else [])
-    Hd = track_frf(m, f, V200, points, method="direct")
-    Hm = track_frf(m, f, V200, points, method="modal")
+    Hd = frf(m, f, V200, points, method="direct")
+    Hm = frf(m, f, V200, points, method="modal")
     # the modal route sums 2n poles: agreement to round-off of the eigenvector condition
     assert np.abs(Hd - Hm).max() < 1e-9 * np.abs(Hd).max()
 
@@ -143,16 +152,16 @@ def test_modal_and_direct_frf_agree(variant):
 def test_static_limit_of_the_frf_is_one(variant):
     m = model(variant, nb=2)
     points = ["body-centre", "bogie1", "bogie2", 0.0, 26.4] + (["bar-centre"] if m.has_bars else [])
-    H = track_frf(m, [0.0], V200, points)
+    H = frf(m, [0.0], V200, points)
     np.testing.assert_allclose(H, 1.0, rtol=0, atol=1e-9)  # the whole vehicle lifted rigidly
-    assert np.all(track_frf(m, [0.0], V200, points, acceleration=True) == 0)
+    assert np.all(frf(m, [0.0], V200, points, acceleration=True) == 0)
 
 
 def test_acceleration_is_minus_omega_squared_times_displacement():
     m = model()
     f = np.linspace(0.5, 100, 50)
-    d = track_frf(m, f, V200, ["body-centre", "bar-centre"])
-    a = track_frf(m, f, V200, ["body-centre", "bar-centre"], acceleration=True)
+    d = frf(m, f, V200, ["body-centre", "bar-centre"])
+    a = frf(m, f, V200, ["body-centre", "bar-centre"], acceleration=True)
     np.testing.assert_allclose(a, -((2 * np.pi * f[:, None]) ** 2) * d, rtol=1e-14)
 
 
@@ -160,12 +169,17 @@ def test_named_points_are_their_positions():
     m = model()
     g = m.geometry
     for name, xc in (("body-centre", g["lc"] / 2), ("bogie1", g["lc1"]), ("bogie2", g["lc2"])):
-        np.testing.assert_array_equal(m.point_rows(name), m.point_rows(xc))
-    np.testing.assert_array_equal(m.point_rows("bar-centre"), m.point_rows(g["l"] / 2, where="bars"))
+        np.testing.assert_array_equal(row(m, name), row(m, xc))
+        np.testing.assert_array_equal(row(m, name), row(m, ("body", xc)))
+    np.testing.assert_array_equal(row(m, "bar-centre"), row(m, ("bars", g["l"] / 2)))
+    rows, labels = m.output_rows(["bogie1", 3.0, ("bars", 1.0)])
+    assert labels == ("bogie1", "body x=3 m", "bars x=1 m") and rows.shape == (3, m.n)
     with pytest.raises(ValueError, match="bar-centre"):
-        model("none").point_rows("bar-centre")
+        model("none").output_rows("bar-centre")
     with pytest.raises(ValueError, match=r"xc = 30.0 m must be in \[0, 26.4\]"):
-        m.point_rows(30.0)
+        m.output_rows(30.0)
+    with pytest.raises(ValueError, match=r"point = 'roof' must be one of"):
+        m.output_rows(["body-centre", "roof"])
 
 
 def test_speed_sweep_as_phases_equals_one_call_per_speed():
@@ -173,25 +187,27 @@ def test_speed_sweep_as_phases_equals_one_call_per_speed():
     f = np.linspace(0.5, 100, 40)
     speeds = np.array([10.0, 33.0, V200])
     w = as_omega(f)
-    Hw = wheelset_response(m, w, m.point_rows("body-centre")[None, :])[:, 0, :]
-    sweep = np.einsum("fj,vfj->vf", Hw, track_phases(m, w, speeds))
+    Hw = wheelset_response(m, w, row(m, "body-centre")[None, :])[:, 0, :]
+    sweep = np.einsum("fj,vfj->vf", Hw, track_phases(m, w, 3.6 * speeds))
     for i, v in enumerate(speeds):
-        np.testing.assert_allclose(sweep[i], track_frf(m, f, v, ["body-centre"])[:, 0], rtol=1e-13)
+        np.testing.assert_allclose(sweep[i], frf(m, f, v, ["body-centre"])[:, 0], rtol=1e-13)
 
 
 def test_bad_frequency_and_speed():
     m = model()
-    with pytest.raises(ValueError, match="frequencies"):
-        track_frf(m, [-1.0], V200, ["body-centre"])
-    with pytest.raises(ValueError, match=r"speed V = 0.0 m/s must be finite and > 0"):
-        track_frf(m, [1.0], 0.0, ["body-centre"])
+    with pytest.raises(ValueError, match=r"frequencies freq_hz\[0\] = -1.0 Hz"):
+        track_frf(m, [-1.0], speed_kmh=200.0)
+    with pytest.raises(ValueError, match=r"speed_kmh = 0.0 km/h must be a finite number in \(0, ∞\)"):
+        track_frf(m, [1.0], speed_kmh=0.0)
     with pytest.raises(ValueError, match="method"):
         wheelset_response(m, [1.0], method="spectral")
-    with pytest.raises(ValueError, match=r"speed V = .* must be finite and > 0, a single number"):
-        track_frf(m, [1.0], np.array([10.0, V200]), ["body-centre"])  # not numpy's truth-value error
-    with pytest.raises(ValueError, match="speed V"):
-        track_frf(m, [1.0], "fast", ["body-centre"])
-    for bad in (m.point_rows("body-centre"), np.ones((1, m.n + 1)), np.ones((0, m.n))):
+    with pytest.raises(ValueError, match=r"speed_kmh = .* must be a single number > 0"):
+        track_frf(m, [1.0], speed_kmh=np.array([10.0, 200.0]))  # not numpy's truth-value error
+    with pytest.raises(ValueError, match="speed_kmh = 'fast'"):
+        track_frf(m, [1.0], speed_kmh="fast")
+    with pytest.raises(TypeError):  # the unit is in the keyword: a bare speed is refused
+        track_frf(m, [1.0], "body-centre", 200.0)
+    for bad in (row(m, "body-centre"), np.ones((1, m.n + 1)), np.ones((0, m.n))):
         with pytest.raises(ValueError, match=rf"rows of shape .* must be \(p, n\) = \(p >= 1, {m.n}\)"):
             wheelset_response(m, [1.0], bad)
 
@@ -218,11 +234,11 @@ def test_frf_equals_the_steady_state_of_an_exact_time_solution(f_hz):
     T = 40.0
     x = sla.expm(A * T) @ x0
     points = ["body-centre", "bogie1", "bogie2"]
-    rows = np.array([m.point_rows(p) for p in points])
+    rows = np.array([row(m, p) for p in points])
     y, ydot = rows @ x[:n], rows @ x[n : 2 * n]
     # y = Re(H e^{iωT}), ẏ = Re(iωH e^{iωT}) → H
     H_time = (y - 1j * ydot / w) * np.exp(-1j * w * T)
-    H = track_frf(m, [f_hz], V200, points)[0]
+    H = frf(m, [f_hz], V200, points)[0]
     np.testing.assert_allclose(H_time, H, rtol=1e-9, atol=1e-11)
 
 
@@ -233,10 +249,10 @@ def test_undamped_frf_is_the_undamped_equation_solved_by_hand(variant):
     m = model(variant)
     f = np.array([1.0, 7.3, 30.0, 90.0])
     V = 200 / 3.6
-    H = track_frf(m.undamped(), f, V, ["body-centre"])[:, 0]
-    row = m.point_rows("body-centre")
+    H = frf(m.undamped(), f, V, ["body-centre"])[:, 0]
+    r = row(m, "body-centre")
     for k, fk in enumerate(f):
         w = 2 * np.pi * fk
         zbar = np.exp(1j * w * m.axle_offsets / V)
         q = np.linalg.solve(m.K - w**2 * m.M, m.R @ zbar)
-        assert abs(row @ q - H[k]) <= 1e-10 * abs(row @ q)
+        assert abs(r @ q - H[k]) <= 1e-10 * abs(r @ q)

@@ -9,7 +9,7 @@ import pytest
 
 import reduced
 from carriage.beam import FreeFreeModes
-from carriage.parameters import Bars, Carriage, Fastening, Variant, Vehicle, paper_vehicle
+from carriage.parameters import UNITS, Bars, Carriage, Fastening, Variant, Vehicle, paper_vehicle
 
 
 def assert_printed(value: float, printed: str, scale: float = 1.0):
@@ -94,25 +94,25 @@ BAD = [0.0, -1.0, math.nan, math.inf, "x"]
 def test_carriage_rejects_non_positive_or_non_finite(name, bad):
     with pytest.raises(ValueError) as e:
         Carriage(**{name: bad})
-    assert str(e.value) == f"{name} = {bad!r} must be finite and in (0, ∞)"
+    assert str(e.value) == f"{name} = {bad!r} {UNITS[name]} must be a finite number in (0, ∞)"
 
 
 @pytest.mark.parametrize("name", ["E", "d", "rho", "l1", "l2", "h", "mm", "km", "cm"])
 @pytest.mark.parametrize("bad", BAD[:4])
 def test_bars_reject_non_positive_or_non_finite(name, bad):
-    with pytest.raises(ValueError, match=rf"^{name} = {bad!r} must be finite and in \(0, ∞\)"):
+    with pytest.raises(ValueError, match=rf"^{name} = {bad!r} {UNITS[name]} must be a finite number in \(0, ∞\)"):
         Bars(**{name: bad})
 
 
 @pytest.mark.parametrize("bad", BAD[:4])
 def test_fastening_rejects_bad_kz(bad):
-    with pytest.raises(ValueError, match=rf"fastening vertical stiffness kz = {bad!r} must be finite and in \(0, ∞\)"):
+    with pytest.raises(ValueError, match=rf"fastening vertical stiffness kz = {bad!r} N/m must be a finite number in \(0, ∞\)"):
         Fastening(kz=bad)
 
 
 @pytest.mark.parametrize("bad", [0.0, -2.0, -math.inf, math.nan, "x", None])
 def test_fastening_rejects_K_not_positive(bad):
-    with pytest.raises(ValueError, match=rf"K = kx/k = {bad!r} must be in \(0, ∞\]"):
+    with pytest.raises(ValueError, match=rf"K = kx/k = {bad!r} must be a number in \(0, ∞\]"):
         Fastening(K=bad)
     if bad is not None:  # with_fastening(K=None) keeps the current K
         with pytest.raises(ValueError, match=r"K = kx/k"):
@@ -144,7 +144,7 @@ def test_bar_must_fit_between_its_supports():
         Bars(length=6.0)
     with pytest.raises(ValueError, match=r"bar length l = 27.0 m must be shorter than the body, lc = 26.4"):
         replace(V, modal_values="integrated").with_bar_length(27.0)
-    with pytest.raises(ValueError, match=r"bar length l = -1.0 must be finite and in \(0, ∞\)"):
+    with pytest.raises(ValueError, match=r"bar length l = -1.0 m must be a finite number in \(0, ∞\)"):
         V.with_bar_length(-1.0)
 
 

@@ -68,6 +68,6 @@ def test_unit_wheelset_lift_is_a_rigid_translation(m):
 def test_damped_frf_is_finite(m, speed):
     points = ["body-centre", "bogie1", "bogie2"] + (["bar-centre"] if m.has_bars else [])
     f = np.linspace(0.0, 100.0, 81)
-    H = track_frf(m, f, speed, points)
+    H = track_frf(m, f, points, speed_kmh=3.6 * speed).response
     assert np.all(np.isfinite(H))
     np.testing.assert_allclose(H[0], 1.0, atol=1e-6)  # static limit

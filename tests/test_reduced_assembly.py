@@ -259,7 +259,7 @@ def test_enriched_counts_rejected_before_any_work(variant, monkeypatch):
                      ({"bar_modes": float("nan")}, "bar_modes"), ({"body_modes": 0}, "body_modes")):
         with pytest.raises(ValueError, match=rf"^{name} = "):
             reduced.build(v, basis="enriched", **kw)
-    with pytest.raises(ValueError, match="^corrections = "):
+    with pytest.raises(ValueError, match="^option corrections = 1 does not apply to basis 'modal'"):
         reduced.build(v, corrections=1)  # the modal basis has none
     with pytest.raises(ValueError, match="^bar_modes = "):
         reduced.build(v, bar_modes=0)  # modal bars need a bending mode, checked for every variant

@@ -41,7 +41,7 @@ def test_module_entry_point_bad_input_exits_2():
     r = subprocess.run([sys.executable, "-m", "reduced", "modes", "--kz", "-1"],
                        cwd=ROOT, capture_output=True, text=True, timeout=60)
     assert r.returncode == 2
-    assert "kz = -1.0 must be finite and in (0, ∞)" in r.stderr and r.stdout == ""
+    assert "kz = -1.0 N/m must be a finite number in (0, ∞)" in r.stderr and r.stdout == ""
 
 
 @pytest.mark.parametrize("damped", [False, True])
@@ -95,20 +95,20 @@ def test_frf_csv_matches_the_library(tmp_path, capsys, damped):
     assert code == 0 and out == ""
     assert os.listdir(tmp_path) == ["frf.csv"]  # no temporary file left behind
     header, data = _read_csv(path)
-    assert header[0] == "frequency_hz" and header[1].startswith("body-centre_abs") and header[5] == "7.5_abs [(m/s2)/m]"
+    assert header[0] == "frequency_hz" and header[1].startswith("body-centre_abs") and header[5] == "body x=7.5 m_abs [(m/s2)/m]"
     f = np.linspace(0.5, 60, 120)
     np.testing.assert_allclose(data[:, 0], f, rtol=1e-10)
     m = reduced.build(paper_vehicle("abb"))
     if not damped:
         m = m.undamped()
-    H = track_frf(m, f, 160 / 3.6, ["body-centre", "bogie1", 7.5, "bar-centre"], acceleration=True)
+    H = track_frf(m, f, ["body-centre", "bogie1", 7.5, "bar-centre"], speed_kmh=160.0, acceleration=True).response
     np.testing.assert_allclose(data[:, 1::2], np.abs(H), rtol=1e-8)  # 9 printed digits
     ph = np.degrees(np.angle(H))
     dph = (data[:, 2::2] - ph + 180) % 360 - 180
     assert np.abs(dph).max() < 1e-3
     if not damped:  # --undamped really removed the damping
-        H_damped = track_frf(reduced.build(paper_vehicle("abb")), f, 160 / 3.6, ["body-centre"], acceleration=True)
-        assert not np.allclose(data[:, 1], np.abs(H_damped[:, 0]), rtol=1e-3)
+        H_damped = track_frf(reduced.build(paper_vehicle("abb")), f, speed_kmh=160.0, acceleration=True)
+        assert not np.allclose(data[:, 1], H_damped.magnitude[:, 0], rtol=1e-3)
 
 
 def test_frf_table_defaults(capsys):
@@ -118,7 +118,7 @@ def test_frf_table_defaults(capsys):
     assert lines[0].split()[:2] == ["frequency_hz", "body-centre_abs"]
     assert len(lines) == 1 + 400  # default grid 0.5:100:400 Hz
     first = np.array(lines[1].split(), dtype=float)
-    H = track_frf(reduced.build(paper_vehicle("none")), [0.5], 200 / 3.6, ["body-centre"])[0, 0]
+    H = track_frf(reduced.build(paper_vehicle("none")), [0.5], speed_kmh=200.0)["body-centre"][0]
     assert first[0] == 0.5 and first[1] == pytest.approx(abs(H), rel=1e-8)
     assert float(lines[-1].split()[0]) == 100.0
 
@@ -142,15 +142,15 @@ BAD = [
     (["frf", "--speed", "-5"], "speed = '-5' km/h must be finite and > 0"),
     (["frf", "--speed", "nan"], "speed = 'nan'"),
     (["frf", "--point", "roof"], "point = 'roof' must be one of body-centre"),
-    (["frf", "--point", "30"], "point xc = 30.0 m must be in [0, lc = 26.4] m"),
-    (["frf", "--variant", "spring", "--point", "bar-centre"], "point 'bar-centre' needs the bar coordinates"),
+    (["frf", "--point", "30"], "body position xc = 30.0 m must be in [0, 26.4] m"),
+    (["frf", "--variant", "spring", "--point", "bar-centre"], "point 'bar-centre' needs bar coordinates"),
     (["frf", "--csv", "/no/such/folder/x.csv"], "does not exist"),
-    (["modes", "--kz", "0"], "fastening vertical stiffness kz = 0.0 must be finite and in (0, ∞)"),
+    (["modes", "--kz", "0"], "fastening vertical stiffness kz = 0.0 N/m must be a finite number in (0, ∞)"),
     (["modes", "--kz", "abc"], "--kz"),
-    (["modes", "--K", "0"], "K = kx/k = 0.0 must be in (0, ∞]"),
+    (["modes", "--K", "0"], "K = kx/k = 0.0 must be a number in (0, ∞]"),
     (["modes", "--K", "x"], "K = 'x' must be a number > 0 or 'inf'"),
     (["modes", "--bar-length", "30"], "bar length l = 30.0 m must be shorter than the body"),
-    (["modes", "--bar-length", "-2"], "bar length l = -2.0 must be finite and in (0, ∞)"),
+    (["modes", "--bar-length", "-2"], "bar length l = -2.0 m must be a finite number in (0, ∞)"),
     (["modes", "--bar-length", "6.08", "--modal-values", "table"], "modal_values = 'table'"),
     (["modes", "--body-modes", "0"], "number of modes = '0' must be an integer >= 1"),
     (["modes", "--bar-modes", "1.5"], "number of modes = '1.5'"),
@@ -185,9 +185,9 @@ def test_parse_grid():
 
 
 def test_basis_choices_come_from_the_library():
-    assert reduced.BASES[0] == "modal"
+    assert list(reduced.BASES) == ["modal", "enriched", "fe"]
     parser = rcli.build_parser()
     sub = next(a for a in parser._actions if a.dest == "command")
     for name in ("modes", "frf"):
         basis = next(a for a in sub.choices[name]._actions if a.dest == "basis")
-        assert tuple(basis.choices) == reduced.BASES
+        assert tuple(basis.choices) == tuple(reduced.BASES) and basis.default == "modal"

@@ -14,7 +14,6 @@ from carriage.modes import damped_modes
 from carriage.parameters import paper_vehicle
 from carriage.ride import (
     lsim_response,
-    point_rows,
     spectral_ride,
     steady_state_response,
     time_ride,
@@ -80,7 +79,7 @@ def test_phase_method_equals_solving_per_speed(abb):
     w = 2 * np.pi * f
     for i, vk in enumerate(speeds):
         V = vk / 3.6
-        Ha = track_frf(abb, f, V, POINTS, acceleration=True)
+        Ha = track_frf(abb, f, POINTS, speed_kmh=vk, acceleration=True).response
         ga = np.abs(Ha) ** 2 * (track_psd(w / V) / V)[:, None]
         np.testing.assert_allclose(r.rms_acceleration[i], np.sqrt(integrate.simpson(ga, x=w, axis=0)), rtol=1e-12)
 
@@ -118,8 +117,7 @@ def test_bad_inputs(abb):
         spectral_ride(abb, "body-centre", [100.0], level="bad")
     with pytest.raises(ValueError, match="bar-centre"):
         spectral_ride(reduced.build(paper_vehicle("none")), "bar-centre", [100.0])
-    undamped = reduced.build(paper_vehicle("none"))
-    undamped = LinearModel(**{**undamped.__dict__, "C": np.zeros_like(undamped.C), "P": np.zeros_like(undamped.P)})
+    undamped = reduced.build(paper_vehicle("none")).undamped()
     with pytest.raises(ValueError, match="undamped"):
         spectral_ride(undamped, "body-centre", [100.0])
     with pytest.raises(ValueError, match="undamped"):  # the uniform grid checks it too
@@ -138,7 +136,7 @@ def periodic_case(abb):
     fs = 2000.0
     T = tr.period / V
     t = np.arange(0.0, 20.0 + T, 1 / fs)
-    a = steady_state_response(abb, tr, V, t, POINTS)
+    a = steady_state_response(abb, tr, t, POINTS, speed_kmh=200.0)
     return V, tr, fs, T, t, a
 
 
@@ -147,9 +145,9 @@ def test_lsim_from_rest_reaches_the_steady_state(abb):
     tr = random_track(1000.0, speed_kmh=200.0, seed=2)
     fs = 4000.0
     t = np.arange(0.0, 25.0, 1 / fs)
-    z, zd = wheelset_inputs(abb, tr, V, t)
+    z, zd = wheelset_inputs(abb, tr, t, speed_kmh=3.6 * V)
     al = lsim_response(abb, t, z, zd, POINTS)
-    ass = steady_state_response(abb, tr, V, t, POINTS)
+    ass = steady_state_response(abb, tr, t, POINTS, speed_kmh=3.6 * V)
     tail = t >= 20.0
     rms = np.sqrt(np.mean(ass[tail] ** 2, axis=0))
     err = np.sqrt(np.mean((al[tail] - ass[tail]) ** 2, axis=0)) / rms
@@ -165,7 +163,7 @@ def test_lsim_from_rest_reaches_the_steady_state(abb):
     # first-order hold of the inputs at 4 kHz is below the 6e-6 of the bogies.
     m = damped_modes(abb)
     k = m.labels.index("bars bounce")
-    phi = point_rows(abb, POINTS)[0] @ m.shapes[:, k]
+    phi = abb.output_rows(POINTS)[0] @ m.shapes[:, k]
     decay = math.exp(-2 * np.pi * m.frequency_hz[k] * m.damping_ratio[k] * 20.0)
     tol = decay * np.abs(phi / phi[3]) * rms[3] / rms
     assert np.all(err < tol), (err, tol)
@@ -177,7 +175,7 @@ def test_time_record_of_one_period_reproduces_the_spectral_sum(abb, periodic_cas
     ms_time = np.mean(a[rec] ** 2, axis=0)
     # Parseval over exactly one period: the mean square is Σ_k |A_k|²/2, the discrete spectrum
     w = V * tr.wavenumber
-    Ha = track_frf(abb, w / (2 * np.pi), V, POINTS, acceleration=True)
+    Ha = track_frf(abb, w / (2 * np.pi), POINTS, speed_kmh=3.6 * V, acceleration=True).response
     discrete = 0.5 * np.sum((tr.amplitude[:, None] * np.abs(Ha)) ** 2, axis=0)
     np.testing.assert_allclose(ms_time, discrete, rtol=1e-8)
     # … which is the midpoint rule of the spectral integral on Δf = V/L = 0.0139 Hz: the
@@ -215,7 +213,7 @@ def test_any_point_of_body_or_bars(abb):
 def test_time_domain_bad_inputs(abb):
     tr = random_track(500.0, speed_kmh=200.0, seed=1)
     with pytest.raises(ValueError, match="speed"):
-        steady_state_response(abb, tr, 0.0, np.arange(10.0))
+        steady_state_response(abb, tr, np.arange(10.0), speed_kmh=0.0)
     with pytest.raises(ValueError, match="discard_s"):
         time_ride(np.zeros(100), 1000.0, discard_s=1.0)
     with pytest.raises(ValueError, match="shorter than one window"):

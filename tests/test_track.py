@@ -41,7 +41,7 @@ def test_time_psd_conserves_variance():
     V = 160 / 3.6
     lo, hi = 0.1, 5.0  # rad/m
     s_int = integrate.quad(track_psd, lo, hi, args=("low",), limit=200)[0]
-    g_int = integrate.quad(lambda w: track_psd_time(w, V, "low"), V * lo, V * hi, limit=200)[0]
+    g_int = integrate.quad(lambda w: track_psd_time(w, 3.6 * V, "low"), V * lo, V * hi, limit=200)[0]
     assert g_int == pytest.approx(s_int, rel=1e-9)
 
 

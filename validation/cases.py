@@ -14,8 +14,10 @@ from functools import lru_cache
 
 import numpy as np
 
+import models
 import reduced as _reduced
 from carriage.frf import track_frf
+from carriage.ride import spectral_ride
 from carriage.linear import LinearModel
 from carriage.modes import Modes, undamped_modes
 from carriage.parameters import Variant, Vehicle, paper_vehicle
@@ -23,11 +25,7 @@ from carriage.parameters import Variant, Vehicle, paper_vehicle
 KZ_VALUES = (1e7, 1e8, 1e9, 1e10)  # fastening vertical stiffness [N/m] (MODEL.md §5)
 K_VALUES = (0.5, 1.0, 2.0, 5.0, math.inf)  # kx/k
 BAR_LENGTHS = (5.28, 6.08, 6.88, 7.68, 8.48)  # [m]
-PAPER_SPEED = 200.0 / 3.6  # [m/s]
-
-
-class Unavailable(RuntimeError):
-    """A piece of the project (full model, ride analysis, …) is not there (yet)."""
+PAPER_SPEED_KMH = 200.0  # the paper's FRF speed
 
 
 def abb(kz: float, K: float = math.inf, length: float | None = None) -> Vehicle:
@@ -60,29 +58,10 @@ def reduced(v: Vehicle, n: int, n_bar: int | None = None) -> LinearModel:
     return _reduced.build(v.like_for_like(), n, n if n_bar is None else n_bar)
 
 
-def _full_builder():
-    try:
-        from models import build_linear
-    except ImportError:
-        try:
-            from models.linearise import build_linear
-        except ImportError as e:
-            raise Unavailable(f"the full model (models.build_linear) is not available: {e}") from None
-    return build_linear
-
-
-def full_available() -> tuple[bool, str]:
-    try:
-        _full_builder()
-        return True, ""
-    except Unavailable as e:
-        return False, str(e)
-
-
 @lru_cache(maxsize=None)
 def full(v: Vehicle, body_elements: int | None = None, bar_elements: int | None = None) -> LinearModel:
-    """The full model with like-for-like parameters; raises Unavailable without models/."""
-    return _full_builder()(v.like_for_like(), body_elements=body_elements, bar_elements=bar_elements)
+    """The full model with like-for-like parameters."""
+    return models.build_linear(v.like_for_like(), body_elements=body_elements, bar_elements=bar_elements)
 
 
 @lru_cache(maxsize=None)
@@ -95,11 +74,10 @@ def undamped(model: LinearModel) -> LinearModel:
     return model.undamped()
 
 
-def frf(model: LinearModel, f_hz, points, *, speed=PAPER_SPEED, damped=True, acceleration=False):
-    """Track FRF (nf, p) at ``speed`` [m/s]; modal summation for large models."""
+def frf(model: LinearModel, f_hz, points, *, speed_kmh=PAPER_SPEED_KMH, damped=True, acceleration=False):
+    """Track FRF response (nf, p) at ``speed_kmh``."""
     m = model if damped else undamped(model)
-    method = "direct" if m.n <= 20 else "modal"
-    return track_frf(m, f_hz, speed, points, acceleration=acceleration, method=method)
+    return track_frf(m, f_hz, points, speed_kmh=speed_kmh, acceleration=acceleration).response
 
 
 RIDE_POINTS = ("body-centre", "bogie1", "bogie2")
@@ -123,13 +101,8 @@ def ride(model: LinearModel, speeds_kmh, points=RIDE_POINTS):
 @lru_cache(maxsize=None)
 def _ride(model: LinearModel, speeds_kmh: tuple, points: tuple):
     """Spectral ride values (carriage.ride.spectral_ride) over 0.5–100 Hz, ORE B176 low, EN 12299."""
-    try:
-        from carriage.ride import spectral_ride
-    except ImportError as e:
-        raise Unavailable(f"the ride analysis (carriage.ride.spectral_ride) is not available: {e}") from None
-    method = "direct" if model.n <= 20 else "modal"  # modal: same values to 1e-9, ~8x faster at n > 100
     return spectral_ride(model, list(points), np.array(speeds_kmh), band_hz=(0.5, 100.0), level="low",
-                         standard="EN12299", method=method)
+                         standard="EN12299")
 
 
 def plot_grid(quick: bool) -> np.ndarray:

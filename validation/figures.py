@@ -50,9 +50,3 @@ def legend(ax, **kw):
     h, lab = ax.get_legend_handles_labels()
     if h:
         ax.legend(**{"fontsize": 7, **kw})
-
-
-def missing_note(ax, text: str):
-    """Writes on the axes that a model's curves are absent (never a fake curve)."""
-    ax.text(0.02, 0.02, text, transform=ax.transAxes, fontsize=7, color="crimson", va="bottom",
-            bbox=dict(fc="white", ec="crimson", alpha=0.8))

@@ -21,7 +21,7 @@ import numpy as np
 from carriage.cli import add_vehicle_arguments, positive_int, run, vehicle_from_args
 from carriage.linear import POINTS
 from carriage.ride import spectral_ride
-from reduced.assembly import BASES
+from reduced.bases import BASES
 
 
 def parse_range(text: str, name: str = "speeds") -> np.ndarray:
@@ -69,7 +69,7 @@ def main(argv=None) -> int:
                    help="reduced model: body bending modes (modal basis: 1; enriched: its default)")
     p.add_argument("--bar-modes", type=positive_int("number of modes"), default=None,
                    help="reduced model: bar bending modes (modal basis: 1; enriched: its default)")
-    p.add_argument("--basis", choices=BASES, default="modal", help="reduced model: displacement basis (modal)")
+    p.add_argument("--basis", choices=tuple(BASES), default="modal", help="reduced model: displacement basis (modal)")
     add_vehicle_arguments(p)
     p.add_argument("--point", choices=list(POINTS), default="body-centre")
     p.add_argument("--speeds", default="0:250:10", metavar="START:STOP:STEP", help="km/h (0:250:10)")

@@ -149,14 +149,10 @@ def _environment() -> dict:
     import numpy
     import scipy
 
-    env = {"python": platform.python_version(), "numpy": numpy.__version__, "scipy": scipy.__version__}
-    try:
-        import exudyn
+    import exudyn
 
-        env["exudyn"] = exudyn.__version__
-    except ImportError:
-        env["exudyn"] = None
-    return env
+    return {"python": platform.python_version(), "numpy": numpy.__version__, "scipy": scipy.__version__,
+            "exudyn": exudyn.__version__}
 
 
 def main(argv=None) -> int:

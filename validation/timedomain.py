@@ -40,7 +40,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 import time
 
@@ -51,6 +50,7 @@ from carriage.comfort import wb_weight
 from carriage.linear import POINTS
 from carriage.ride import lsim_response, spectral_ride, steady_state_response, time_ride
 from carriage.track import random_track
+from carriage.validate import non_negative, number, positive
 
 DEFAULT_SPEEDS_KMH = (100.0, 160.0, 250.0)
 STEP = 2.0**-13
@@ -90,14 +90,11 @@ def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: fl
     import models
     from models.timedomain import simulate
 
-    for name, val in (("speed_kmh", speed_kmh), ("record_s", record_s)):
-        if not (math.isfinite(val) and val > 0):
-            raise ValueError(f"{name} = {val!r} must be finite and > 0")
-    if not (math.isfinite(discard_s) and discard_s >= fade >= 0):
-        raise ValueError(f"discard_s = {discard_s!r} s must be finite and >= fade = {fade!r} s")
-    h = float(step)
-    if not (math.isfinite(h) and 0 < h <= 1e-3):
-        raise ValueError(f"step = {step!r} s must be finite and in (0, 1e-3] (content to 100 Hz)")
+    positive("speed_kmh", speed_kmh, "km/h")
+    positive("record_s", record_s, "s")
+    fade = non_negative("fade", fade, "s")
+    number("discard_s (at least the fade-in)", discard_s, "s", low=fade, low_inclusive=True)
+    h = number("step (content to 100 Hz)", step, "s", high=1e-3, high_inclusive=True)
     fs = 1.0 / h
     V = speed_kmh / 3.6
     lin = models.build_linear(vehicle) if lin is None else lin
@@ -105,7 +102,7 @@ def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: fl
     track = random_track(V * record_s, speed_kmh=speed_kmh, band_hz=(0.5, 100.0), seed=seed)
     duration = discard_s + record_s
     t0 = time.perf_counter()
-    sim = simulate(vehicle, track, V, duration, step=h, fade=fade, progress=progress)
+    sim = simulate(vehicle, track, speed_kmh=speed_kmh, duration_s=duration, step_s=h, fade=fade, progress=progress)
     wall = time.perf_counter() - t0
     t = sim.t
     i0, n_rec = int(round(discard_s * fs)), int(round(record_s * fs))
@@ -121,7 +118,7 @@ def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: fl
         raise RuntimeError(f"rebuilt wheelset inputs differ from the simulator's by {input_mismatch:.3g}")
 
     a_lin = lsim_response(lin, t, z, zd, points)  # from rest, same input
-    a_ss = steady_state_response(lin, track, V, t[rec], points)
+    a_ss = steady_state_response(lin, track, t[rec], points, speed_kmh=speed_kmh)
     spec = spectral_ride(lin, points, [speed_kmh])
     out = {"speed_kmh": float(speed_kmh), "record_s": record_s, "discard_s": discard_s, "fade_s": fade,
            "step_s": h, "seed": seed, "track_period_m": track.period, "harmonics": int(track.harmonic.size),

@@ -23,11 +23,13 @@ import numpy as np
 
 from carriage.parameters import Variant, paper_vehicle
 from carriage.pairing import pair_modes
+from models import build_linear
+from models.builder import BODY_AXIAL_STIFFNESS
 
 from .. import cases
 from ..figures import COLOURS, figure, legend, png
 from ..study import Context, Figure, Result, Table
-from .common import richardson, try_full
+from .common import richardson
 from .mesh import finest
 
 STEPS = ("Jc", "table vs integrated", "truncation 1→80", "truncation 80→∞ (est.)", "remainder",
@@ -51,18 +53,10 @@ def _freqs(model, ref, mref, min_mac):
 
 def attribute(ctx: Context, v) -> dict:
     min_mac = ctx.thresholds["pairing"]["min_mac"]
-    full, why = try_full(v)
-    if full is None:
-        return {"vehicle": cases.describe(v), "missing": why}
+    full = cases.full(v)
     fine = finest()
-    from models import build_linear  # present: try_full succeeded
-    from models.builder import BODY_AXIAL_STIFFNESS
-
-    try:
-        ideal = build_linear(v.like_for_like(), *fine, body_axial_stiffness=RIGID_AXIAL_FACTOR * BODY_AXIAL_STIFFNESS)
-        fine_model = cases.full(v, *fine)
-    except Exception as e:
-        return {"vehicle": cases.describe(v), "missing": f"full model failed: {type(e).__name__}: {e}"}
+    ideal = build_linear(v.like_for_like(), *fine, body_axial_stiffness=RIGID_AXIAL_FACTOR * BODY_AXIAL_STIFFNESS)
+    fine_model = cases.full(v, *fine)
     mref = cases.modes(full)
     chain = {
         "paper": cases.paper(v),
@@ -106,8 +100,7 @@ def attribute(ctx: Context, v) -> dict:
                      "reduced80_hz": g["l80"], "reduced_inf_hz": finf, "order": order, "parts": parts,
                      "class": cls, "largest": big, "paired_by_label": by_label,
                      "truncation_shrinks": bool(all(a >= b for a, b in zip(trunc_err, trunc_err[1:])))})
-    return {"vehicle": cases.describe(v), "variant": v.variant.value, "rows": rows, "dropped": dropped,
-            "missing": ""}
+    return {"vehicle": cases.describe(v), "variant": v.variant.value, "rows": rows, "dropped": dropped}
 
 
 def attribution_study(ctx: Context) -> Result:
@@ -122,11 +115,6 @@ def attribution_study(ctx: Context) -> Result:
         head = {"variant": name, "paper_hz": float(red1.frequency_hz[red1.find("carriage body bending 1")]),
                 "converged_hz": float(red80.frequency_hz[red80.find("carriage body bending 1")]),
                 "converged_modes": 80, "full_hz": None}
-        if a["missing"]:
-            if a["missing"] not in res.missing:
-                res.missing.append(a["missing"])
-            res.data["bending"].append(head)
-            continue
         table = []
         for r in a["rows"]:
             table.append([r["label"], round(r["paper_hz"], 4), round(r["full_hz"], 4),

@@ -6,18 +6,6 @@ import math
 
 import numpy as np
 
-from .. import cases
-from ..figures import missing_note
-
-
-def try_full(v, body_elements=None, bar_elements=None):
-    """(full model, "") or (None, reason): a missing or failing full model is never faked."""
-    try:
-        return cases.full(v, body_elements, bar_elements), ""
-    except cases.Unavailable as e:
-        return None, str(e)
-    except Exception as e:  # a crash in the full model is reported, not hidden
-        return None, f"full model failed for {cases.describe(v)}: {type(e).__name__}: {e}"
 
 
 def peak(f_hz, H, band=(3.0, 30.0)):
@@ -33,10 +21,6 @@ def peak(f_hz, H, band=(3.0, 30.0)):
             d = 0.5 * (y0 - y2) / den
             return float(f[k] + d * (f[k + 1] - f[k])), float(np.exp(y1 - 0.25 * (y0 - y2) * d))
     return float(f[k]), float(a[k])
-
-
-def note_missing(ax, why: str):
-    missing_note(ax, "full model not shown: " + why[:90])
 
 
 def fmt_k(K: float) -> str:

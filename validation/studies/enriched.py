@@ -1,16 +1,17 @@
-"""Issue 6 in the report: the enriched basis (free-free modes + static corrections) against
+"""The enriched basis in the report: the enriched basis (free-free modes + static corrections) against
 the modal basis — error against number of DOF, and the enriched model against the full model."""
 
 from __future__ import annotations
 
+import reduced
 from carriage.parameters import Variant, paper_vehicle
 from carriage.pairing import pair_modes, unpaired
+from reduced.convergence import CASES, TOLERANCE, dof_error_curve, errors, plot_dof_error
 
 from .. import cases
-from ..checks import at_most, missing
+from ..checks import at_most
 from ..figures import png
 from ..study import Context, Figure, Result, Table
-from .common import try_full
 from .truncation import frf_metrics
 
 
@@ -20,26 +21,17 @@ def _vehicles(quick):
 
 def enriched_study(ctx: Context) -> Result:
     res = Result("enriched", "Enriched basis")
-    try:
-        import reduced
-        from reduced.convergence import dof_error_curve, plot_dof_error
-    except ImportError as e:
-        res.missing.append(f"the enriched basis (reduced.enriched / reduced.convergence) is not available: {e}")
-        return res
     f = cases.metric_grid()
     for v in _vehicles(ctx.quick):
         name = cases.describe(v)
-        full, why = try_full(v)
-        if full is None:
-            res.missing.append(why)
-        against = "the full model" if full is not None else "the FE reference (full model unavailable)"
+        full = cases.full(v)
+        against = "the full model"
         curves = dof_error_curve(v.like_for_like(), comfort=not ctx.quick, progress=False, ref=full)
         tag = name.replace(" ", "_").replace("=", "").replace("–", "-").replace("∞", "inf")
         res.figures.append(Figure(f"enriched_dof_error_{tag}", f"Error against DOF, modal vs enriched basis — {name}",
                                   png(plot_dof_error(curves, name, against)),
-                                  f"reference: {against}; the dashed lines are issue 6's tolerances"))
-        if full is None:
-            continue
+                                  f"reference: {against}; the dashed lines are the enriched basis's accuracy "
+                                  "targets"))
         mf = cases.modes(full)
         Hf = cases.frf(full, f, ["body-centre"], acceleration=True)[:, 0]
         rows = []
@@ -77,23 +69,10 @@ def enriched_cases_study(ctx: Context) -> Result:
     case of MODEL.md §5 (like-for-like vehicles); the paper-sized modal basis beside it."""
     res = Result("enriched-cases", "Enriched basis against the full model, every case")
     th = ctx.thresholds["enriched"]
-    try:
-        import reduced
-        from reduced.convergence import CASES, TOLERANCE, errors
-    except ImportError as e:
-        why = f"the enriched basis (reduced.convergence) is not available: {e}"
-        res.missing.append(why)
-        res.checks += [missing(f"enriched vs full: {_WHAT[k]}", th[f"{k}_rel"], why) for k in _WHAT]
-        return res
     chosen = [(n, v) for n, v in CASES if not ctx.quick or n in QUICK_CASES]
     rows, worst, worst_acc = [], {"frequency": 0.0, "frf": 0.0, "comfort": 0.0}, 0.0
     for name, v in chosen:
-        full, why = try_full(v)
-        if full is None:
-            res.missing.append(why)
-            for key in worst:
-                res.checks.append(missing(f"enriched vs full, {name}: {key}", th[f"{key}_rel"], why))
-            continue
+        full = cases.full(v)
         mac = ctx.thresholds["pairing"]["min_mac"]
         enr = errors(reduced.build(v, basis="enriched"), full, min_mac=mac)
         plain = errors(reduced.build(v, basis="modal"), full, min_mac=mac)

@@ -10,19 +10,14 @@ from carriage.parameters import Variant, paper_vehicle
 from carriage.pairing import pair_modes
 
 from .. import cases
-from ..checks import at_most, missing
+from ..checks import at_most
 from ..figures import COLOURS, figure, legend, png
 from ..study import Context, Figure, Result, Table
-from .common import try_full
+from models.mesh import DEFAULT_BAR_ELEMENTS, DEFAULT_BODY_ELEMENTS
 
 def default_mesh() -> tuple[int, int]:
-    """(body, bar) elements of the full model's default mesh (models.mesh), or (24, 8)."""
-    try:
-        from models.mesh import DEFAULT_BAR_ELEMENTS, DEFAULT_BODY_ELEMENTS
-
-        return int(DEFAULT_BODY_ELEMENTS), int(DEFAULT_BAR_ELEMENTS)
-    except ImportError:
-        return 24, 8
+    """(body, bar) elements of the full model's default mesh (models.mesh)."""
+    return DEFAULT_BODY_ELEMENTS, DEFAULT_BAR_ELEMENTS
 
 
 def meshes(quick: bool) -> tuple[tuple[int, int], ...]:
@@ -45,21 +40,16 @@ def _vehicles(quick: bool):
 
 def mesh_series(ctx: Context, v, meshes):
     """{label: [f per mesh]} for the modes of the finest mesh below 30 Hz, MAC-paired."""
-    finest = meshes[-1]
-    ref, why = try_full(v, *finest)
-    if ref is None:
-        return None, why
+    ref = cases.full(v, *meshes[-1])
     mref = cases.modes(ref)
     series = {}
     for m in meshes:
-        model, why = try_full(v, *m)
-        if model is None:
-            return None, why
+        model = cases.full(v, *m)
         pairs = pair_modes(model, cases.modes(model), ref, mref, below_hz=30.0,
                            min_mac=ctx.thresholds["pairing"]["min_mac"])
         for p in pairs:
             series.setdefault(p.label, [math.nan] * len(meshes))[meshes.index(m)] = p.freq_a
-    return series, ""
+    return series
 
 
 def mesh_study(ctx: Context) -> Result:
@@ -72,11 +62,7 @@ def mesh_study(ctx: Context) -> Result:
     k = 0
     for v in _vehicles(ctx.quick):
         name = cases.describe(v)
-        series, why = mesh_series(ctx, v, ms)
-        if series is None:
-            res.missing.append(why)
-            res.checks.append(missing(f"full-model mesh convergence: {name}", lim, why))
-            continue
+        series = mesh_series(ctx, v, ms)
         rows = []
         idef = ms.index(default)
         for lab, fs in series.items():

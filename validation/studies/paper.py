@@ -16,7 +16,7 @@ from .. import cases
 from ..checks import at_most, missing
 from ..figures import COLOURS, FULL, PAPER, figure, frf_axes, legend, png
 from ..study import Context, Figure, Result, Table
-from .common import fmt_k, note_missing, peak, rel, try_full
+from .common import fmt_k, peak, rel
 
 POINT_NAMES = {"body-centre": "body centre", "bogie1": "above bogie 1", "bogie2": "above bogie 2",
                "bar-centre": "bar centre"}
@@ -43,14 +43,9 @@ def modes_study(ctx: Context) -> Result:
         red = cases.paper(v)
         md = cases.modes(red)
         ref = PAPER_FREQUENCIES_HZ.get(v.variant.value, {})
-        full, why = try_full(v)
-        fpair = {}
-        if full is not None:
-            below = 1.2 * float(md.frequency_hz.max()) if md.frequency_hz.max() < 30 else 30.0
-            for p in pair_modes(full, cases.modes(full), red, md, below_hz=below, **_pairing(ctx)):
-                fpair[p.j] = p
-        elif why not in res.missing:
-            res.missing.append(why)
+        full = cases.full(v)
+        below = 1.2 * float(md.frequency_hz.max()) if md.frequency_hz.max() < 30 else 30.0
+        fpair = {p.j: p for p in pair_modes(full, cases.modes(full), red, md, below_hz=below, **_pairing(ctx))}
         rows, recs = [], []
         for j, (f, lab) in enumerate(zip(md.frequency_hz, md.labels)):
             if f > 30.0:
@@ -76,8 +71,7 @@ def modes_study(ctx: Context) -> Result:
         res.tables.append(Table(
             f"Undamped modes below 30 Hz — {cases.describe(v)}",
             ["mode", "reduced, paper-faithful [Hz]", "paper [Hz]", "Δ vs paper [%]", "full model [Hz]",
-             "MAC", "full − reduced [%]"], rows,
-            note="" if full is not None else "full model: " + why))
+             "MAC", "full − reduced [%]"], rows))
         res.data["variants"][cases.describe(v)] = recs
     relchecks = [c for c in res.checks if "printed digits" not in c.name]
     worst = max((c.value for c in relchecks if c.value is not None), default=float("nan"))
@@ -93,21 +87,15 @@ def modes_study(ctx: Context) -> Result:
 def _frf_curves(ax, v, points, f, damped, colours, label_prefix, res, acc=False):
     red = cases.paper(v)
     H = cases.frf(red, f, points, damped=damped, acceleration=acc)
-    full, why = try_full(v)
-    Hf = None if full is None else cases.frf(full, f, points, damped=damped, acceleration=acc)
+    Hf = cases.frf(cases.full(v), f, points, damped=damped, acceleration=acc)
     peaks = []
     for k, pt in enumerate(points):
         name = f"{label_prefix}{POINT_NAMES.get(pt, pt)}"
         ax.plot(f, np.abs(H[:, k]), color=colours[k], label=f"{name}, reduced", **PAPER)
-        rec = {"curve": f"{cases.describe(v)} {pt}", "reduced_peak_hz": peak(f, H[:, k])[0]}
-        if Hf is not None:
-            ax.plot(f, np.abs(Hf[:, k]), color=colours[k], label=f"{name}, full", **FULL)
-            rec["full_peak_hz"] = peak(f, Hf[:, k])[0]
-        peaks.append(rec)
-    if full is None:
-        if why not in res.missing:
-            res.missing.append(why)
-    return full is not None, why, peaks
+        ax.plot(f, np.abs(Hf[:, k]), color=colours[k], label=f"{name}, full", **FULL)
+        peaks.append({"curve": f"{cases.describe(v)} {pt}", "reduced_peak_hz": peak(f, H[:, k])[0],
+                      "full_peak_hz": peak(f, Hf[:, k])[0]})
+    return peaks
 
 
 def _fig_per_kz(ctx, res, name, title, points, damped, kzs, K=math.inf):
@@ -117,12 +105,9 @@ def _fig_per_kz(ctx, res, name, title, points, damped, kzs, K=math.inf):
     data = []
     for ax, kz in zip(axes.flat, kzs):
         v = cases.abb(kz, K)
-        ok, why, peaks = _frf_curves(ax, v, points, f, damped, COLOURS, "", res)
-        data += peaks
+        data += _frf_curves(ax, v, points, f, damped, COLOURS, "", res)
         frf_axes(ax, f"{'damped' if damped else 'undamped'}, kz = {kz:.0e} N/m, K = {fmt_k(K)}, 200 km/h")
-        if not ok:
-            note_missing(ax, why)
-        legend(ax, loc="lower left" if ok else "upper right")
+        legend(ax, loc="lower left")
     for ax in list(axes.flat)[n:]:
         ax.set_visible(False)
     fig.suptitle(title + " — reduced (paper-faithful, solid) vs full model (dashed)", fontsize=10)
@@ -135,11 +120,9 @@ def fig3(ctx: Context) -> Result:
     f = cases.plot_grid(ctx.quick)
     fig, axes = figure(1, 2, width=6.0, height=3.8)
     for ax, var, tag in zip(axes.flat, (Variant.NONE, Variant.SPRING), ("(a) without ABBs", "(b) ABBs–spring")):
-        ok, why, peaks = _frf_curves(ax, paper_vehicle(var), ["body-centre", "bogie1"], f, False, COLOURS, "", res)
+        peaks = _frf_curves(ax, paper_vehicle(var), ["body-centre", "bogie1"], f, False, COLOURS, "", res)
         res.data.setdefault("peaks", []).extend(peaks)
         frf_axes(ax, f"{tag}: undamped displacement FRF, 200 km/h")
-        if not ok:
-            note_missing(ax, why)
         legend(ax, loc="lower left")
     fig.suptitle("Fig. 3 — reduced (paper-faithful, solid) vs full model (dashed)", fontsize=10)
     res.figures.append(Figure("fig03_reference_frf", "Fig. 3: reference cases, undamped FRF", png(fig)))
@@ -166,25 +149,14 @@ def _fig_family(ctx, res, name, title, family, curve_label):
     f = cases.plot_grid(ctx.quick)
     fig, axes = figure(2, 2, width=6.0, height=3.8)
     for ax, kz in zip(axes.flat, cases.KZ_VALUES):
-        missing_any = ""
         for c, (key, v) in enumerate(family(kz)):
-            red = cases.paper(v)
-            H = cases.frf(red, f, ["body-centre"])[:, 0]
+            H = cases.frf(cases.paper(v), f, ["body-centre"])[:, 0]
+            Hf = cases.frf(cases.full(v), f, ["body-centre"])[:, 0]
             ax.plot(f, np.abs(H), color=COLOURS[c % len(COLOURS)], label=f"{curve_label(key)}, reduced", **PAPER)
-            rec = {"curve": cases.describe(v), "reduced_peak_hz": peak(f, H)[0]}
-            full, why = try_full(v)
-            if full is not None:
-                Hf = cases.frf(full, f, ["body-centre"])[:, 0]
-                ax.plot(f, np.abs(Hf), color=COLOURS[c % len(COLOURS)], label=f"{curve_label(key)}, full", **FULL)
-                rec["full_peak_hz"] = peak(f, Hf)[0]
-            else:
-                missing_any = why
-                if why not in res.missing:
-                    res.missing.append(why)
-            res.data.setdefault("peaks", []).append(rec)
+            ax.plot(f, np.abs(Hf), color=COLOURS[c % len(COLOURS)], label=f"{curve_label(key)}, full", **FULL)
+            res.data.setdefault("peaks", []).append({"curve": cases.describe(v), "reduced_peak_hz": peak(f, H)[0],
+                                                     "full_peak_hz": peak(f, Hf)[0]})
         frf_axes(ax, f"damped, body centre, kz = {kz:.0e} N/m, 200 km/h")
-        if missing_any:
-            note_missing(ax, missing_any)
         legend(ax, loc="lower left", ncol=2)
     fig.suptitle(title + " — reduced (paper-faithful, solid) vs full model (dashed)", fontsize=10)
     res.figures.append(Figure(name, title, png(fig)))
@@ -241,12 +213,8 @@ def fig8(ctx: Context) -> Result:
         y_ff = float(ff.slope([l1])[0, 0])
         red = cases.reduced(v, 20)
         s_red = bending_slope_at_supports(red, cases.modes(red).find("carriage body bending 1"), l1, l2)
-        full, why = try_full(v)
-        s_full = None
-        if full is not None:
-            s_full = bending_slope_at_supports(full, cases.modes(full).find("carriage body bending 1"), l1, l2)
-        elif why not in res.missing:
-            res.missing.append(why)
+        full = cases.full(v)
+        s_full = bending_slope_at_supports(full, cases.modes(full).find("carriage body bending 1"), l1, l2)
         red_s.append(s_red)
         full_s.append(s_full)
         mr = cases.modes(red)
@@ -256,7 +224,7 @@ def fig8(ctx: Context) -> Result:
                 f"l = {l:.2f} m: the bars' bounce ({mr.frequency_hz[mr.find('bars bounce')]:.2f} Hz) lies below the "
                 f"body bending ({mr.frequency_hz[mr.find('carriage body bending 1')]:.2f} Hz, reduced N = 20): the "
                 f"modes have veered, and the coupled bending shape mixes with the bars' motion.")
-        rows.append([l, round(l1, 3), round(y_ff, 5), round(s_red, 5), None if s_full is None else round(s_full, 5)])
+        rows.append([l, round(l1, 3), round(y_ff, 5), round(s_red, 5), round(s_full, 5)])
     ax.set_xlabel("position along the body xc [m]")
     ax.set_ylabel("section rotation Yc'(xc) [1/m]")
     ax.set_title("Rotation of the body section, first bending mode (paper normalisation)", fontsize=9)
@@ -266,10 +234,7 @@ def fig8(ctx: Context) -> Result:
     L = np.array(cases.BAR_LENGTHS)
     ax.plot(L, [r[2] for r in rows], "k-o", label="free-free mode 1 (paper)")
     ax.plot(L, red_s, "-s", color=COLOURS[1], label="coupled mode, reduced 20 modes")
-    if all(s is not None for s in full_s):
-        ax.plot(L, full_s, "--^", color=COLOURS[2], label="coupled mode, full model")
-    else:
-        note_missing(ax, res.missing[0] if res.missing else "")
+    ax.plot(L, full_s, "--^", color=COLOURS[2], label="coupled mode, full model")
     ax.set_xlabel("bar length l [m]")
     ax.set_ylabel("support rotation Yc'(l1) [1/m]")
     ax.set_title(f"Support rotation vs bar length (coupled: kz = {kz:.0e} N/m, K = {K:g})", fontsize=9)

@@ -12,30 +12,23 @@ from carriage.parameters import Variant, paper_vehicle
 from .. import cases
 from ..figures import COLOURS, FULL, PAPER, figure, legend, png
 from ..study import Context, Figure, Result, Table
-from .common import fmt_k, note_missing, try_full
+from .common import fmt_k
 
 HEADLINE_SPEEDS = (178.0, 250.0)  # [km/h]
 PT = {"body-centre": "body centre", "bogie1": "above bogie 1", "bogie2": "above bogie 2"}
 
 
 def _curves(res, axes_pair, v, label, colour, speeds, point=0):
-    """Plot rms and comfort of v at RIDE_POINTS[point] on (ax_rms, ax_n); True if full drawn."""
+    """Plot rms and comfort of v at RIDE_POINTS[point] on (ax_rms, ax_n), both models."""
     rv = cases.ride(cases.paper(v), speeds)
-    full, why = try_full(v)
-    rf = cases.ride(full, speeds) if full is not None else None
+    rf = cases.ride(cases.full(v), speeds)
     for ax, q in zip(axes_pair, ("rms_acceleration", "comfort_index")):
         ax.plot(speeds, getattr(rv, q)[:, point], color=colour, label=f"{label}, reduced", **PAPER)
-        if rf is not None:
-            ax.plot(speeds, getattr(rf, q)[:, point], color=colour, label=f"{label}, full", **FULL)
-    if rf is None and why not in res.missing:
-        res.missing.append(why)
-    rec = {"vehicle": cases.describe(v), "point": cases.RIDE_POINTS[point], "speed_kmh": speeds.tolist(),
-           "reduced_rms": rv.rms_acceleration[:, point].tolist(), "reduced_comfort": rv.comfort_index[:, point].tolist()}
-    if rf is not None:
-        rec["full_rms"] = rf.rms_acceleration[:, point].tolist()
-        rec["full_comfort"] = rf.comfort_index[:, point].tolist()
-    res.data.setdefault("curves", []).append(rec)
-    return rf is not None, why
+        ax.plot(speeds, getattr(rf, q)[:, point], color=colour, label=f"{label}, full", **FULL)
+    res.data.setdefault("curves", []).append({
+        "vehicle": cases.describe(v), "point": cases.RIDE_POINTS[point], "speed_kmh": speeds.tolist(),
+        "reduced_rms": rv.rms_acceleration[:, point].tolist(), "reduced_comfort": rv.comfort_index[:, point].tolist(),
+        "full_rms": rf.rms_acceleration[:, point].tolist(), "full_comfort": rf.comfort_index[:, point].tolist()})
 
 
 def _style(ax_pair, title):
@@ -47,62 +40,51 @@ def _style(ax_pair, title):
         ax.set_title(f"{q.split(' [')[0]}: {title}", fontsize=8)
 
 
-def _finish(res, fig, axes, name, title, ok, why):
+def _finish(res, fig, axes, name, title):
     for ax in axes.flat:
         legend(ax, fontsize=6, ncol=2)
-        if not ok:
-            note_missing(ax, why)
     fig.suptitle(title + " — reduced (paper-faithful, solid) vs full model (dashed), ORE B176 low", fontsize=10)
     res.figures.append(Figure(name, title, png(fig)))
 
 
 def fig9(ctx, res, speeds):
     fig, axes = figure(2, 2, width=5.6, height=3.4)
-    ok, why = True, ""
     for row, var in enumerate((Variant.NONE, Variant.SPRING)):
         v = paper_vehicle(var)
         for k in range(3):
-            o, w = _curves(res, axes[row], v, PT[cases.RIDE_POINTS[k]], COLOURS[k], speeds, k)
-            ok, why = ok and o, why or w
+            _curves(res, axes[row], v, PT[cases.RIDE_POINTS[k]], COLOURS[k], speeds, k)
         _style(axes[row], cases.describe(v))
-    _finish(res, fig, axes, "fig09_ride_reference", "Fig. 9: ABBs–spring model vs without ABBs", ok, why)
+    _finish(res, fig, axes, "fig09_ride_reference", "Fig. 9: ABBs–spring model vs without ABBs")
 
 
 def fig10(ctx, res, speeds):
     fig, axes = figure(1, 2, width=5.6, height=3.6)
-    ok, why = True, ""
     cases_ = [("without ABBs", paper_vehicle(Variant.NONE)), ("ABBs–spring", paper_vehicle(Variant.SPRING))]
     cases_ += [(f"kz = {kz:.0e}", cases.abb(kz)) for kz in cases.KZ_VALUES]
     for c, (lab, v) in enumerate(cases_):
-        o, w = _curves(res, axes[0], v, lab, COLOURS[c % len(COLOURS)], speeds)
-        ok, why = ok and o, why or w
+        _curves(res, axes[0], v, lab, COLOURS[c % len(COLOURS)], speeds)
     _style(axes[0], "body centre, new ABB model K = ∞ and the reference cases")
-    _finish(res, fig, axes, "fig10_ride_kz", "Fig. 10: new ABB model, K = ∞, four kz, body centre", ok, why)
+    _finish(res, fig, axes, "fig10_ride_kz", "Fig. 10: new ABB model, K = ∞, four kz, body centre")
 
 
 def fig11(ctx, res, speeds):
     Ks = (5.0, 2.0, 1.0, 0.5)
     fig, axes = figure(len(Ks), 2, width=5.6, height=3.2)
-    ok, why = True, ""
     for r, K in enumerate(Ks):
         for c, kz in enumerate(cases.KZ_VALUES):
-            o, w = _curves(res, axes[r], cases.abb(kz, K), f"kz = {kz:.0e}", COLOURS[c], speeds)
-            ok, why = ok and o, why or w
+            _curves(res, axes[r], cases.abb(kz, K), f"kz = {kz:.0e}", COLOURS[c], speeds)
         _style(axes[r], f"body centre, K = {fmt_k(K)}")
-    _finish(res, fig, axes, "fig11_ride_K", "Fig. 11: new ABB model, K = 5, 2, 1, 0.5, body centre", ok, why)
+    _finish(res, fig, axes, "fig11_ride_K", "Fig. 11: new ABB model, K = 5, 2, 1, 0.5, body centre")
 
 
 def fig12(ctx, res, speeds):
     ls = (5.28, 6.88, 8.48)
     fig, axes = figure(len(ls), 2, width=5.6, height=3.2)
-    ok, why = True, ""
     for r, l in enumerate(ls):
         for c, kz in enumerate(cases.KZ_VALUES):
-            o, w = _curves(res, axes[r], cases.abb(kz, 0.5, l), f"kz = {kz:.0e}", COLOURS[c], speeds)
-            ok, why = ok and o, why or w
+            _curves(res, axes[r], cases.abb(kz, 0.5, l), f"kz = {kz:.0e}", COLOURS[c], speeds)
         _style(axes[r], f"body centre, K = 0.5, l = {l:.2f} m")
-    _finish(res, fig, axes, "fig12_ride_length", "Fig. 12: K = 0.5, bar lengths 5.28, 6.88, 8.48 m, body centre",
-            ok, why)
+    _finish(res, fig, axes, "fig12_ride_length", "Fig. 12: K = 0.5, bar lengths 5.28, 6.88, 8.48 m, body centre")
 
 
 def headline(ctx, res):
@@ -114,17 +96,14 @@ def headline(ctx, res):
     for v in vs:
         n_p = cases.ride(cases.paper(v), sp).comfort_index[:, 0]
         n_c = cases.ride(cases.reduced(v, nconv), sp).comfort_index[:, 0]
-        full, why = try_full(v)
-        n_f = cases.ride(full, sp).comfort_index[:, 0] if full is not None else [None] * sp.size
-        d = [None if f is None else float(p - f) for p, f in zip(n_p, n_f)]
+        n_f = cases.ride(cases.full(v), sp).comfort_index[:, 0]
+        d = n_p - n_f
         recs.append({"variant": cases.describe(v), "speeds_kmh": sp.tolist(), "paper": n_p.tolist(),
                      "converged": n_c.tolist(), "converged_modes": nconv,
-                     "full": [None if f is None else float(f) for f in n_f], "paper_minus_full": d})
+                     "full": n_f.tolist(), "paper_minus_full": d.tolist()})
         for k, s in enumerate(sp):
             rows.append([cases.describe(v), s, round(float(n_p[k]), 4), round(float(n_c[k]), 4),
-                         None if n_f[k] is None else round(float(n_f[k]), 4),
-                         None if d[k] is None else round(d[k], 4),
-                         None if d[k] is None else round(100 * d[k] / float(n_f[k]), 2)])
+                         round(float(n_f[k]), 4), round(float(d[k]), 4), round(100 * float(d[k] / n_f[k]), 2)])
     res.data["comfort_difference"] = recs
     res.tables.append(Table("Comfort index N at the body centre (ORE B176 low, EN 12299 Wb)",
                             ["variant", "speed [km/h]", "paper-faithful", f"reduced, {nconv} modes", "full",

@@ -10,7 +10,7 @@ import numpy as np
 
 from .. import cases
 from ..timedomain import DEFAULT_SPEEDS_KMH, run_case
-from ..checks import at_most, missing
+from ..checks import at_most
 from ..figures import COLOURS, figure, legend, png
 from ..study import Context, Figure, Result, Table
 
@@ -26,14 +26,7 @@ def run_speed(ctx: Context, speed: float) -> Result:
     res = Result(f"time-{speed:g}", f"Time vs spectral, {speed:g} km/h")
     th = ctx.thresholds["timedomain"]
     name = f"time vs spectral, {speed:g} km/h"
-    try:  # the step is validation.timedomain.STEP
-        case = run_case(vehicle(), speed, series=True, **(QUICK if ctx.quick else {}))
-    except ImportError as e:  # models (Exudyn) not importable
-        why = f"the time-domain study (validation.timedomain / models.simulate) is not available: {e}"
-        res.missing.append(why)
-        res.checks += [missing(f"{name}: r.m.s. acceleration", th["rms_rel"], why),
-                       missing(f"{name}: comfort index", th["comfort_rel"], why)]
-        return res
+    case = run_case(vehicle(), speed, series=True, **(QUICK if ctx.quick else {}))  # step: timedomain.STEP
     rows = []
     for p, r in case["points"].items():
         res.checks.append(at_most(f"{name}, {p}: r.m.s. acceleration, time vs spectral", abs(r["rms_rel_error"]),
@@ -70,7 +63,7 @@ def _figure(series, speed: float) -> bytes:
     """Histories (Exudyn vs lsim) and periodograms vs the spectral PSD at body centre and bars."""
     from scipy.signal import periodogram
 
-    from carriage.frf import output_rows, track_phases, wheelset_response
+    from carriage.frf import track_frf
     from carriage.track import track_psd_time
 
     lin = cases.full(vehicle())
@@ -78,12 +71,10 @@ def _figure(series, speed: float) -> bytes:
     fig, axes = figure(2, len(pts), width=6.0, height=3.4)
     t, fs = series["t"], series["fs"]
     win = t < t[0] + 1.0
-    V = speed / 3.6
     f = np.geomspace(0.5, 100.0, 3000)
     w = 2 * np.pi * f
-    H = np.einsum("fpj,fj->fp", wheelset_response(lin, w, output_rows(lin, pts), method="modal"),
-                  track_phases(lin, w, V))
-    Ga_hz = 2 * np.pi * (w**4 * track_psd_time(w, V))[:, None] * np.abs(H) ** 2  # (m/s²)²/Hz
+    H = track_frf(lin, f, pts, speed_kmh=speed).response
+    Ga_hz = 2 * np.pi * (w**4 * track_psd_time(w, speed))[:, None] * np.abs(H) ** 2  # (m/s²)²/Hz
     for k, p in enumerate(pts):
         a, al = series["exudyn"][p], series["linear"][p]
         ax = axes[0, k]

@@ -13,7 +13,7 @@ from .. import cases
 from ..checks import at_most, missing
 from ..figures import COLOURS, figure, legend, png
 from ..study import Context, Figure, Result, Table
-from .common import RICHARDSON_ORDERS, peak, richardson, try_full
+from .common import RICHARDSON_ORDERS, peak, richardson
 
 MODE_COUNTS = (1, 2, 3, 5, 10, 20)  # the issue's sequence
 EXTENDED = (40, 80)  # beyond it: the convergence rate and the "converged" model
@@ -52,18 +52,13 @@ def _variants(quick: bool):
 def convergence(ctx: Context, v) -> dict:
     """Every error of every reduced model of ``v`` against the reference (the full model)."""
     th = ctx.thresholds
-    full, why = try_full(v)
-    ref = full if full is not None else cases.reduced(v, EXTENDED[-1])
+    ref = cases.full(v)
     mref = cases.modes(ref)
     points = ["body-centre", "bogie1"] + (["bar-centre"] if v.variant is Variant.ABB else [])
     f = cases.metric_grid()
     Href = cases.frf(ref, f, points, acceleration=True)
     speeds = cases.truncation_speeds(ctx.quick)
-    try:
-        rref = cases.ride(ref, speeds)
-        ride_why = ""
-    except cases.Unavailable as e:
-        rref, ride_why = None, str(e)
+    rref = cases.ride(ref, speeds)
     entries = []
     for key in ("paper",) + MODE_COUNTS + EXTENDED:
         model = cases.paper(v) if key == "paper" else cases.reduced(v, key)
@@ -74,16 +69,14 @@ def convergence(ctx: Context, v) -> dict:
              "pairs": [{"label": p.label, "ref_hz": p.freq_b, "hz": p.freq_a, "rel": p.rel_error, "mac": p.mac}
                        for p in pairs],
              "unpaired": [mref.labels[j] for j in unpaired(pairs, mref, 30.0)],
-             "frf": {pt: frf_metrics(f, H[:, k], Href[:, k]) for k, pt in enumerate(points)}}
-        if rref is not None:
-            e["ride"] = ride_errors(cases.ride(model, speeds), rref)
+             "frf": {pt: frf_metrics(f, H[:, k], Href[:, k]) for k, pt in enumerate(points)},
+             "ride": ride_errors(cases.ride(model, speeds), rref)}
         entries.append(e)
     model = cases.reduced(v, CHECK_N)  # modes only (its FRF and ride values are not needed)
     check = pair_modes(model, undamped_modes(model, below_hz=60.0), ref, mref, below_hz=30.0,
                        min_mac=th["pairing"]["min_mac"])
     return {"check_hz": {p.label: p.freq_a for p in check},
-            "vehicle": cases.describe(v), "variant": v.variant.value, "reference": "full model" if full is not None
-            else f"reduced, {EXTENDED[-1]} modes (full model missing)", "full_missing": why, "ride_missing": ride_why,
+            "vehicle": cases.describe(v), "variant": v.variant.value, "reference": "full model",
             "points": points, "entries": entries}
 
 
@@ -141,17 +134,12 @@ def _figure(conv) -> bytes:
     ax.grid(True, which="both", alpha=0.3)
     legend(ax, loc="upper right")
     ax = axes[1, 1]
-    if "ride" in ents[0]:
-        for k, pt in enumerate(cases.RIDE_POINTS):
-            ax.loglog(ns, np.maximum([e["ride"]["comfort_max_rel"][k] for e in ents], 1e-7), "-o", ms=3,
-                      color=COLOURS[k], label=f"comfort index, {pt}")
-            ax.loglog(ns, np.maximum([e["ride"]["rms_max_rel"][k] for e in ents], 1e-7), "--s", ms=3,
-                      color=COLOURS[k], label=f"r.m.s. acceleration, {pt}")
-        ax.set_title("Ride values: max relative error over 20–250 km/h", fontsize=9)
-    else:
-        ax.text(0.05, 0.5, "ride analysis not available:\n" + conv["ride_missing"][:80], transform=ax.transAxes,
-                color="crimson", fontsize=8)
-        ax.set_title("Ride values: not computed", fontsize=9)
+    for k, pt in enumerate(cases.RIDE_POINTS):
+        ax.loglog(ns, np.maximum([e["ride"]["comfort_max_rel"][k] for e in ents], 1e-7), "-o", ms=3,
+                  color=COLOURS[k], label=f"comfort index, {pt}")
+        ax.loglog(ns, np.maximum([e["ride"]["rms_max_rel"][k] for e in ents], 1e-7), "--s", ms=3,
+                  color=COLOURS[k], label=f"r.m.s. acceleration, {pt}")
+    ax.set_title("Ride values: max relative error over 20–250 km/h", fontsize=9)
     ax.set_xlabel("bending modes per beam N")
     ax.set_ylabel("max |relative error|")
     ax.grid(True, which="both", alpha=0.3)
@@ -185,14 +173,12 @@ def _tables(conv) -> list[Table]:
         for pt in conv["points"]:
             m = e["frf"][pt]
             r += [round(m["peak_shift_hz"], 4), round(m["peak_ratio"], 4), round(m["rel_norm"], 4)]
-        if "ride" in e:
-            r += [round(100 * x, 3) for x in e["ride"]["comfort_max_rel"]]
+        r += [round(100 * x, 3) for x in e["ride"]["comfort_max_rel"]]
         rows.append(r)
     cols = ["N", "DOF"]
     for pt in conv["points"]:
         cols += [f"{pt}: peak shift [Hz]", f"{pt}: peak ratio", f"{pt}: rel. norm"]
-    if "ride" in ents[0]:
-        cols += [f"comfort max err [%], {pt}" for pt in cases.RIDE_POINTS]
+    cols += [f"comfort max err [%], {pt}" for pt in cases.RIDE_POINTS]
     t2 = Table(f"FRF and ride errors vs {conv['reference']} — {conv['vehicle']}", cols, rows)
     return [t1, t2]
 
@@ -213,13 +199,6 @@ def _checks(ctx, conv) -> list:
     name = conv["vehicle"]
     nmax = th["converged"]["body_modes"]
     out = []
-    if conv["full_missing"]:
-        lim = th["converged"]["frequency_rel"]
-        out.append(missing(f"converged reduced vs full below 30 Hz: {name}", lim, conv["full_missing"]))
-        if conv["variant"] == "none":
-            out.append(missing("full vs reduced without ABBs below 12 Hz", th["none"]["frequency_rel"],
-                               conv["full_missing"]))
-        return out
     e = next(e for e in conv["entries"] if e["modes"] == nmax)
     if conv["variant"] == "none":
         lim = th["none"]["frequency_rel"]
@@ -261,9 +240,6 @@ def _study(ctx: Context, vehicles, name: str) -> Result:
     res = Result(name, name)
     for v in vehicles:
         conv = convergence(ctx, v)
-        for m in (conv["full_missing"], conv["ride_missing"]):
-            if m and m not in res.missing:
-                res.missing.append(m)
         tag = conv["vehicle"].replace(" ", "_").replace("=", "").replace("–", "-").replace("∞", "inf")
         res.figures.append(Figure(f"truncation_{tag}", f"Modal truncation convergence — {conv['vehicle']}",
                                   _figure(conv)))
