@@ -10,6 +10,7 @@ import numpy as np
 from carriage.parameters import Variant, paper_vehicle
 
 from .. import cases
+from ..checks import at_most, missing
 from ..figures import COLOURS, FULL, PAPER, figure, legend, png
 from ..study import Context, Figure, Result, Table
 from .common import fmt_k, note_missing, try_full
@@ -116,6 +117,8 @@ def headline(ctx, res):
         n_c = cases.ride(cases.reduced(v, nconv), sp).comfort_index[:, 0]
         full, why = try_full(v)
         n_f = cases.ride(full, sp).comfort_index[:, 0] if full is not None else [None] * sp.size
+        if v.variant is Variant.NONE:
+            res.checks += _none_checks(ctx, v, sp, nconv, full, why)
         d = [None if f is None else float(p - f) for p, f in zip(n_p, n_f)]
         recs.append({"variant": cases.describe(v), "speeds_kmh": sp.tolist(), "paper": n_p.tolist(),
                      "converged": n_c.tolist(), "converged_modes": nconv,
@@ -129,6 +132,24 @@ def headline(ctx, res):
     res.tables.append(Table("Comfort index N at the body centre (ORE B176 low, EN 12299 Wb)",
                             ["variant", "speed [km/h]", "paper-faithful", f"reduced, {nconv} modes", "full",
                              "paper − full", "paper − full [%]"], rows))
+
+
+def _none_checks(ctx, v, sp, nconv, full, why) -> list:
+    """Without ABBs the converged reduced model and the full model are the same continuum: their
+    ride values at the headline speeds, body centre and above both bogies, must agree."""
+    lim = ctx.thresholds["ride"]["none_converged_vs_full_rel"]
+    where = f"body centre and above both bogies, {' and '.join(f'{s:g}' for s in sp)} km/h"
+    names = {q: f"ride without ABBs, converged reduced (N={nconv}) vs full: {w}, {where}"
+             for q, w in (("rms_acceleration", "r.m.s. acceleration"), ("comfort_index", "comfort index"))}
+    if full is None:
+        return [missing(n, lim, why) for n in names.values()]
+    rc, rf = cases.ride(cases.reduced(v, nconv), sp), cases.ride(full, sp)
+    out = []
+    for q, n in names.items():
+        err = np.abs(getattr(rc, q) / getattr(rf, q) - 1.0)  # (speeds, points)
+        k, p = np.unravel_index(np.argmax(err), err.shape)
+        out.append(at_most(n, float(err[k, p]), lim, f"largest at {cases.RIDE_POINTS[p]}, {sp[k]:g} km/h"))
+    return out
 
 
 def _speeds(ctx):
