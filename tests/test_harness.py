@@ -86,8 +86,16 @@ def test_pairing_rejects_bad_limits():
 def test_checks_pass_and_fail_on_the_limit():
     assert at_most("a", 0.004, 0.005).passed and not at_most("a", 0.006, 0.005).passed
     assert at_least("b", 0.9, 0.8).passed and not at_least("b", 0.7, 0.8).passed
+    # a value equal to its limit passes ("value must not exceed" / "must reach"), e.g. a count
+    # of unpaired modes gated at 0
+    assert at_most("a", 0.005, 0.005).passed and at_most("count", 0, 0).passed
+    assert at_least("b", 0.8, 0.8).passed
+    assert not at_most("a", math.nextafter(0.005, 1.0), 0.005).passed
+    assert not at_least("b", math.nextafter(0.8, 0.0), 0.8).passed
+    assert (at_most("a", 0.0, 1.0).kind, at_least("b", 1.0, 0.0).kind) == ("max", "min")
     assert not at_most("nan", math.nan, 1.0).passed
     assert not at_most("none", None, 1.0).passed
+    assert not at_least("nan", math.nan, 0.0).passed and not at_least("none", None, 0.0).passed
 
 
 def test_absent_data_never_passes():

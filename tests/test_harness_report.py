@@ -82,8 +82,13 @@ def test_results_json_schema(run_dir):
     for c in doc["checks"]:
         assert {"name", "value", "limit", "passed"} <= set(c)
         assert isinstance(c["passed"], bool)
-        if c["value"] is not None:
-            assert (c["value"] <= c["limit"]) == c["passed"] if c["kind"] == "max" else True
+        if c["value"] is None:  # absent or non-finite data never passes
+            assert c["passed"] is False, c
+        elif c["kind"] == "max":
+            assert (c["value"] <= c["limit"]) == c["passed"], c
+        else:
+            assert c["kind"] == "min", c
+            assert (c["value"] >= c["limit"]) == c["passed"], c
     assert doc["passed"] == all(c["passed"] for c in doc["checks"])
     names = [s["name"] for s in doc["studies"]]
     assert names == STUDIES
