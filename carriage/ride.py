@@ -88,6 +88,7 @@ def frequency_grid(model: LinearModel, band_hz, speeds_kmh, *, points_per_width:
         s = ds * np.arange(-n, n + 1)
         parts.append(f + b * np.sinh(s))
         keep &= np.abs(base - f) > b * math.sinh(n * ds)
+    keep[[0, -1]] = True  # the band's edges, even where a peak's refinement reaches across them
     parts.append(base[keep])
     g = np.unique(np.concatenate(parts))
     g = g[(g >= f_lo) & (g <= f_hi)]

@@ -150,8 +150,7 @@ EDGE_BUG = ("the adaptive grid drops the band's lower edge when a peak's refinem
             "(first point 0.500036 Hz for this oscillator: 1.9e-4 low)")
 
 
-@pytest.mark.parametrize("f0, zeta", [(90.0, 0.05), (0.2, 0.1),
-                                      pytest.param(0.45, 0.1, marks=pytest.mark.xfail(strict=True, reason=EDGE_BUG))])
+@pytest.mark.parametrize("f0, zeta", [(90.0, 0.05), (0.2, 0.1), (0.45, 0.1)])
 def test_harness_ride_band_is_0p5_to_100_hz(f0, zeta):
     """An oscillator near an edge of the band (90 Hz; 0.2 Hz and 0.45 Hz, below it) makes the
     integral depend on that edge (the paper's vehicle has almost nothing above 80 Hz: 6e-7 of
