@@ -8,8 +8,10 @@ over exactly one period a linear response's mean square is the same for every se
 comparison with the spectral value is deterministic (a 10 s record of a random process
 would carry a standard error of ~1/√(πζf T) ≈ 0.55 on the mean square of the body's bounce,
 ζ = 0.09 at 1.15 Hz, and 0.75 on the bars' bounce, ζ = 0.0025 at 22.5 Hz). What separates the
-one-period value from the spectral integral is computed from the linear model and must stay
-well inside the 3 % (budget terms below).
+one-period value from the spectral integral is computed from the linear model (budget terms
+below); the tolerances are a few times what this case measures (seed 0), so that a wrong
+step in the time pipeline (e.g. the Wb filter restarted after the discard: +0.54 % on the
+body centre's comfort index) fails.
 """
 
 import numpy as np
@@ -19,11 +21,35 @@ from carriage.parameters import paper_vehicle
 from validation.timedomain import POINTS, run_case
 
 
+# Measured on this case (Exudyn at STEP = 2⁻¹³ s, default mesh), per point:
+#               rms_rel   comfort_rel  quadrature  transient  time-vs-linear  N_time/N_lsim−1
+# body-centre   +9.9e-4   +3.7e-4      −1.4e-3     +2.5e-3    4.0e-4          −2.6e-5
+# bogie1        +7.1e-4   +4.3e-4      −1.2e-5     +7.2e-4    1.6e-4          −2.7e-6
+# bogie2        −2.4e-4   −1.7e-4      −4.6e-4     +2.3e-4    1.3e-4          −8.7e-6
+# bar-centre    −6.7e-4   −1.8e-3      +4.6e-6     −8.0e-4    2.0e-3          +1.7e-4
+# rms_rel = (1 + quadrature)(1 + transient)(1 + e) − 1, |e| ≤ time-vs-linear (Minkowski):
+# the budget terms make it. Likewise for the Wb-weighted signals, comfort_rel =
+# (N_time/N_lsim)(N_lsim/N_spectral) − 1: Exudyn vs lsim, both weighted from t = 0 (last
+# column), and the weighted budget N_lsim/N_spectral − 1 = +4.0e-4, +4.4e-4, −1.6e-4 (body
+# centre, bogie 1, bogie 2) and −2.0e-3 at the bar centre, where the bars' bounce start-up
+# (ζω = 0.35 /s: e^{−0.35·6} ≈ 0.1 of it left at t = 6 s) is still in the record.
+BUDGET_TOL = 5e-3  # quadrature and transient, max 2.5e-3 (body centre's transient)
+RMS_TOL = 3e-3  # max 9.9e-4 (body centre)
+COMFORT_TOL = {"body-centre": 1.5e-3, "bogie1": 1.5e-3, "bogie2": 1.5e-3,  # max 4.3e-4
+               "bar-centre": 5e-3}  # 1.8e-3, the bars' start-up transient
+# Exudyn history through time_ride vs the lsim history weighted directly, same record: max
+# 2.6e-5 on the body, 1.7e-4 at the bar centre (the integrator's period error at the bars'
+# bounce, 2e-3 of its r.m.s. in time-vs-linear, mostly phase); restarting the Wb filter after
+# the discard gives +5.0e-3 / +2.0e-3 / +1.0e-3 / +4.0e-3
+TIME_VS_LSIM_COMFORT_TOL = {"body-centre": 2e-4, "bogie1": 2e-4, "bogie2": 2e-4, "bar-centre": 1e-3}
+
+
 @pytest.fixture(scope="module")
 def case():
     return run_case(paper_vehicle("abb").like_for_like(), 250.0, record_s=10.0, discard_s=6.0, seed=0)
 
 
+@pytest.mark.slow
 def test_time_vs_linear(case):
     """Exudyn history vs lsim of models.build_linear from rest, same faded input, within 1 %.
 
@@ -38,17 +64,18 @@ def test_time_vs_linear(case):
         assert r["time_vs_linear_rel_rms_error_from_fade"] < 0.01, p  # the transient too
 
 
+@pytest.mark.slow
 def test_time_vs_spectral(case):
     for p, r in case["points"].items():
         # deterministic budget of the design, from the linear model: one-period sum vs the
         # integral (Δf = 0.1 Hz against the bars' half-width 0.056 Hz) and the start-up
-        # transient left after 6 s; with the 1 % time-vs-linear bound, the triangle inequality
-        # |rms(a) − rms(s)| ≤ rms(a − l) + |rms(l) − rms(s)| keeps the total within the issue's 3 %
-        assert abs(r["budget_quadrature"]) < 0.01, p
-        assert abs(r["budget_transient"]) < 0.01, p
-        assert abs(r["rms_rel_error"]) < 0.03, p
+        # transient left after 6 s (measured values above the fixture)
+        assert abs(r["budget_quadrature"]) < BUDGET_TOL, p
+        assert abs(r["budget_transient"]) < BUDGET_TOL, p
+        assert abs(r["rms_rel_error"]) < RMS_TOL, p
         # 6 × Wb-weighted r.m.s. over the record against spectral N = 6 aw (digital Wb within
-        # 0.1 % of the analogue at 8192 Hz)
-        assert abs(r["comfort_rel_error"]) < 0.03, p
+        # 0.1 % of the analogue at 8192 Hz up to 80 Hz)
+        assert abs(r["comfort_rel_error"]) < COMFORT_TOL[p], p
+        assert abs(r["comfort_rms_time"] / r["comfort_linear_lsim"] - 1) < TIME_VS_LSIM_COMFORT_TOL[p], p
         # EN 12299's 6·a95 over the two whole 5-s windows is a different statistic: reported
         assert np.isfinite(r["comfort_en12299_time"]) and r["comfort_en12299_time"] > 0
