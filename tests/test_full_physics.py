@@ -1,6 +1,6 @@
 """The full (Exudyn) model's physics against routes that share none of its code.
 
-Reference: the reduced model's point-spring assembly (reduced.build) on Hermite-FE bases
+Reference: the reduced model's point-spring assembly (reduced.assemble) on Hermite-FE bases
 of body and bars with every FE mode kept (reduced.febeam, 0.5 m elements): its own beam
 elements, its own assembly of springs, dampers and Kelvin–Voigt damping (c = η k), the
 axially rigid limit of the full model. One physical difference remains and is added here
@@ -51,12 +51,12 @@ def _full(vehicle):
 
 
 def _assemble(vehicle, body, bars):
-    return reduced.build(vehicle, body=body, bars=bars)
+    return reduced.assemble(vehicle, body, bars)
 
 
 def _frf(model, points):
     """Damped displacement FRF to a unit harmonic track, (nf, p) [m/m]."""
-    return track_frf(model, FRF_HZ, SPEED_KMH / 3.6, points, method="modal")
+    return track_frf(model, FRF_HZ, points, speed_kmh=SPEED_KMH, method="modal").response
 
 
 # --- vehicles, reference ----------------------------------------------------------------
