@@ -1,6 +1,6 @@
 """Wb frequency weighting (EN 12299 / ISO 2631-4) and the EN 12299 comfort procedure.
 
-Wb(s) = band limit × acceleration–velocity transition × upward step (MODEL.md §4):
+Wb(s) = band limit × acceleration–velocity transition × upward step (docs/model.md §6.2):
 
     Hh = s²/(s² + ω1 s/Q1 + ω1²),  Hl = 1/(1 + s/(Q1 ω2) + s²/ω2²),  Q1 = 1/√2,
     Ht = K (1 + s/ω3)/(1 + s/(Q4 ω4) + s²/ω4²),

@@ -120,7 +120,7 @@ class Bars:
     # one bar's first bending mode as tabulated (for the paper's l = 5.28 m)
     mm: float = 975.0  # modal mass [kg]
     km: float = 30.33e6  # modal stiffness [N/m]
-    cm: float = 860.0  # modal damping [N s/m] (ratio 0.0025; see MODEL.md §1)
+    cm: float = 860.0  # modal damping [N s/m] (ratio 0.0025; docs/model.md §1.9)
 
     def __post_init__(self):
         for name in ("E", "d", "rho", "l1", "l2", "h", "mm", "km", "cm"):
@@ -300,7 +300,7 @@ class Vehicle:
 
     # --- convenience constructors ----------------------------------------------------
     def with_bar_length(self, l: float) -> "Vehicle":
-        """Bars of length l, supports symmetric about the body centre (MODEL.md §5)."""
+        """Bars of length l, supports symmetric about the body centre (docs/model.md §7.2)."""
         positive("bar length l", l, "m")
         mid = 0.5 * self.carriage.lc
         if not l < self.carriage.lc:

@@ -1,8 +1,8 @@
 """Reference data transcribed from the sources, used by tests and report alike.
 
 PAPER_FREQUENCIES_HZ: Apostol, Mazilu, Dumitriu (2025), Technologies 13(2) 73, reported
-undamped modes (MODEL.md §5), keyed by variant then mode label.
-WB_PARAMETERS: the Wb frequency weighting's parameters (MODEL.md §4): EN 12299 and
+undamped modes (docs/model.md §7.4), keyed by variant then mode label.
+WB_PARAMETERS: the Wb frequency weighting's parameters (docs/model.md §6.2): EN 12299 and
 ISO 2631-4 / ISO 8041.
 """
 
@@ -48,7 +48,7 @@ WB_PARAMETERS = MappingProxyType(
     }
 )
 
-# |Wb| quoted in MODEL.md §4 (approximate, 2 significant figures): a plausibility check only;
+# |Wb| quoted by the standards' summaries (2–3 significant figures): a plausibility check only;
 # tests compute exact values independently from WB_PARAMETERS.
 WB_QUOTED_MAGNITUDE = MappingProxyType(
     {
@@ -57,7 +57,7 @@ WB_QUOTED_MAGNITUDE = MappingProxyType(
     }
 )
 
-# ORE B176 vertical track irregularity, one-sided PSD in Ω [rad/m] (MODEL.md §4)
+# ORE B176 vertical track irregularity, one-sided PSD in Ω [rad/m] (docs/model.md §5.1)
 ORE_B176 = MappingProxyType(
     dict(Omega_c=0.8246, Omega_r=0.0206, A=MappingProxyType({"low": 4.032e-7, "high": 1.080e-6}))
 )

@@ -1,6 +1,6 @@
 """Ride values on the random track: r.m.s. acceleration and comfort index, for any linear model.
 
-Spectral (MODEL.md §4): at speed V the acceleration PSD of an output point is
+Spectral (docs/model.md §6.1, §6.4): at speed V the acceleration PSD of an output point is
 Ga(ω) = ω⁴ |Σ_j H_j(ω) e^{iω s_j/V}|² G(ω), G(ω) = S(ω/V)/V (one-sided, ω in rad/s), with
 H_j the receptance to wheelset j; then a = √∫Ga dω and aw = √∫|Wb|² Ga dω over the band,
 N = 6 aw. The wheelset receptances are solved once per frequency; each speed only changes

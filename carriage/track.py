@@ -1,6 +1,6 @@
 """Random vertical track irregularity: the ORE B176 spectrum and seeded realisations.
 
-PSD conventions (MODEL.md §4): S(Ω) is one-sided in the spatial angular frequency
+PSD conventions (docs/model.md §5.2): S(Ω) is one-sided in the spatial angular frequency
 Ω [rad/m], in m²/(rad/m), so var z = ∫₀^∞ S dΩ. At speed V [m/s] a wheel sees ω = VΩ and
 the one-sided PSD in time G(ω) = S(ω/V)/V [m²/(rad/s)], with G dω = S dΩ.
 

@@ -5,7 +5,7 @@ bogie centres at Y_BOGIE, the body's neutral axis at Y_BOGIE + hb + hc (the trac
 then lie level), the bars' axis h below it. Only differences of height enter the model
 (Cartesian springs act along global axes), so these choices do not change the dynamics.
 
-Modelling choices (MODEL.md §6; see models/__init__.py for their measured influence):
+Modelling choices (docs/model.md §3; their measured influence in §3.8 and models/__init__.py):
 
 - body: ObjectANCFCable2D, line density mc/lc, EcIc, axial stiffness BODY_AXIAL_STIFFNESS
   (an "axially rigid" body); bending damping η EcIc with η = cmc/kmc (c_n = η k_n on every

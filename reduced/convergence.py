@@ -3,7 +3,7 @@
 The reference is the same vehicle assembled by :func:`reduced.build` on the Hermite-FE
 bases of :mod:`reduced.febeam` (all FE modes kept): the axially rigid limit of the full
 model, with the same modelling choices as the reduced model it is compared with. Three
-measures (issue 6):
+measures (the targets of docs/model.md §7.5):
 
 - modes below ``band_hz`` (30 Hz): each reference mode paired with a model mode by MAC on
   shared physical outputs, relative frequency error (inf when no mode pairs with it);
@@ -12,7 +12,7 @@ measures (issue 6):
 - comfort index N = 6 aw at the body centre, max relative error over 10–250 km/h
   (:func:`carriage.ride.spectral_ride`; V = 0 gives zero for every model).
 
-:data:`CASES` lists the cases of MODEL.md §5; :func:`accuracy_table` evaluates them all,
+:data:`CASES` lists the cases of docs/model.md §7.2; :func:`accuracy_table` evaluates them all,
 :func:`dof_error_curve` gives error against number of DOF for both bases.
 """
 
@@ -35,7 +35,7 @@ from . import build
 from .assembly import assemble
 from .febeam import DEFAULT_MAX_ELEMENT, bar_fe, body_fe
 
-TOLERANCE = {"frequency": 0.005, "frf": 0.02, "comfort": 0.01}  # issue 6
+TOLERANCE = {"frequency": 0.005, "frf": 0.02, "comfort": 0.01}  # docs/model.md §7.5
 KZ = (1e7, 1e8, 1e9, 1e10)
 K_RATIOS = (0.5, 1.0, 2.0, 5.0, math.inf)
 FRF_BAND_HZ = (0.5, 30.0)
@@ -66,7 +66,7 @@ def _cases() -> tuple[tuple[str, Vehicle], ...]:
 
 
 CASES = _cases()
-"""(name, vehicle) of every case of MODEL.md §5, like-for-like choices (integrated modal
+"""(name, vehicle) of every case of docs/model.md §7.2, like-for-like choices (integrated modal
 values, Jc = mc lc²/12): both references, kz × K at l = 5.28 m, the bar lengths at K = 5
 and K = 0.5 for every kz (44 ABB cases)."""
 
@@ -144,7 +144,7 @@ def errors(model: LinearModel, ref: LinearModel, comfort: bool = True, min_mac: 
 
 
 def passes(e: dict) -> bool:
-    """All three tolerances met (issue 6)."""
+    """All three tolerances met (docs/model.md §7.5)."""
     return all(e[k] <= TOLERANCE[k] for k in TOLERANCE if not math.isnan(e[k]))
 
 

@@ -32,7 +32,7 @@ from .assembly import assemble
 from .basis import MatrixBasis
 
 LOAD_KINDS = ("force", "moment")
-DEFAULT_BAND_HZ = 30.0  # the selection's band: modes below it must be right (issue 6)
+DEFAULT_BAND_HZ = 30.0  # the selection's band: modes below it must be right (docs/model.md §7.5)
 
 
 # --- raw shape functions -----------------------------------------------------------------

@@ -47,7 +47,7 @@ def test_roots_as_printed_in_model_md():
 
 def test_paper_normalisation_of_the_first_body_mode():
     Y = FreeFreeModes(L, 1).shape([0.0, L / 2, L])[:, 0]
-    # MODEL.md §2: Yc(0) = −2.0356, Yc(lc/2) = 1.2373 (4 decimals); Y(l) = Y(0) (symmetric mode)
+    # the paper's values (docs/model.md §2.2): Yc(0) = −2.0356, Yc(lc/2) = 1.2373 (4 decimals); Y(l) = Y(0) (symmetric mode)
     assert abs(Y[0] - (-2.0356)) <= 0.5e-4
     assert abs(Y[1] - 1.2373) <= 0.5e-4
     assert abs(Y[2] - Y[0]) < 1e-12

@@ -9,7 +9,7 @@ from scipy import signal
 from carriage.comfort import en12299_comfort, wb_filter, wb_filter_error, wb_magnitude, wb_weight
 from carriage.reference import WB_QUOTED_MAGNITUDE
 
-# The standards' parameters (MODEL.md §4), typed here independently of carriage/reference.py:
+# The standards' parameters (docs/model.md §6.2), typed here independently of carriage/reference.py:
 # (f1, f2, f3, f4, Q4, f5, Q5, f6, Q6, K)
 SETS = {
     "EN12299": (0.4, 100.0, 16.0, 16.0, 0.63, 2.5, 0.8, 4.0, 0.8, 0.4),
@@ -42,7 +42,7 @@ def test_wb_magnitude_against_the_standards_formula(std):
 
 @pytest.mark.parametrize("std", list(SETS))
 def test_wb_close_to_the_quoted_values(std):
-    # MODEL.md quotes "about" 2–3 significant figures: agree to 0.01 (a unit in the 2nd digit)
+    # the quoted |Wb| values carry 2–3 significant figures: agree to 0.01 (a unit in the 2nd digit)
     for f, quoted in WB_QUOTED_MAGNITUDE[std].items():
         assert abs(wb_magnitude(f, std) - quoted) <= 0.01, (f, quoted)
 

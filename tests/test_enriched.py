@@ -1,4 +1,4 @@
-"""Enriched basis (issue 6): closed-form shapes, FE reference, and accuracy against it."""
+"""Enriched basis (docs/model.md §2.9): closed-form shapes, FE reference, and accuracy against it."""
 
 from __future__ import annotations
 
@@ -161,7 +161,7 @@ def test_bad_input_is_rejected():
         FEBasis(L, RHO, EI, max_element=0.0)
 
 
-# --- accuracy against the converged FE reference (representative subset of MODEL.md §5) -----
+# --- accuracy against the converged FE reference (representative subset of docs/model.md §7.2) -----
 SUBSET = [
     ("without ABBs", paper_vehicle(Variant.NONE).like_for_like(), 9),
     ("ABBs-spring", paper_vehicle(Variant.SPRING).like_for_like(), 9),
@@ -172,7 +172,7 @@ SUBSET = [
 
 
 @pytest.mark.parametrize("name,v,budget", SUBSET, ids=[s[0] for s in SUBSET])
-def test_enriched_meets_issue_tolerances(name, v, budget):
+def test_enriched_meets_accuracy_targets(name, v, budget):
     ref = cv.reference(v)
     m = reduced.build(v, basis="enriched")
     assert m.n <= budget
@@ -184,7 +184,7 @@ def test_enriched_meets_issue_tolerances(name, v, budget):
         assert e["comfort"] <= cv.TOLERANCE["comfort"]
 
 
-def test_plain_modal_basis_fails_where_the_issue_says():
+def test_plain_modal_basis_fails_on_body_bending():
     # the paper's model with the ABB spring: free-free modes put the bending mode ≥ 30 % high
     v = paper_vehicle(Variant.SPRING).like_for_like()
     e = cv.errors(reduced.build(v), cv.reference(v), comfort=False)

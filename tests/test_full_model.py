@@ -38,7 +38,7 @@ def test_free_free_body_against_closed_form():
     f, exact = free_free_body(paper_vehicle("none"))
     rigid, bending = np.sort(f)[:3], np.sort(f)[3:]
     # cubic Hermite elements converge as h⁴: at 24 elements the third mode is 3e-5 off
-    # (0.0003 % measured); the issue asks for 0.01 % at the default mesh
+    # (0.0003 % measured); the target is 0.01 % at the default mesh (docs/model.md §7.5)
     np.testing.assert_allclose(bending, exact, rtol=1e-4)
     # three rigid-body modes (x, y, pitch): zero up to round-off, eps·λmax with λmax of the
     # axial terms (EA = 1e13 N) ~ 1e-16·(2π·1e5)² gives frequencies ~ 1e-3 Hz
@@ -330,7 +330,7 @@ def test_bad_input():
 
 def test_without_abbs_full_and_reduced_agree(linear):
     """Without ABBs the one-mode reduced model is nearly exact: like-for-like (integrated
-    modal values, Jc = mc lc²/12) every mode below 12 Hz within 0.5 % (the issue's
+    modal values, Jc = mc lc²/12) every mode below 12 Hz within 0.5 % (docs/model.md §7.5;
     requirement). The secondary suspensions are concentrated loads on the body, but soft
     (2kzc = 1.2 MN/m against the bending mode's modal stiffness ~ 5e8 N/m), so the static
     correction the higher modes would add is small: measured 0.03 % at most; checked to

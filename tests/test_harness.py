@@ -110,7 +110,7 @@ def test_thresholds_file_is_versioned_and_positive():
     assert isinstance(th["version"], int)
     limits = [(s, k, v) for s, sec in th.items() if isinstance(sec, dict) for k, v in sec.items()]
     assert limits and all(v > 0 for _, _, v in limits)
-    assert th["paper"]["frequency_rel"] == 0.005  # the gate
+    assert th["paper"]["frequency_rel"] == 0.005  # the paper-reproduction gate (docs/model.md §7.5)
     assert th["none"]["frequency_rel"] == 0.005 and th["none"]["below_hz"] == 12.0
 
 

@@ -36,7 +36,7 @@ def test_modal_values_integrated_from_the_mode_shapes():
     mm, km = bar.modal_mass(B.rho)[0], bar.modal_stiffness(B.EI)[0]
     assert_printed(mm, "975")
     assert_printed(km, "30.33", 1e6)
-    # mmc, kmc: MODEL.md §1 says "agree with the tables to 0.01 %"; the next test shows the
+    # mmc, kmc: integrated values "agree with the tables to 0.01 %" (docs/model.md §1.9); the next test shows the
     # tables rounded ∫Y²/l and f1 before multiplying, which is why the integrals differ in
     # the 5th digit (35 221.8 kg, 89.0006 MN/m).
     assert abs(mmc / C.mmc - 1) < 1e-4 and abs(kmc / C.kmc - 1) < 1e-4
@@ -59,7 +59,7 @@ def test_damping_values_follow_from_the_stated_ratios():
     assert_printed(2 * 0.22 * math.sqrt(4 * C.kzb * C.mb), "52.21", 1e3)  # 4czb, primary
     assert_printed(2 * C.czc, "34.28", 1e3)
     assert_printed(4 * C.czb, "52.21", 1e3)
-    # bars: cm = 860 N s/m is a ratio of 0.0025, not the stated 0.005 (MODEL.md §1)
+    # bars: cm = 860 N s/m is a ratio of 0.0025, not the stated 0.005 (docs/model.md §1.9)
     assert_printed(B.cm / (2 * math.sqrt(B.km * B.mm)), "0.0025")
 
 

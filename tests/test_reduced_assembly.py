@@ -1,4 +1,4 @@
-"""The reduced model's assembly against the paper's equations of motion (MODEL.md appendix A),
+"""The reduced model's assembly against the paper's equations of motion (docs/model.md §2.7),
 its matrix properties, the static limit, the paper's frequencies and Rayleigh–Ritz behaviour."""
 
 from dataclasses import replace
@@ -17,7 +17,7 @@ BAR = ("z", "θ", "T")
 
 
 def appendix_a(v):
-    """M, C, K, P, R typed from the printed equations (14)–(19), (23)–(26) of MODEL.md app. A.
+    """M, C, K, P, R typed from the printed equations (14)–(19), (23)–(26) as written out in docs/model.md §2.7.
 
     Each equation is one row: {coordinate: coefficient} for q̈, q̇, q, and the right-hand side
     in z̃ = [z1+z2, z3+z4, z1−z2, z3−z4] for the bogie rows.

@@ -8,7 +8,7 @@ from scipy import integrate, signal, stats
 
 from carriage.track import random_track, track_psd, track_psd_time, wavenumber_band
 
-# MODEL.md §4, typed here independently of carriage/reference.py
+# ORE B176 (docs/model.md §5.1), typed here independently of carriage/reference.py
 OMEGA_C, OMEGA_R = 0.8246, 0.0206
 A_LOW, A_HIGH = 4.032e-7, 1.080e-6
 

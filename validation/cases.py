@@ -22,7 +22,7 @@ from carriage.linear import LinearModel
 from carriage.modes import Modes, undamped_modes
 from carriage.parameters import Variant, Vehicle, paper_vehicle
 
-KZ_VALUES = (1e7, 1e8, 1e9, 1e10)  # fastening vertical stiffness [N/m] (MODEL.md §5)
+KZ_VALUES = (1e7, 1e8, 1e9, 1e10)  # fastening vertical stiffness [N/m] (docs/model.md §7.2)
 K_VALUES = (0.5, 1.0, 2.0, 5.0, math.inf)  # kx/k
 BAR_LENGTHS = (5.28, 6.08, 6.88, 7.68, 8.48)  # [m]
 PAPER_SPEED_KMH = 200.0  # the paper's FRF speed

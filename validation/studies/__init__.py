@@ -24,9 +24,9 @@ STUDIES: tuple[Study, ...] = (
     Study("mesh", "Full-model mesh convergence", mesh.mesh_study, True, cost=2),
     Study("attribution", "Attribution of each discrepancy: modelling choice, truncation, discretisation",
           attribution.attribution_study, True, cost=4),
-    Study("enriched", "Enriched basis (issue 6): error against DOF, and against the full model",
+    Study("enriched", "Enriched basis: error against DOF, and against the full model",
           enriched.enriched_study, False, cost=3),
-    Study("enriched-cases", "Enriched basis (issue 6) against the full model on every case of MODEL.md §5",
+    Study("enriched-cases", "Enriched basis against the full model on every case of the paper's studies",
           enriched.enriched_cases_study, True, cost=5),
 ) + time_spectral.studies()
 

@@ -65,8 +65,8 @@ QUICK_CASES = ("without ABBs", "ABBs-spring", "ABB kz=1e+09 K=inf l=5.28")
 
 
 def enriched_cases_study(ctx: Context) -> Result:
-    """Issue 6's gate: the enriched basis at its default size against the full model on every
-    case of MODEL.md §5 (like-for-like vehicles); the paper-sized modal basis beside it."""
+    """The enriched-basis gate (docs/model.md §7.5): the enriched basis at its default size against
+    the full model on every case of §7.2 (like-for-like vehicles); the paper-sized modal basis beside it."""
     res = Result("enriched-cases", "Enriched basis against the full model, every case")
     th = ctx.thresholds["enriched"]
     chosen = [(n, v) for n, v in CASES if not ctx.quick or n in QUICK_CASES]
@@ -101,7 +101,7 @@ def enriched_cases_study(ctx: Context) -> Result:
          "comfort index [%]", "acceleration FRF (not gated) [%]", "unpaired", "modal DOF",
          "modal: worst mode [%]", "modal: displacement FRF [%]", "modal: comfort [%]",
          "modal: acceleration FRF [%]"], rows,
-        note=f"Issue 6 tolerances: {100 * TOLERANCE['frequency']:g} % (modes), {100 * TOLERANCE['frf']:g} % "
+        note=f"Accuracy targets (docs/model.md §7.5): {100 * TOLERANCE['frequency']:g} % (modes), {100 * TOLERANCE['frf']:g} % "
              f"(relative norm of the paper's displacement FRF, 0.5–30 Hz, 200 km/h; its norm is dominated by "
              f"the rigid-body range, so the acceleration FRF's norm, which weights the bending range, is shown "
              f"beside it), {100 * TOLERANCE['comfort']:g} % (comfort index, 10–250 km/h). 'inf': a full-model "

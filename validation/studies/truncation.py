@@ -15,7 +15,7 @@ from ..figures import COLOURS, figure, legend, png
 from ..study import Context, Figure, Result, Table
 from .common import RICHARDSON_ORDERS, peak, richardson
 
-MODE_COUNTS = (1, 2, 3, 5, 10, 20)  # the sequence
+MODE_COUNTS = (1, 2, 3, 5, 10, 20)  # the sequence of docs/model.md §7.5
 EXTENDED = (40, 80)  # beyond it: the convergence rate and the "converged" model
 CHECK_N = 160  # modes only: a second Richardson estimate from N = 40, 80, 160
 BAND = (0.5, 30.0)  # [Hz] of the FRF error metrics
