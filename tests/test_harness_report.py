@@ -14,6 +14,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = pytest.mark.slow  # runs the harness end to end (a few seconds a run)
+
 ROOT = Path(__file__).resolve().parents[1]
 STUDIES = ["modes", "fig3", "fig8"]  # reduced and full model, a few seconds
 PNG = b"\x89PNG\r\n\x1a\n"
