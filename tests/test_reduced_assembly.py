@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 
 import reduced
-from carriage.beam import FreeFreeModes
 from carriage.modes import undamped_modes
 from carriage.parameters import Variant, paper_vehicle
 from carriage.reference import PAPER_FREQUENCIES_HZ
@@ -23,23 +22,40 @@ def appendix_a(v):
     in z̃ = [z1+z2, z3+z4, z1−z2, z3−z4] for the bogie rows.
     """
     c, b = v.carriage, v.bars
-    mc, Jc, mmc, kmc, cmc = c.mc, v.Jc, c.mmc, c.kmc, c.cmc
+    assert v.jc == "table" and v.modal_values == "table"  # the printed Jc, mmc, kmc, mm, km
+    mc, Jc, mmc, kmc, cmc = c.mc, c.Jc, c.mmc, c.kmc, c.cmc
     kzc, czc, kxc, cxc, kzb, czb = c.kzc, c.czc, c.kxc, c.cxc, c.kzb, c.czb
-    ac, ab, hc, hb, mb, Jb = c.ac, c.ab, c.hc, c.hb, c.mb, c.Jb
-    body = FreeFreeModes(c.lc, 1)
-    eps, eps2 = body.shape([c.lc1, c.lc2])[:, 0]
-    lam, lam2 = body.slope([c.lc1, c.lc2])[:, 0]
-    assert abs(eps - eps2) < 1e-12 and abs(lam + lam2) < 1e-12  # symmetric suspensions
-    ke, kz, kth = v.ke, v.kz, v.ktheta
+    ac, ab, hc, hb, mb, Jb = (c.lc1 - c.lc2) / 2, c.ab, c.hc, c.hb, c.mb, c.Jb
+
+    def Y(x, length):
+        """The first free-free mode's closed form (MODEL.md §2) and its slope, typed here."""
+        bl = 4.730040744862704  # first root of cos βl cosh βl = 1
+        a = bl / length
+        D = (np.sin(bl) - np.sinh(bl)) / (np.cosh(bl) - np.cos(bl))
+        x = np.asarray(x, dtype=float)
+        ax = a * x
+        return (np.sin(ax) + np.sinh(ax) + D * (np.cos(ax) + np.cosh(ax)),
+                a * (np.cos(ax) + np.cosh(ax) + D * (np.sinh(ax) - np.sin(ax))))
+
+    (eps, eps2), (lam, lam2) = Y([c.lc1, c.lc2], c.lc)
+    # Y's symmetry about the beam's centre, to the round-off of sinh αx ≤ 57 (measured ≤ 6.7e-15)
+    assert abs(eps - eps2) < 3e-14 and abs(lam + lam2) < 3e-14  # symmetric suspensions
+    # fastening and bar stiffnesses from the base parameters (MODEL.md §1): the bar's
+    # k = π d² E/(4l) in series with its two end fastenings kx = K k
     h, l = b.h, b.l
-    beta, beta2 = body.shape([b.l1, b.l2])[:, 0]
-    betap, betap2 = body.slope([b.l1, b.l2])[:, 0]
-    assert abs(beta - beta2) < 1e-12 and abs(betap + betap2) < 1e-12  # symmetric supports
-    m, J, mm, km, cm = b.m, b.m * l**2 / 12, b.mm, b.km, b.cm
-    bar = FreeFreeModes(l, 1)
-    gam, gam2 = bar.shape([0.0, l])[:, 0]
-    gamp, gamp2 = bar.slope([0.0, l])[:, 0]
-    assert abs(gam - gam2) < 1e-12 and abs(gamp + gamp2) < 1e-12
+    k_bar = np.pi * b.d**2 * b.E / (4 * l)
+    ke = {"none": 0.0, "spring": k_bar}.get(v.variant.value)
+    if ke is None:
+        K = v.fastening.K
+        ke = k_bar if np.isinf(K) else 1 / (1 / k_bar + 2 / (K * k_bar))
+    kz = v.fastening.kz if v.variant is Variant.ABB else 0.0
+    kth = kz * (1.3 * b.d) ** 2 / 3
+    (beta, beta2), (betap, betap2) = Y([b.l1, b.l2], c.lc)
+    assert abs(beta - beta2) < 3e-14 and abs(betap + betap2) < 3e-14  # symmetric supports
+    m = b.rho * l
+    J, mm, km, cm = m * l**2 / 12, b.mm, b.km, b.cm
+    (gam, gam2), (gamp, gamp2) = Y([0.0, l], l)
+    assert abs(gam - gam2) < 3e-14 and abs(gamp + gamp2) < 3e-14
 
     mass = dict(zc=mc, θc=Jc, Tc=mmc, z=2 * m, θ=2 * J, T=2 * mm, zb1=mb, zb2=mb, θb1=Jb, θb2=Jb)
     damp, stiff = {}, {}
@@ -124,7 +140,8 @@ def test_assembly_equals_the_papers_equations(name):
     for key, A in zip("MCKPR", ref):
         got = getattr(model, key)
         # both sides are sums of a few products: equal to round-off of the matrix norm
-        np.testing.assert_allclose(got, A, rtol=0, atol=1e-12 * np.linalg.norm(A), err_msg=key)
+        # (measured ≤ 2.5e-15 of it, K of the ABBs–spring model)
+        np.testing.assert_allclose(got, A, rtol=0, atol=1e-14 * np.linalg.norm(A), err_msg=key)
         if key in "MCK":  # the printed equations themselves are symmetric
             np.testing.assert_allclose(A, A.T, rtol=0, atol=1e-12 * np.linalg.norm(A))
 
