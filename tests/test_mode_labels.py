@@ -76,7 +76,8 @@ def test_damped_labels_are_the_undamped_labels_of_the_same_mode(name):
     assert np.all(mac > 0.5), dict(zip(und.labels, mac.round(3)))
     np.testing.assert_array_less(np.abs(dmp.frequency_hz[j] / und.frequency_hz - 1), 0.05)
     got = [dmp.labels[i] for i in j]
-    assert got == list(und.labels), [(f"{f:.2f} Hz", a, b) for f, a, b in zip(und.frequency_hz, und.labels, got) if a != b]
+    wrong = [(f"{f:.2f} Hz", a, b) for f, a, b in zip(und.frequency_hz, und.labels, got) if a != b]
+    assert got == list(und.labels), wrong
 
 
 @pytest.mark.parametrize("name, label", [("reduced 5+5, abb kz=1e7", "carriage body bending 3"),

@@ -68,11 +68,14 @@ def test_geometry_and_derived_stiffnesses():
     assert C.axle_offsets == pytest.approx((10.78, 8.22, -8.22, -10.78), abs=1e-12)
     assert_printed(C.mc * 7.6**2, "1963840")
     assert 1 - C.Jc / C.Jc_uniform == pytest.approx(0.0055, abs=5e-5)  # "0.55 % below"
-    assert replace(V, jc="uniform").Jc == C.mc * C.lc**2 / 12
+    # mc lc²/12 = 34 000 × 26.4²/12 kg m²; round-off measured 1.1e-16
+    assert replace(V, jc="uniform").Jc == pytest.approx(1_974_720.0, rel=1e-15)
     assert V.b == pytest.approx(1.3 * 0.17)
     for kz, K in [(1e7, 0.5), (1e9, 5.0), (1e10, math.inf)]:
         v = paper_vehicle("abb", kz=kz, K=K)
-        assert v.ke == pytest.approx(B.k if math.isinf(K) else B.k * K / (2 + K), rel=1e-15)
+        # the bar (k) in series with its two end fastenings (kx = K k each)
+        series = 1 / (1 / B.k + 2 / (K * B.k))
+        assert v.ke == pytest.approx(series, rel=1e-15)  # round-off of two formulas, measured ≤ 2.2e-16
         assert v.ktheta == pytest.approx(kz * (1.3 * 0.17) ** 2 / 3, rel=1e-15)
         assert v.kx == K * B.k
     assert paper_vehicle("spring").ke == B.k and paper_vehicle("spring").kz == 0
