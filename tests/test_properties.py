@@ -64,10 +64,27 @@ def test_unit_wheelset_lift_is_a_rigid_translation(m):
 
 
 @SETTINGS
-@given(models, st.floats(1.0, 100.0))
-def test_damped_frf_is_finite(m, speed):
+@given(vehicles(), st.integers(1, 4), st.integers(1, 3), st.floats(1.0, 100.0))
+def test_damped_frf_is_the_harmonic_solution(v, nb, nr, speed):
+    """(−ω²M + iωC + K) q̄ = (iωP + R) z̄ solved frequency by frequency, with z̄_j = e^{iω x_j/V}
+    from the axles' positions x_j = lc1 ± ab, lc2 ± ab along the body (unequal overhangs
+    here). The time origin is a convention, so the reference-free products H_p H̄_q are
+    compared; the static limit is 1."""
+    m = reduced.build(v, nb, nr)
+    c = v.carriage
     points = ["body-centre", "bogie1", "bogie2"] + (["bar-centre"] if m.has_bars else [])
-    f = np.linspace(0.0, 100.0, 81)
+    f = np.array([0.0, 0.7, 3.1, 9.0, 27.0, 80.0])
     H = track_frf(m, f, speed, points)
-    assert np.all(np.isfinite(H))
     np.testing.assert_allclose(H[0], 1.0, atol=1e-6)  # static limit
+    x_axle = np.array([c.lc1 + c.ab, c.lc1 - c.ab, c.lc2 + c.ab, c.lc2 - c.ab])
+    rows = np.array([m.point_rows(p) for p in points])
+    ref = np.empty_like(H)
+    for k, w in enumerate(2 * np.pi * f):
+        zbar = np.exp(1j * w * x_axle / speed)
+        ref[k] = rows @ np.linalg.solve(-(w**2) * m.M + 1j * w * m.C + m.K, (1j * w * m.P + m.R) @ zbar)
+    cross, cross_ref = (np.einsum("fp,fq->fpq", A, A.conj()) for A in (H, ref))
+    scale = np.abs(cross_ref).max(axis=(1, 2), keepdims=True)
+    # the same solve, differently batched: round-off, measured ≤ 2.5e-12 (cond up to 1e8) over
+    # 500 random vehicles
+    err = (np.abs(cross - cross_ref) / scale).max()
+    assert err <= 2e-11, err
