@@ -45,12 +45,13 @@ def abb():
     return reduced.build(paper_vehicle("abb"))
 
 
+@pytest.mark.parametrize("standard", ["EN12299", "ISO2631"])
 @pytest.mark.parametrize("axle", [0, 3])
-def test_sdof_against_closed_form_integral(axle):
+def test_sdof_against_closed_form_integral(axle, standard):
     m, f0, zeta = 1000.0, 10.0, 0.01
     model, k, c = sdof(m, f0, zeta, axle)
     speeds = np.array([0.0, 36.0, 120.0, 250.0])
-    r = spectral_ride(model, "body-centre", speeds)
+    r = spectral_ride(model, "body-centre", speeds, standard=standard)
     lo, hi = 2 * np.pi * 0.5, 2 * np.pi * 100.0
     for i, vk in enumerate(speeds):
         if vk == 0:
@@ -61,16 +62,16 @@ def test_sdof_against_closed_form_integral(axle):
         def ga(w, weighted=False):
             h2 = (k**2 + (c * w) ** 2) / ((k - m * w**2) ** 2 + (c * w) ** 2)
             g = w**4 * h2 * track_psd(w / V) / V
-            return g * wb_magnitude(w / (2 * np.pi)) ** 2 if weighted else g
+            return g * wb_magnitude(w / (2 * np.pi), standard) ** 2 if weighted else g
 
         wn = 2 * np.pi * f0
         kw = dict(points=[wn * (1 - 3 * zeta), wn, wn * (1 + 3 * zeta)], limit=500, epsabs=0, epsrel=1e-10)
         a = math.sqrt(integrate.quad(ga, lo, hi, **kw)[0])
         aw = math.sqrt(integrate.quad(ga, lo, hi, args=(True,), **kw)[0])
         # the adaptive grid resolves the ζ = 0.01 peak (48 points per half-power width):
-        # Simpson's error measured ~5e-7 in the mean square; 1e-5 leaves a margin
-        assert r.rms_acceleration[i, 0] == pytest.approx(a, rel=1e-5)
-        assert r.comfort_index[i, 0] == pytest.approx(6 * aw, rel=1e-5)
+        # Simpson's error measured ≤ 2.3e-7 in the r.m.s. values (both standards)
+        assert r.rms_acceleration[i, 0] == pytest.approx(a, rel=1e-6)
+        assert r.comfort_index[i, 0] == pytest.approx(6 * aw, rel=1e-6)
 
 
 def test_phase_method_equals_solving_per_speed(abb):
