@@ -67,8 +67,11 @@ def test_modes_table(capsys):
     assert code == 0
     lines = out.strip().splitlines()
     assert "frequency [Hz]" in lines[0] and "label" in lines[0]
-    assert len(lines) == 1 + 7
-    assert any("14.09" in ln and "carriage body bending 1" in ln for ln in lines)
+    assert len(lines) == 1 + 7  # the ABBs–spring model has 7 coordinates
+    rows = {" ".join(ln.split()[3:]): float(ln.split()[1]) for ln in lines[1:]}
+    # the paper's 14.10 Hz, printed to 4 significant figures (measured 14.096)
+    assert rows["carriage body bending 1"] == pytest.approx(14.10, abs=0.005)
+    assert rows["carriage body bounce"] == pytest.approx(1.18, abs=0.005)  # measured 1.178
 
 
 def test_bar_length_option(capsys):
@@ -128,8 +131,10 @@ def test_frf_csv_replaces_an_existing_file(tmp_path, capsys):
     path.write_text("old\n")
     code, _, _ = run(["frf", "--freq", "1:2:3", "--csv", str(path)], capsys)
     assert code == 0
+    assert "old" not in path.read_text()
     header, data = _read_csv(path)
-    assert data.shape == (3, 3)
+    assert header[0] == "frequency_hz" and header[1].startswith("body-centre_abs")
+    np.testing.assert_array_equal(data[:, 0], [1.0, 1.5, 2.0])
 
 
 BAD = [
