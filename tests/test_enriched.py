@@ -217,6 +217,16 @@ def test_asymmetric_vehicle():
 
 
 def test_cli_runs_with_enriched_basis():
+    """The CLI's enriched ABBs–spring model (9 DOF: 2 rigid + 2 bending + 1 correction + 4
+    bogie) against the FE reference of the same vehicle, every mode below 30 Hz."""
     out = subprocess.run([sys.executable, "-m", "reduced", "modes", "--variant", "spring", "--basis", "enriched"],
                          capture_output=True, text=True, check=True).stdout
-    assert "carriage body bending 2" in out and len(out.strip().splitlines()) == 1 + 9
+    lines = out.strip().splitlines()
+    assert len(lines) == 1 + 9
+    printed = {" ".join(ln.split()[3:]): float(ln.split()[1]) for ln in lines[1:]}
+    ref = undamped_modes(cv.reference(paper_vehicle(Variant.SPRING)), below_hz=30.0)
+    assert len(ref) == 8 and set(ref.labels) <= set(printed)
+    err = {lab: printed[lab] / f - 1 for f, lab in zip(ref.frequency_hz, ref.labels)}
+    # truncation of the 9-DOF basis, its table mmc, kmc (1e-4) and 4 printed decimals:
+    # measured ≤ 3.1e-4 (body bounce; body bending 1: 1e-5)
+    assert max(abs(e) for e in err.values()) < 1.5e-3, err
