@@ -116,6 +116,10 @@ def test_enriched_body_basis_structure():
     assert np.count_nonzero(M - np.diag(np.diag(M))) == 0
     assert np.linalg.cond(M / np.diag(M)[:, None] ** 0.5 / np.diag(M)[None, :] ** 0.5) < 1 + 1e-9
     assert np.allclose(body.damping_matrix(), v.carriage.cmc / v.carriage.kmc * K)
+    # … which puts the stated ratio 0.015 on bending 1, growing as the frequency, (β2/β1)², on
+    # bending 2; table cmc/kmc against the integrated stiffness: measured 5.2e-5 relative
+    zeta = np.diag(body.damping_matrix())[2:4] / (2 * np.sqrt(np.diag(K)[2:4] * np.diag(M)[2:4]))
+    np.testing.assert_allclose(zeta, 0.015 * np.array([1.0, (7.853205 / 4.730041) ** 2]), rtol=2e-4)
     # the bars' Craig–Bampton basis spans the cubics and the clamped modes
     assert bars.kinds == ("bounce", "pitch", "clamped 1", "clamped 2", "correction 1", "correction 2")
     xb = np.linspace(0, v.bars.l, 50)
