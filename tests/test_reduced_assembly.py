@@ -28,7 +28,7 @@ def appendix_a(v):
     ac, ab, hc, hb, mb, Jb = (c.lc1 - c.lc2) / 2, c.ab, c.hc, c.hb, c.mb, c.Jb
 
     def Y(x, length):
-        """The first free-free mode's closed form (MODEL.md §2) and its slope, typed here."""
+        """The first free-free mode in the paper's normalisation, and its slope, typed here."""
         bl = 4.730040744862704  # first root of cos βl cosh βl = 1
         a = bl / length
         D = (np.sin(bl) - np.sinh(bl)) / (np.cosh(bl) - np.cos(bl))
@@ -40,7 +40,7 @@ def appendix_a(v):
     (eps, eps2), (lam, lam2) = Y([c.lc1, c.lc2], c.lc)
     # Y's symmetry about the beam's centre, to the round-off of sinh αx ≤ 57 (measured ≤ 6.7e-15)
     assert abs(eps - eps2) < 3e-14 and abs(lam + lam2) < 3e-14  # symmetric suspensions
-    # fastening and bar stiffnesses from the base parameters (MODEL.md §1): the bar's
+    # fastening and bar stiffnesses from the base parameters: the bar's
     # k = π d² E/(4l) in series with its two end fastenings kx = K k
     h, l = b.h, b.l
     k_bar = np.pi * b.d**2 * b.E / (4 * l)
