@@ -116,6 +116,10 @@ def test_enriched_body_basis_structure():
     assert np.count_nonzero(M - np.diag(np.diag(M))) == 0
     assert np.linalg.cond(M / np.diag(M)[:, None] ** 0.5 / np.diag(M)[None, :] ** 0.5) < 1 + 1e-9
     assert np.allclose(body.damping_matrix(), v.carriage.cmc / v.carriage.kmc * K)
+    # … which puts the stated ratio 0.015 on bending 1, growing as the frequency, (β2/β1)², on
+    # bending 2; table cmc/kmc against the integrated stiffness: measured 5.2e-5 relative
+    zeta = np.diag(body.damping_matrix())[2:4] / (2 * np.sqrt(np.diag(K)[2:4] * np.diag(M)[2:4]))
+    np.testing.assert_allclose(zeta, 0.015 * np.array([1.0, (7.853205 / 4.730041) ** 2]), rtol=2e-4)
     # the bars' Craig–Bampton basis spans the cubics and the clamped modes
     assert bars.kinds == ("bounce", "pitch", "clamped 1", "clamped 2", "correction 1", "correction 2")
     xb = np.linspace(0, v.bars.l, 50)
@@ -217,6 +221,16 @@ def test_asymmetric_vehicle():
 
 
 def test_cli_runs_with_enriched_basis():
+    """The CLI's enriched ABBs–spring model (9 DOF: 2 rigid + 2 bending + 1 correction + 4
+    bogie) against the FE reference of the same vehicle, every mode below 30 Hz."""
     out = subprocess.run([sys.executable, "-m", "reduced", "modes", "--variant", "spring", "--basis", "enriched"],
                          capture_output=True, text=True, check=True).stdout
-    assert "carriage body bending 2" in out and len(out.strip().splitlines()) == 1 + 9
+    lines = out.strip().splitlines()
+    assert len(lines) == 1 + 9
+    printed = {" ".join(ln.split()[3:]): float(ln.split()[1]) for ln in lines[1:]}
+    ref = undamped_modes(cv.reference(paper_vehicle(Variant.SPRING)), below_hz=30.0)
+    assert len(ref) == 8 and set(ref.labels) <= set(printed)
+    err = {lab: printed[lab] / f - 1 for f, lab in zip(ref.frequency_hz, ref.labels)}
+    # truncation of the 9-DOF basis, its table mmc, kmc (1e-4) and 4 printed decimals:
+    # measured ≤ 3.1e-4 (body bounce; body bending 1: 1e-5)
+    assert max(abs(e) for e in err.values()) < 1.5e-3, err
