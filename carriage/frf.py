@@ -1,7 +1,8 @@
 """Frequency response of any :class:`~carriage.linear.LinearModel` to the track.
 
 Conventions: ω [rad/s]; z_j(t) = Re(z̄_j e^{iωt}); a harmonic track z(ξ) = Z cos(2πξ/Λ) at
-speed V gives z̄_j = Z e^{iω s_j/V} with s_j the axle's offset ahead of the vehicle centre.
+speed V gives z̄_j = Z e^{iω s_j/V} with s_j the axle's offset ahead of the body centre
+(xc = lc/2: LinearModel.axle_offsets).
 Speeds in the API are km/h (keyword ``speed_kmh``), as on the command line. Displacement FRFs are per metre of track amplitude (m/m); acceleration FRFs are
 −ω² times the displacement ones ((m/s²)/m).
 
@@ -111,7 +112,7 @@ class FrequencyResponse:
     freq_hz (nf,) [Hz]; response (nf, p) complex, per metre of track amplitude: [m/m] for
     "displacement", [(m/s²)/m] for "acceleration"; points (p,) labels; speed_kmh [km/h];
     model: the model's name. Phase convention e^{+iωt}, relative to the track under the
-    vehicle centre. ``H["body-centre"]`` is one point's column.
+    body centre (xc = lc/2). ``H["body-centre"]`` is one point's column.
     """
 
     freq_hz: np.ndarray

@@ -89,7 +89,7 @@ class LinearModel:
     M, C, K: (n, n) mass, damping and stiffness matrices.
     P, R: (n, 4) track-input matrices multiplying ż and z of the four wheelsets.
     dof_labels: a name per coordinate.
-    axle_offsets: (4,) axles' positions ahead of the vehicle centre [m]; axle j sees the
+    axle_offsets: (4,) axles' positions ahead of the body centre xc = lc/2 [m]; axle j sees the
         track irregularity at ξ = V t + axle_offsets[j].
     body_rows(xc): output rows for the body's vertical displacement at xc from its rear end.
     bar_rows(x): the same for the bars at x from their rear end (None without bars).

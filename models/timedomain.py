@@ -42,6 +42,7 @@ import numpy as np
 import exudyn as exu
 import exudyn.itemInterface as ei
 
+from carriage.linear import POINTS, resolve_point
 from carriage.parameters import Vehicle
 from carriage.validate import non_negative, number, positive
 
@@ -108,16 +109,16 @@ def _fade(t, T):
 
 
 def _points(fs: FullSystem):
-    """(name, element, local position) of the output points."""
-    c, b = fs.vehicle.carriage, fs.vehicle.bars
+    """(name, element, local position) of the output points (carriage.linear.POINTS that exist)."""
+    v = fs.vehicle
     out = []
-    for name, xc in (("body-centre", 0.5 * c.lc), ("bogie1", c.lc1), ("bogie2", c.lc2)):
-        i = min(int(np.searchsorted(fs.body_x, xc, side="right")) - 1, fs.body_x.size - 2)
-        out.append((name, fs.body_elements[i], float(xc - fs.body_x[i])))
-    if fs.bar_x is not None:
-        x = 0.5 * b.l
-        i = min(int(np.searchsorted(fs.bar_x, x, side="right")) - 1, fs.bar_x.size - 2)
-        out.append(("bar-centre", fs.bar_elements[i], float(x - fs.bar_x[i])))
+    for name in POINTS:
+        if name == "bar-centre" and fs.bar_x is None:
+            continue
+        where, x, _ = resolve_point(name, v.geometry, fs.bar_x is not None)
+        nodes, elements = (fs.body_x, fs.body_elements) if where == "body" else (fs.bar_x, fs.bar_elements)
+        i = min(int(np.searchsorted(nodes, x, side="right")) - 1, nodes.size - 2)
+        out.append((name, elements[i], float(x - nodes[i])))
     return out
 
 

@@ -4,7 +4,7 @@ modes: a table of frequency [Hz], damping ratio and label, or ``{"modes": [...]}
 frf: the FRF of displacement [m/m] or acceleration [(m/s²)/m] at named points or body
 positions xc [m] to a harmonic track of unit amplitude at speed V, as magnitude and phase
 [deg] per point, printed as a table or written as CSV. Phase convention: e^{+iωt}, relative
-to the track under the vehicle centre (axle j sees z̄_j = Z e^{iω s_j/V}).
+to the track under the body centre xc = lc/2 (axle j sees z̄_j = Z e^{iω s_j/V}).
 """
 
 from __future__ import annotations
