@@ -15,7 +15,7 @@ from functools import cached_property
 from typing import Literal
 
 from .beam import FreeFreeModes
-from .validate import number, positive
+from .validate import non_negative, number, positive
 
 
 class Variant(str, Enum):
@@ -41,12 +41,36 @@ UNITS = {
 """The unit of every numeric parameter of :class:`Carriage` and :class:`Bars` (SI)."""
 
 
+TABLE_TOLERANCE = 0.01
+"""Tabulated modal values more than this far (relative) from the beam's own integrated values
+are refused unless declared deliberate: they would override the beam without a word (a changed
+EI would leave the bending frequency where the table puts it)."""
+
+
+def _optional_positive(obj, names):
+    for name in names:
+        if getattr(obj, name) is not None:
+            positive(name, getattr(obj, name), UNITS[name])
+
+
+def _ratio(name: str, value):
+    if value is not None:
+        number(name, value, low=0.0, high=1.0)
+
+
 @dataclass(frozen=True)
 class Carriage:
-    """Carriage body, bogies and suspensions (paper's Table 1). SI units."""
+    """Carriage body, bogies and suspensions (the paper's Table 1 by default). SI units.
+
+    Springs are stored per spring unit as the equations use them (docs/model.md §1.5): kzc is
+    one of the two secondary springs of a bogie, kzb one of the two primary springs of a
+    wheelset. kxc = cxc = 0: no traction rods. Jc None: the uniform beam's mc lc²/12.
+    Structural damping: the tabulated modal damping cmc (η = cmc/kmc) or the ratio ``zeta`` on
+    the first free-free bending mode.
+    """
 
     mc: float = 34_000.0  # body mass [kg]
-    Jc: float = 1_963_840.0  # body pitch inertia [kg m²] (= mc·7.6², 0.55 % below mc lc²/12)
+    Jc: float | None = 1_963_840.0  # body pitch inertia [kg m²] (= mc·7.6², 0.55 % below mc lc²/12)
     EcIc: float = 3.158e9  # body bending stiffness [N m²]
     lc: float = 26.4  # body length [m]
     lc1: float = 22.7  # front secondary suspension, from the rear end [m]
@@ -58,23 +82,45 @@ class Carriage:
     hb: float = 0.2  # traction-rod point above the bogie's centre of mass [m]
     kzc: float = 0.6e6  # secondary vertical, one of two per bogie [N/m] (2kzc = 1.2 MN/m)
     czc: float = 17.14e3  # [N s/m] (2czc = 34.28 kN s/m)
-    kxc: float = 2.0e6  # traction rod, one of two per bogie [N/m] (2kxc = 4 MN/m)
+    kxc: float = 2.0e6  # traction rod, one of two per bogie [N/m] (2kxc = 4 MN/m); 0: none
     cxc: float = 25.0e3  # [N s/m] (2cxc = 50 kN s/m)
-    kzb: float = 1.1e6  # primary vertical, one of two per wheelset [N/m] (4kzb = 4.4 MN/m)
-    czb: float = 13.0525e3  # [N s/m] (4czb = 52.21 kN s/m)
-    # body's first bending mode as tabulated (used with modal_values="table")
-    mmc: float = 35_224.0  # modal mass [kg]
-    kmc: float = 88.998e6  # modal stiffness [N/m]
-    cmc: float = 53.117e3  # modal damping [N s/m] (ratio 0.015)
+    kzb: float = 1.1e6  # primary vertical, one of two per wheelset [N/m] (2kzb = 2.2 MN/m)
+    czb: float = 13.0525e3  # [N s/m] (2czb = 26.105 kN s/m)
+    # body's first bending mode as tabulated (used with modal_values="table"); None: not given
+    mmc: float | None = 35_224.0  # modal mass [kg]
+    kmc: float | None = 88.998e6  # modal stiffness [N/m]
+    cmc: float | None = 53.117e3  # modal damping [N s/m] (ratio 0.015)
+    zeta: float | None = None  # structural damping ratio on bending 1, when cmc is not given
+    table_deliberate: bool = False  # tabulated values kept even where they differ from the beam's
 
     def __post_init__(self):
-        for f in fields(self):
-            positive(f.name, getattr(self, f.name), UNITS[f.name])
+        for name in ("mc", "EcIc", "lc", "lc1", "lc2", "mb", "Jb", "ab", "kzc", "czc", "kzb", "czb"):
+            positive(name, getattr(self, name), UNITS[name])
+        for name in ("hc", "hb", "kxc", "cxc"):
+            non_negative(name, getattr(self, name), UNITS[name])
+        _optional_positive(self, ("Jc", "mmc", "kmc", "cmc"))
+        _ratio("zeta", self.zeta)
+        if (self.mmc is None) != (self.kmc is None):
+            raise ValueError(f"tabulated body modal values need both mmc and kmc, not mmc = {self.mmc!r}, "
+                             f"kmc = {self.kmc!r}")
+        if (self.cmc is None) == (self.zeta is None) or (self.cmc is not None and self.kmc is None):
+            raise ValueError(f"body structural damping: give exactly one of the tabulated modal damping cmc "
+                             f"(with kmc) or the ratio zeta, not cmc = {self.cmc!r}, zeta = {self.zeta!r}")
         if not self.lc2 < self.lc1 < self.lc:
             raise ValueError(
                 f"secondary suspensions lc2 = {self.lc2!r} m, lc1 = {self.lc1!r} m must satisfy "
                 f"0 < lc2 < lc1 < lc = {self.lc!r} m"
             )
+        if not (self.lc2 - self.ab > 0 and self.lc1 + self.ab < self.lc and 2 * self.ab < self.lc1 - self.lc2):
+            raise ValueError(
+                f"bogie wheelbase 2ab = {2 * self.ab!r} m must fit under the body: axles between 0 and "
+                f"lc = {self.lc!r} m (lc2 − ab > 0, lc1 + ab < lc) and the bogies apart "
+                f"(2ab < lc1 − lc2 = {self.lc1 - self.lc2!r} m)"
+            )
+
+    @property
+    def has_traction_rods(self) -> bool:
+        return self.kxc > 0 or self.cxc > 0
 
     @property
     def rho_c(self) -> float:
@@ -117,16 +163,26 @@ class Bars:
     l2: float = 10.56  # rear support [m]
     length: float | None = None  # bar length l [m]; None: l1 − l2 (the paper: 5.28 m)
     h: float = 1.2  # depth of the bar axis below the body's neutral axis [m]
-    # one bar's first bending mode as tabulated (for the paper's l = 5.28 m)
-    mm: float = 975.0  # modal mass [kg]
-    km: float = 30.33e6  # modal stiffness [N/m]
-    cm: float = 860.0  # modal damping [N s/m] (ratio 0.0025; docs/model.md §1.9)
+    # one bar's first bending mode as tabulated (for the paper's l = 5.28 m); None: not given
+    mm: float | None = 975.0  # modal mass [kg]
+    km: float | None = 30.33e6  # modal stiffness [N/m]
+    cm: float | None = 860.0  # modal damping [N s/m] (ratio 0.0025; docs/model.md §1.9)
+    zeta: float | None = None  # structural damping ratio on bending 1, when cm is not given
+    table_length: float | None = 5.28  # bar length [m] the tabulated mm, km hold for
+    table_deliberate: bool = False
 
     def __post_init__(self):
-        for name in ("E", "d", "rho", "l1", "l2", "h", "mm", "km", "cm"):
+        for name in ("E", "d", "rho", "l1", "l2", "h"):
             positive(name, getattr(self, name), UNITS[name])
+        _optional_positive(self, ("mm", "km", "cm"))
+        _ratio("bar zeta", self.zeta)
         if self.length is not None:
             positive("bar length l", self.length, "m")
+        if (self.mm is None) != (self.km is None):
+            raise ValueError(f"tabulated bar modal values need both mm and km, not mm = {self.mm!r}, km = {self.km!r}")
+        if (self.cm is None) == (self.zeta is None) or (self.cm is not None and self.km is None):
+            raise ValueError(f"bar structural damping: give exactly one of the tabulated modal damping cm (with "
+                             f"km) or the ratio zeta, not cm = {self.cm!r}, zeta = {self.zeta!r}")
         if not self.l1 > self.l2:
             raise ValueError(f"bar supports l1 = {self.l1!r} m, l2 = {self.l2!r} m must satisfy l1 > l2")
         if not math.isclose(self.l, self.l1 - self.l2, rel_tol=1e-9):
@@ -190,15 +246,16 @@ class Fastening:
 class Vehicle:
     """The whole vehicle: variant, carriage, bars, fastening, and the modelling choices.
 
-    modal_values: "table" uses the tables' mmc, kmc, mm, km for the first bending mode
-    (paper-faithful; only valid for the paper's bar length), "integrated" computes every
-    modal mass and stiffness from the mode shapes. jc: "table" uses Jc as printed, "uniform"
-    uses mc lc²/12 (the uniform beam that the full model is).
+    bars: None for a vehicle without anti-bending bars (variant "none" only).
+    modal_values: "table" uses the tabulated first bending modes (mmc, kmc; mm, km at the bar
+    length they were tabulated for), "integrated" computes every modal mass and stiffness from
+    the mode shapes. jc: "table" uses the given Jc, "uniform" mc lc²/12 (the uniform beam that the
+    full model is; also used when no Jc is given).
     """
 
     variant: Variant = Variant.ABB
     carriage: Carriage = field(default_factory=Carriage)
-    bars: Bars = field(default_factory=Bars)
+    bars: Bars | None = field(default_factory=Bars)
     fastening: Fastening = field(default_factory=Fastening)
     modal_values: ModalValues = "table"
     jc: Literal["table", "uniform"] = "table"
@@ -210,18 +267,36 @@ class Vehicle:
         if self.jc not in ("table", "uniform"):
             raise ValueError(f"jc = {self.jc!r} must be 'table' or 'uniform'")
         c, b = self.carriage, self.bars
-        if self.variant is not Variant.NONE:
-            if not (0.0 < b.l2 and b.l1 < c.lc):
+        if b is None and self.variant is not Variant.NONE:
+            raise ValueError(f"variant = {self.variant.value!r} needs bars, and this vehicle has none: "
+                             "use variant 'none'")
+        if b is not None:
+            if not (c.lc2 < b.l2 and b.l1 < c.lc1):
                 raise ValueError(
-                    f"bar supports l2 = {b.l2!r} m, l1 = {b.l1!r} m must lie on the body: "
-                    f"0 < l2 < l1 < lc = {c.lc!r} m"
+                    f"bar supports l2 = {b.l2!r} m, l1 = {b.l1!r} m must lie on the body between the "
+                    f"secondary suspensions: lc2 = {c.lc2!r} m < l2 < l1 < lc1 = {c.lc1!r} m"
                 )
-        if self.modal_values == "table" and self.variant is Variant.ABB:
-            if not math.isclose(b.l, 5.28, rel_tol=1e-9):
+        if self.modal_values == "table":
+            self._check_table()
+
+    def _check_table(self):
+        c = self.carriage
+        if c.mmc is None:
+            raise ValueError("modal_values = 'table' needs the body's tabulated modal mass and stiffness "
+                             "(mmc, kmc): use modal_values = 'integrated'")
+        modes = self.body_modes(1)
+        _table_agrees("body", (c.mmc, c.kmc), (modes.modal_mass(c.rho_c)[0], modes.modal_stiffness(c.EcIc)[0]),
+                      c.table_deliberate)
+        if self.variant.has_bar_dofs:
+            b = self.bars
+            if b.mm is None or b.table_length is None or not math.isclose(b.l, b.table_length, rel_tol=1e-9):
                 raise ValueError(
-                    f"modal_values = 'table' holds only for the paper's bar length 5.28 m, "
-                    f"not l = {b.l!r} m: use modal_values = 'integrated'"
+                    f"modal_values = 'table' holds only for the bar length the bar's modal values were "
+                    f"tabulated for ({b.table_length!r} m), not l = {b.l!r} m: use modal_values = 'integrated'"
                 )
+            modes = self.bar_modes(1)
+            _table_agrees("bar", (b.mm, b.km), (modes.modal_mass(b.rho)[0], modes.modal_stiffness(b.EI)[0]),
+                          b.table_deliberate)
 
     # --- derived values -------------------------------------------------------------
     @property
@@ -237,7 +312,8 @@ class Vehicle:
     @property
     def Jc(self) -> float:
         """Body pitch inertia used [kg m²]."""
-        return self.carriage.Jc if self.jc == "table" else self.carriage.Jc_uniform
+        c = self.carriage
+        return c.Jc if self.jc == "table" and c.Jc is not None else c.Jc_uniform
 
     @property
     def ke(self) -> float:
@@ -276,36 +352,78 @@ class Vehicle:
     def bar_modes(self, n: int) -> FreeFreeModes:
         return FreeFreeModes(self.bars.l, n)
 
-    def body_modal(self, n: int):
-        """(mass [kg], stiffness [N/m], damping [N s/m]) of the body's first n bending modes.
+    @property
+    def body_eta(self) -> float:
+        """Kelvin–Voigt factor η [s] of the body: c_n = η k_n (cmc/kmc, or 2ζ/p1 of bending 1)."""
+        c = self.carriage
+        if c.cmc is not None:
+            return c.cmc / c.kmc
+        m, k = self._body_mass_stiffness(1)
+        return 2.0 * c.zeta / math.sqrt(k[0] / m[0])
 
-        Damping is Kelvin–Voigt: c_n = η k_n with η = cmc/kmc, so the table's ratio holds on
-        mode 1 and grows as p_n on higher modes.
-        """
+    @property
+    def bar_eta(self) -> float:
+        """Kelvin–Voigt factor η [s] of the bars (cm/km, or 2ζ/p1 of the bar's bending 1)."""
+        b = self.bars
+        if b.cm is not None:
+            return b.cm / b.km
+        m, k = self._bar_mass_stiffness(1)
+        return 2.0 * b.zeta / math.sqrt(k[0] / m[0])
+
+    def _body_mass_stiffness(self, n: int):
         c = self.carriage
         modes = self.body_modes(n)
         mass, stiff = modes.modal_mass(c.rho_c), modes.modal_stiffness(c.EcIc)
         if self.modal_values == "table":
             mass[0], stiff[0] = c.mmc, c.kmc
-        return mass, stiff, (c.cmc / c.kmc) * stiff
+        return mass, stiff
 
-    def bar_modal(self, n: int):
-        """(mass, stiffness, damping) of ONE bar's first n bending modes, as body_modal."""
+    def _bar_mass_stiffness(self, n: int):
         b = self.bars
         modes = self.bar_modes(n)
         mass, stiff = modes.modal_mass(b.rho), modes.modal_stiffness(b.EI)
-        if self.modal_values == "table":
+        if self.modal_values == "table" and self.variant.has_bar_dofs:
             mass[0], stiff[0] = b.mm, b.km
-        return mass, stiff, (b.cm / b.km) * stiff
+        return mass, stiff
+
+    def body_modal(self, n: int):
+        """(mass [kg], stiffness [N/m], damping [N s/m]) of the body's first n bending modes.
+
+        Damping is Kelvin–Voigt: c_n = η k_n (:attr:`body_eta`), so the stated ratio holds on
+        mode 1 and grows as p_n on higher modes.
+        """
+        mass, stiff = self._body_mass_stiffness(n)
+        return mass, stiff, self.body_eta * stiff
+
+    def bar_modal(self, n: int):
+        """(mass, stiffness, damping) of ONE bar's first n bending modes, as body_modal."""
+        mass, stiff = self._bar_mass_stiffness(n)
+        return mass, stiff, self.bar_eta * stiff
 
     # --- convenience constructors ----------------------------------------------------
     def with_bar_length(self, l: float) -> "Vehicle":
         """Bars of length l, supports symmetric about the body centre (docs/model.md §7.2)."""
         positive("bar length l", l, "m")
+        if self.bars is None:
+            raise ValueError("bar length: this vehicle has no bars")
         mid = 0.5 * self.carriage.lc
         if not l < self.carriage.lc:
             raise ValueError(f"bar length l = {l!r} m must be shorter than the body, lc = {self.carriage.lc!r} m")
         return replace(self, bars=replace(self.bars, l1=mid + 0.5 * l, l2=mid - 0.5 * l, length=None))
+
+    def with_bar_diameter(self, d: float) -> "Vehicle":
+        """Bars of solid section of diameter d [m]: line density ∝ d² (so the mass follows), EI, k
+        and the fastening width b = 1.3 d from d; the tabulated bar values no longer hold."""
+        positive("bar diameter d", d, "m")
+        if self.bars is None:
+            raise ValueError("bar diameter: this vehicle has no bars")
+        b = self.bars
+        zeta = b.zeta if b.cm is None else None
+        if zeta is None:  # keep the bars' damping ratio on bending 1
+            m, k = FreeFreeModes(b.l, 1).modal_mass(b.rho)[0], FreeFreeModes(b.l, 1).modal_stiffness(b.EI)[0]
+            zeta = 0.5 * self.bar_eta * math.sqrt(k / m)
+        bars = replace(b, d=d, rho=b.rho * (d / b.d) ** 2, mm=None, km=None, cm=None, zeta=zeta, table_length=None)
+        return replace(self, bars=bars, modal_values="integrated")
 
     def with_fastening(self, kz: float | None = None, K: float | None = None) -> "Vehicle":
         f = self.fastening
@@ -314,6 +432,18 @@ class Vehicle:
     def like_for_like(self) -> "Vehicle":
         """The choices that a uniform-beam full model makes: integrated modal values, Jc = mc lc²/12."""
         return replace(self, modal_values="integrated", jc="uniform")
+
+
+def _table_agrees(part: str, table, beam, deliberate: bool) -> None:
+    if deliberate:
+        return
+    for name, t, b in zip(("modal mass", "modal stiffness"), table, beam):
+        if abs(t / b - 1.0) > TABLE_TOLERANCE:
+            raise ValueError(
+                f"the {part}'s tabulated {name} {t:.6g} differs from the beam's own {b:.6g} by "
+                f"{100 * (t / b - 1):+.2f} % (> {100 * TABLE_TOLERANCE:g} %): use modal_values = 'integrated', "
+                "or declare the tabulated values deliberate"
+            )
 
 
 def paper_vehicle(variant: Variant | str = Variant.ABB, **fastening) -> Vehicle:

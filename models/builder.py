@@ -108,9 +108,11 @@ def axle_offsets(vehicle: Vehicle) -> np.ndarray:
 
 
 def damping_factors(vehicle: Vehicle) -> tuple[float, float]:
-    """η [s] of the body (cmc/kmc) and of the bars (cm/km): bendingDamping = η·EI, so that
+    """η [s] of the body and of the bars (None without bars): bendingDamping = η·EI, so that
     c_n = η k_n on every bending mode, as the reduced model's Vehicle.body_modal/bar_modal."""
     _, kb, cb = vehicle.body_modal(1)
+    if vehicle.bars is None:
+        return float(cb[0] / kb[0]), None
     _, kr, cr = vehicle.bar_modal(1)
     return float(cb[0] / kb[0]), float(cr[0] / kr[0])
 
@@ -154,7 +156,7 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
     with_bars = v.variant is Variant.ABB
     xr = bar_nodes(v, bar_elements) if with_bars else None
     y_body = Y_BOGIE + c.hb + c.hc
-    y_bar = y_body - b.h
+    y_bar = None if b is None else y_body - b.h
     g = [0.0, -GRAVITY, 0.0]
 
     SC = exu.SystemContainer()

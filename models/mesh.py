@@ -19,12 +19,15 @@ DEFAULT_BAR_ELEMENTS = 8
 
 
 def body_breakpoints(vehicle) -> np.ndarray:
-    """Attachment points on the body [m]: 0, lc2, l2, lc/2, l1, lc1, lc (sorted, unique).
+    """Attachment points on the body [m]: 0, lc2, lc/2, lc1, lc and, on a vehicle with bars, the
+    supports l2, l1 (sorted, unique).
 
-    The supports l1, l2 are meshed in every variant, so that the three variants share a mesh.
+    The supports are meshed in every variant of a vehicle with bars, so that its three variants
+    share a mesh; a vehicle without bars has none.
     """
     c, b = vehicle.carriage, vehicle.bars
-    pts = np.array([0.0, c.lc2, b.l2, 0.5 * c.lc, b.l1, c.lc1, c.lc])
+    supports = [] if b is None else [b.l2, b.l1]
+    pts = np.array([0.0, c.lc2, 0.5 * c.lc, c.lc1, c.lc] + supports)
     pts = np.sort(pts)
     keep = np.concatenate([[True], np.diff(pts) > 1e-9 * c.lc])
     return pts[keep]

@@ -254,7 +254,7 @@ def _body(vehicle, raw, corrections) -> EnrichedBasis:
         scale = {2: (m[0] / ff.modal_mass(c.rho_c)[0], k[0] / ff.modal_stiffness(c.EcIc)[0])}
     groups = [("bending", raw.columns("free")), ("correction", corrections)]
     return EnrichedBasis(raw, c.rho_c, c.EcIc, groups, pitch_inertia=vehicle.Jc,
-                         eta=c.cmc / c.kmc, prefix="c", scale=scale)
+                         eta=vehicle.body_eta, prefix="c", scale=scale)
 
 
 def bar_craig_bampton(vehicle, clamped: int = 2) -> EnrichedBasis:
@@ -266,7 +266,7 @@ def bar_craig_bampton(vehicle, clamped: int = 2) -> EnrichedBasis:
     b = vehicle.bars
     raw = RawShapes(b.l, clamped=clamped, cubic=True)
     groups = [("clamped", raw.columns("clamped")), ("correction", raw.columns("cubic"))]
-    return EnrichedBasis(raw, 2 * b.rho, 2 * b.EI, groups, pitch_inertia=2 * b.J, eta=b.cm / b.km)
+    return EnrichedBasis(raw, 2 * b.rho, 2 * b.EI, groups, pitch_inertia=2 * b.J, eta=vehicle.bar_eta)
 
 
 def select_corrections(vehicle, candidates: EnrichedBasis, bars, count: int,

@@ -150,11 +150,11 @@ def body_fe(vehicle, max_element: float = 0.25, n_modes=None) -> FEBasis:
     if vehicle.variant.value != "none":
         points += [vehicle.bars.l1, vehicle.bars.l2]
     return FEBasis(c.lc, c.rho_c, c.EcIc, breakpoints=points, max_element=max_element,
-                   pitch_inertia=vehicle.Jc, eta=c.cmc / c.kmc, n_modes=n_modes, prefix="c")
+                   pitch_inertia=vehicle.Jc, eta=vehicle.body_eta, n_modes=n_modes, prefix="c")
 
 
 def bar_fe(vehicle, max_element: float = 0.25, n_modes=None) -> FEBasis:
     """FE basis of the bar pair (twice one bar's mass and bending stiffness)."""
     b = vehicle.bars
     return FEBasis(b.l, 2 * b.rho, 2 * b.EI, breakpoints=[0.5 * b.l], max_element=max_element,
-                   pitch_inertia=2 * b.J, eta=b.cm / b.km, n_modes=n_modes, prefix="")
+                   pitch_inertia=2 * b.J, eta=vehicle.bar_eta, n_modes=n_modes, prefix="")

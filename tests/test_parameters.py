@@ -92,12 +92,83 @@ def test_bar_length_keeps_supports_symmetric_and_rescales_k():
 BAD = [0.0, -1.0, math.nan, math.inf, "x"]
 
 
-@pytest.mark.parametrize("name", [f.name for f in fields(Carriage)])
+POSITIVE = ("mc", "EcIc", "lc", "lc1", "lc2", "mb", "Jb", "ab", "kzc", "czc", "kzb", "czb", "Jc", "mmc", "kmc", "cmc")
+NON_NEGATIVE = ("hc", "hb", "kxc", "cxc")  # 0: no traction rods, or a rod at the axis
+
+
+@pytest.mark.parametrize("name", POSITIVE)
 @pytest.mark.parametrize("bad", BAD)
 def test_carriage_rejects_non_positive_or_non_finite(name, bad):
     with pytest.raises(ValueError) as e:
         Carriage(**{name: bad})
     assert str(e.value) == f"{name} = {bad!r} {UNITS[name]} must be a finite number in (0, ∞)"
+
+
+@pytest.mark.parametrize("name", NON_NEGATIVE)
+@pytest.mark.parametrize("bad", BAD[1:])
+def test_carriage_rejects_negative_or_non_finite(name, bad):
+    with pytest.raises(ValueError) as e:
+        Carriage(**{name: bad})
+    assert str(e.value) == f"{name} = {bad!r} {UNITS[name]} must be a finite number in [0, ∞)"
+
+
+def test_every_numeric_carriage_field_is_checked():
+    assert set(POSITIVE) | set(NON_NEGATIVE) | {"zeta", "table_deliberate"} == {f.name for f in fields(Carriage)}
+
+
+def test_carriage_without_traction_rods():
+    c = Carriage(kxc=0.0, cxc=0.0)
+    assert not c.has_traction_rods and Carriage().has_traction_rods
+
+
+def test_body_damping_from_a_ratio():
+    """ζ on bending 1 instead of cmc: η = 2ζ/p1, so the body's bending-1 modal damping ratio
+    c/(2√(k m)) is ζ (here with the integrated modal values)."""
+    v = replace(V, carriage=replace(C, cmc=None, zeta=0.02), modal_values="integrated")
+    m, k, c = v.body_modal(2)
+    assert c[0] / (2 * math.sqrt(k[0] * m[0])) == pytest.approx(0.02, rel=1e-12)
+    for kw, what in ((dict(zeta=0.02), "exactly one"), (dict(cmc=None), "exactly one"),
+                     (dict(cmc=None, zeta=1.5), r"zeta = 1.5 must be a finite number in \(0, 1\)"),
+                     (dict(mmc=None), "need both mmc and kmc")):
+        with pytest.raises(ValueError, match=what):
+            replace(C, **kw)
+
+
+def test_wheelbase_must_fit_under_the_body():
+    for ab in (20.0, 3.8, 9.6):  # beyond the body's ends; bogies overlapping (2ab > lc1 − lc2 = 19 m)
+        with pytest.raises(ValueError, match=r"bogie wheelbase 2ab = .* must fit under the body"):
+            Carriage(ab=ab)
+
+
+def test_tabulated_values_must_agree_with_the_beam_unless_deliberate():
+    """A changed EI with the table's modal stiffness would leave the bending frequency where the
+    table puts it: refused, unless the table is declared deliberate."""
+    stiff = replace(C, EcIc=1.3 * C.EcIc)
+    with pytest.raises(ValueError, match=r"body's tabulated modal stiffness .* differs from the beam's own .* by -23\.08 %"):
+        replace(V, carriage=stiff)
+    replace(V, carriage=replace(stiff, table_deliberate=True))  # accepted, as declared
+    replace(V, carriage=stiff, modal_values="integrated")  # the beam's own values: fine
+
+
+def test_vehicle_without_bars():
+    v = Vehicle(variant=Variant.NONE, bars=None)
+    assert v.geometry == {"lc": 26.4, "lc1": 22.7, "lc2": 3.7}
+    for var in (Variant.SPRING, Variant.ABB):
+        with pytest.raises(ValueError, match=f"variant = '{var.value}' needs bars, and this vehicle has none"):
+            Vehicle(variant=var, bars=None)
+
+
+def test_bar_diameter_changes_mass_with_the_section():
+    """Solid bars: ρ ∝ d², EI ∝ d⁴, k ∝ d², b = 1.3 d; the damping ratio on bending 1 is kept."""
+    v = V.with_bar_diameter(0.2)
+    r = 0.2 / 0.17
+    assert v.bars.m == pytest.approx(B.m * r**2, rel=1e-14)
+    assert v.bars.EI == pytest.approx(B.EI * r**4, rel=1e-14)
+    assert v.bars.k == pytest.approx(B.k * r**2, rel=1e-14) and v.b == pytest.approx(0.26)
+    assert v.modal_values == "integrated" and v.bars.mm is None
+    m, k, c = v.bar_modal(1)
+    m0, k0, c0 = replace(V, modal_values="integrated").bar_modal(1)
+    assert c[0] / (2 * math.sqrt(k[0] * m[0])) == pytest.approx(c0[0] / (2 * math.sqrt(k0[0] * m0[0])), rel=1e-12)
 
 
 @pytest.mark.parametrize("name", ["E", "d", "rho", "l1", "l2", "h", "mm", "km", "cm"])
@@ -130,9 +201,10 @@ def test_secondary_suspensions_must_lie_on_the_body_in_order():
 
 def test_bar_supports_outside_the_body():
     bars = Bars(l1=27.0, l2=21.72)
-    with pytest.raises(ValueError, match=r"l2 = 21.72 m, l1 = 27.0 m must lie on the body: 0 < l2 < l1 < lc = 26.4"):
-        Vehicle(variant=Variant.SPRING, bars=bars)
-    Vehicle(variant=Variant.NONE, bars=bars)  # no bars in the model: nothing to check
+    for var in Variant:  # the supports of a vehicle's bars are meshed in every variant
+        with pytest.raises(ValueError, match=r"l2 = 21.72 m, l1 = 27.0 m must lie on the body between the "
+                                             r"secondary suspensions: lc2 = 3.7 m < l2 < l1 < lc1 = 22.7 m"):
+            Vehicle(variant=var, bars=bars)
 
 
 def test_bar_supports_out_of_order():
@@ -152,7 +224,7 @@ def test_bar_must_fit_between_its_supports():
 
 
 def test_table_modal_values_only_for_the_papers_bar_length():
-    with pytest.raises(ValueError, match=r"modal_values = 'table' .* 5.28 m, not l = 6.0"):
+    with pytest.raises(ValueError, match=r"modal_values = 'table' .* \(5.28 m\), not l = 6.0"):
         V.with_bar_length(6.08)
 
 

@@ -22,10 +22,12 @@ def vehicles(draw):
     lc = draw(st.floats(15.0, 35.0))
     lc2 = lc * draw(st.floats(0.08, 0.3))
     lc1 = lc - lc * draw(st.floats(0.08, 0.3))  # not necessarily symmetric
-    carriage = Carriage(**scaled, lc=lc, lc1=lc1, lc2=lc2, ab=draw(st.floats(0.8, 1.6)),
+    ab = min(draw(st.floats(0.8, 1.6)), 0.9 * lc2)  # the axles under the body
+    carriage = Carriage(**scaled, lc=lc, lc1=lc1, lc2=lc2, ab=ab,
                         Jc=scaled["mc"] * lc**2 / 12 * draw(st.floats(0.8, 1.2)))
-    l = lc * draw(st.floats(0.05, 0.8))
-    l2 = draw(st.floats(0.02, 0.98)) * (lc - l)
+    span = lc1 - lc2  # the supports lie between the secondary suspensions
+    l = span * draw(st.floats(0.05, 0.9))
+    l2 = lc2 + draw(st.floats(0.02, 0.98)) * (span - l)
     bars = Bars(E=210e9 * draw(factor), d=0.17 * draw(factor), rho=178.18 * draw(factor),
                 l1=l2 + l, l2=l2, h=1.2 * draw(factor), cm=860.0 * draw(factor))
     fastening = Fastening(kz=10 ** draw(st.floats(6.0, 11.0)),
