@@ -168,7 +168,7 @@ class Bars:
     km: float | None = 30.33e6  # modal stiffness [N/m]
     cm: float | None = 860.0  # modal damping [N s/m] (ratio 0.0025; docs/model.md §1.9)
     zeta: float | None = None  # structural damping ratio on bending 1, when cm is not given
-    table_length: float | None = 5.28  # bar length [m] the tabulated mm, km hold for
+    table_length: float | None = None  # bar length [m] the tabulated mm, km hold for (None: l)
     table_deliberate: bool = False
 
     def __post_init__(self):
@@ -289,10 +289,11 @@ class Vehicle:
                       c.table_deliberate)
         if self.variant.has_bar_dofs:
             b = self.bars
-            if b.mm is None or b.table_length is None or not math.isclose(b.l, b.table_length, rel_tol=1e-9):
+            at = b.l if b.table_length is None else b.table_length
+            if b.mm is None or not math.isclose(b.l, at, rel_tol=1e-9):
                 raise ValueError(
                     f"modal_values = 'table' holds only for the bar length the bar's modal values were "
-                    f"tabulated for ({b.table_length!r} m), not l = {b.l!r} m: use modal_values = 'integrated'"
+                    f"tabulated for ({at:g} m), not l = {b.l!r} m: use modal_values = 'integrated'"
                 )
             modes = self.bar_modes(1)
             _table_agrees("bar", (b.mm, b.km), (modes.modal_mass(b.rho)[0], modes.modal_stiffness(b.EI)[0]),
@@ -409,7 +410,9 @@ class Vehicle:
         mid = 0.5 * self.carriage.lc
         if not l < self.carriage.lc:
             raise ValueError(f"bar length l = {l!r} m must be shorter than the body, lc = {self.carriage.lc!r} m")
-        return replace(self, bars=replace(self.bars, l1=mid + 0.5 * l, l2=mid - 0.5 * l, length=None))
+        b = self.bars
+        at = b.l if b.table_length is None else b.table_length  # the tabulated values stay where they hold
+        return replace(self, bars=replace(b, l1=mid + 0.5 * l, l2=mid - 0.5 * l, length=None, table_length=at))
 
     def with_bar_diameter(self, d: float) -> "Vehicle":
         """Bars of solid section of diameter d [m]: line density ∝ d² (so the mass follows), EI, k
