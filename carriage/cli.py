@@ -11,6 +11,8 @@ from dataclasses import replace
 
 from .modes import Modes
 from .parameters import Variant, Vehicle, paper_vehicle
+from .track import SPECTRA, TrackSpectrum, track_spectrum
+from .vehicle_file import load_vehicle
 
 
 def _ratio(text: str) -> float:
@@ -38,27 +40,50 @@ def positive_int(what: str):
 
 
 def add_vehicle_arguments(parser: argparse.ArgumentParser) -> None:
-    """--variant, --kz, --K, --bar-length, --modal-values, --jc."""
+    """--vehicle, --variant, --kz, --K, --bar-length, --modal-values, --jc."""
     g = parser.add_argument_group("vehicle")
-    g.add_argument("--variant", choices=[v.value for v in Variant], default="abb",
-                   help="none: without ABBs; spring: ABBs-spring model; abb: new ABB model (default)")
+    g.add_argument("--vehicle", default=None, metavar="FILE",
+                   help="vehicle file (docs/vehicle_file.md; default vehicles/paper.toml, the paper's)")
+    g.add_argument("--variant", choices=[v.value for v in Variant], default=None,
+                   help="none: without ABBs; spring: ABBs-spring model; abb: new ABB model "
+                        "(default: the file's, abb for the paper's vehicle)")
     g.add_argument("--kz", type=float, default=None, metavar="N_PER_M",
-                   help="fastening vertical stiffness [N/m] (default 1e9)")
+                   help="fastening vertical stiffness [N/m] (default: the file's, 1e9)")
     g.add_argument("--K", type=_ratio, default=None, metavar="RATIO",
-                   help="fastening longitudinal stiffness ratio kx/k, > 0 or 'inf' (default inf)")
+                   help="fastening longitudinal stiffness ratio kx/k, > 0 or 'inf' (default: the file's, inf)")
     g.add_argument("--bar-length", type=float, default=None, metavar="M",
-                   help="bar length [m], supports symmetric about the body centre (default 5.28)")
+                   help="bar length [m], supports symmetric about the body centre (default: the file's, 5.28)")
     g.add_argument("--modal-values", choices=["table", "integrated"], default=None,
                    help="first-mode modal mass/stiffness from the tables or integrated from the "
-                        "mode shapes (default: table, integrated when --bar-length is given)")
-    g.add_argument("--jc", choices=["table", "uniform"], default="table",
-                   help="body pitch inertia: as printed, or mc lc²/12 (default table)")
+                        "mode shapes (default: the file's — table for the paper's vehicle —, "
+                        "integrated when --bar-length is given)")
+    g.add_argument("--jc", choices=["table", "uniform"], default=None,
+                   help="body pitch inertia: as given, or mc lc²/12 (default table)")
+
+
+def add_track_argument(parser: argparse.ArgumentParser) -> None:
+    """--track NAME|FILE."""
+    parser.add_argument("--track", default="ore-b176-low", metavar="NAME|FILE",
+                        help=f"track spectrum: {', '.join(SPECTRA)}, or a CSV file of wavenumber [rad/m], "
+                             "one-sided PSD [m²/(rad/m)] (default ore-b176-low)")
+
+
+def track_from_args(args: argparse.Namespace) -> TrackSpectrum:
+    """The track spectrum of --track; ValueError naming it (a file is read and checked here)."""
+    return track_spectrum(args.track)
+
+
+def base_vehicle(path=None) -> Vehicle:
+    """The vehicle of a file, or the paper's (vehicles/paper.toml) for None."""
+    return paper_vehicle() if path is None else load_vehicle(path)[0]
 
 
 def vehicle_from_args(args: argparse.Namespace) -> Vehicle:
     """The Vehicle the options describe; raises ValueError naming a bad parameter."""
-    modal_values = args.modal_values or ("integrated" if args.bar_length is not None else "table")
-    v = replace(paper_vehicle(args.variant), modal_values=modal_values, jc=args.jc)
+    base = base_vehicle(args.vehicle)
+    modal_values = args.modal_values or ("integrated" if args.bar_length is not None else base.modal_values)
+    v = replace(base, variant=Variant(args.variant or base.variant.value), modal_values=modal_values,
+                jc=args.jc or base.jc)
     if args.kz is not None or args.K is not None:
         v = v.with_fastening(kz=args.kz, K=args.K)
     if args.bar_length is not None:

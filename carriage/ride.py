@@ -25,7 +25,7 @@ from .atomic import write_csv
 from .comfort import ComfortIndex, check_standard, en12299_comfort, wb_magnitude, wb_weight
 from .frf import _CHUNK_BYTES, track_phases, wheelset_response
 from .linear import LinearModel
-from .track import _band, check_level, track_psd_time
+from .track import _band, track_psd_time, track_spectrum
 from .validate import array, integer, positive
 
 MAX_GRID = 2_000_000  # frequency points of one sweep
@@ -114,7 +114,7 @@ class RideValues:
     comfort_index: np.ndarray
     points: tuple[str, ...]
     band_hz: tuple[float, float]
-    level: str
+    track: str  # the spectrum's name
     standard: str
     freq_hz: np.ndarray
 
@@ -154,7 +154,7 @@ def spectral_ride(
     speeds_kmh=np.arange(0.0, 251.0, 10.0),
     *,
     band_hz=(0.5, 100.0),
-    level: str = "low",
+    track="ore-b176-low",
     standard: str = "EN12299",
     n_freq: int | None = None,
     method: str = "auto",
@@ -162,7 +162,9 @@ def spectral_ride(
     """Spectral r.m.s. acceleration and comfort index N = 6 aw for each speed and point.
 
     points: see :meth:`LinearModel.output_rows`; speeds_kmh (nv,) ≥ 0 (V = 0 gives exact zeros);
-    band_hz: integration band [Hz]; level: ORE B176 "low" / "high"; standard: Wb set;
+    band_hz: integration band [Hz]; track: a spectrum, its name or a CSV file
+    (:func:`carriage.track.track_spectrum`; it must cover the wavenumbers 2π f/V of the band at
+    every positive speed); standard: Wb set;
     n_freq: None for the adaptive grid of :func:`frequency_grid`, or the number of points of
     a uniform grid over the band; method: of :func:`carriage.frf.wheelset_response`.
     Simpson's rule in ω on the grid.
@@ -170,9 +172,11 @@ def spectral_ride(
     f_lo, f_hi = _band(band_hz)
     v_kmh = array("speeds_kmh", speeds_kmh, "km/h")
     rows, labels = model.output_rows(points)
-    check_level(level)
+    spectrum = track_spectrum(track)
     check_standard(standard)
     v = v_kmh / 3.6
+    if np.any(v > 0):  # the spectrum must cover the band at every speed, checked before any work
+        spectrum.psd(np.array([2 * np.pi * f_lo / v.max(), 2 * np.pi * f_hi / v[v > 0].min()]))
     if n_freq is None:
         f = frequency_grid(model, (f_lo, f_hi), v_kmh)
     else:
@@ -191,12 +195,12 @@ def spectral_ride(
         vv = v_kmh[idx]
         ph = track_phases(model, w, vv)  # (nvc, nf, 4)
         Hv = np.einsum("fpj,vfj->vfp", H, ph)
-        G = track_psd_time(w, vv, level)  # (nvc, nf)
+        G = track_psd_time(w, vv, spectrum)  # (nvc, nf)
         Ga = (w**4)[None, :, None] * np.abs(Hv) ** 2 * G[:, :, None]
         ms[idx] = integrate.simpson(Ga, x=w, axis=1)
         msw[idx] = integrate.simpson(Ga * wb2[None, :, None], x=w, axis=1)
     aw = np.sqrt(msw)
-    return RideValues(v_kmh, np.sqrt(ms), aw, 6.0 * aw, labels, (f_lo, f_hi), level, standard, f)
+    return RideValues(v_kmh, np.sqrt(ms), aw, 6.0 * aw, labels, (f_lo, f_hi), spectrum.name, standard, f)
 
 
 # --- time domain -------------------------------------------------------------------------------

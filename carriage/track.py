@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 from scipy.fft import irfft, next_fast_len
@@ -51,26 +53,149 @@ def track_psd(wavenumber, level: str = "low") -> np.ndarray:
     return A * wc**2 / ((w**2 + wr**2) * (w**2 + wc**2))
 
 
+@runtime_checkable
+class TrackSpectrum(Protocol):
+    """A one-sided vertical track irregularity PSD S(Ω) [m²/(rad/m)], Ω [rad/m] (docs/model.md §5)."""
+
+    name: str
+
+    def psd(self, wavenumber) -> np.ndarray: ...
+
+    @property
+    def band(self) -> tuple[float, float]:
+        """[Ω_lo, Ω_hi] rad/m where the spectrum is defined."""
+
+
+@dataclass(frozen=True)
+class OREB176:
+    """ORE B176's spectrum at ``level`` "low" or "high"."""
+
+    level: str = "low"
+
+    def __post_init__(self):
+        _level_constant(self.level)
+
+    @property
+    def name(self) -> str:
+        return f"ore-b176-{self.level}"
+
+    @property
+    def band(self) -> tuple[float, float]:
+        return (0.0, math.inf)
+
+    def psd(self, wavenumber) -> np.ndarray:
+        return track_psd(wavenumber, self.level)
+
+
+@dataclass(frozen=True, eq=False)
+class TabulatedSpectrum:
+    """A tabulated one-sided PSD, interpolated linearly in log Ω – log S; asked outside its band,
+    it raises ValueError naming the band."""
+
+    name: str
+    wavenumber: np.ndarray  # (k,) rad/m, positive, increasing
+    values: np.ndarray  # (k,) m²/(rad/m), positive
+
+    def __post_init__(self):
+        w, v = np.asarray(self.wavenumber, dtype=float), np.asarray(self.values, dtype=float)
+        where = f"track spectrum {self.name!r}"
+        if w.ndim != 1 or w.shape != v.shape or w.size < 2:
+            raise ValueError(f"{where}: wavenumber and PSD must be two columns of at least 2 rows")
+        if not (np.all(np.isfinite(w)) and np.all(w > 0) and np.all(np.diff(w) > 0)):
+            k = int(np.argmax(~(np.isfinite(w) & (w > 0)) | np.r_[False, np.diff(w) <= 0]))
+            raise ValueError(f"{where}: wavenumber must be finite, > 0 and strictly increasing; row {k + 1} "
+                             f"has {float(w[k])!r} rad/m")
+        if not (np.all(np.isfinite(v)) and np.all(v > 0)):
+            k = int(np.argmax(~(np.isfinite(v) & (v > 0))))
+            raise ValueError(f"{where}: PSD must be finite and > 0 (log–log interpolation); row {k + 1} has "
+                             f"{float(v[k])!r} m²/(rad/m)")
+        object.__setattr__(self, "wavenumber", w)
+        object.__setattr__(self, "values", v)
+
+    @property
+    def band(self) -> tuple[float, float]:
+        return (float(self.wavenumber[0]), float(self.wavenumber[-1]))
+
+    def psd(self, wavenumber) -> np.ndarray:
+        w = np.asarray(wavenumber, dtype=float)
+        lo, hi = self.band
+        if np.any(~np.isfinite(w)) or np.any(w < lo * (1 - 1e-12)) or np.any(w > hi * (1 + 1e-12)):
+            raise ValueError(f"track spectrum {self.name!r} is tabulated for {lo:.6g} to {hi:.6g} rad/m, not "
+                             f"{float(np.nanmin(w)):.6g} to {float(np.nanmax(w)):.6g} rad/m: widen the table, or "
+                             "narrow the frequency band or the speeds")
+        x = np.log(np.clip(w, lo, hi))
+        return np.exp(np.interp(x, np.log(self.wavenumber), np.log(self.values)))
+
+    @classmethod
+    def from_csv(cls, path) -> "TabulatedSpectrum":
+        """Two columns, wavenumber Ω [rad/m] and one-sided PSD S [m²/(rad/m)]; a header row and
+        lines starting with # are skipped."""
+        path = Path(path)
+        try:
+            lines = path.read_text(encoding="utf-8").splitlines()
+        except OSError as e:
+            raise ValueError(f"track file {str(path)!r} cannot be read: {e.strerror}") from None
+        rows, first = [], True
+        for i, line in enumerate(lines, 1):
+            t = line.strip()
+            if not t or t.startswith("#"):
+                continue
+            cells = [c.strip() for c in t.replace(";", ",").split(",")]
+            try:
+                if len(cells) != 2:
+                    raise ValueError
+                rows.append([float(cells[0]), float(cells[1])])
+            except ValueError:
+                if not first:  # only the first row may be a header
+                    raise ValueError(f"{path}: line {i} {line!r} must be two numbers: wavenumber [rad/m], "
+                                     "PSD [m²/(rad/m)]") from None
+            first = False
+        if not rows:
+            raise ValueError(f"{path}: no rows of wavenumber [rad/m], PSD [m²/(rad/m)]")
+        a = np.array(rows)
+        return cls(str(path), a[:, 0], a[:, 1])
+
+
+SPECTRA = {"ore-b176-low": OREB176("low"), "ore-b176-high": OREB176("high")}
+"""Named spectra; any other name is read as a CSV file (:meth:`TabulatedSpectrum.from_csv`)."""
+
+
+def track_spectrum(track) -> TrackSpectrum:
+    """The spectrum of ``track``: a :class:`TrackSpectrum`, a name of :data:`SPECTRA` ("low" and
+    "high" stand for ORE B176's), or the path of a CSV file."""
+    if isinstance(track, TrackSpectrum):
+        return track
+    if isinstance(track, str) and track in ("low", "high"):
+        return SPECTRA[f"ore-b176-{track}"]
+    if isinstance(track, str) and track in SPECTRA:
+        return SPECTRA[track]
+    if isinstance(track, (str, Path)) and Path(track).suffix.lower() in (".csv", ".txt"):
+        return TabulatedSpectrum.from_csv(track)
+    raise ValueError(f"track = {track!r} must be one of {', '.join(SPECTRA)} or a CSV file of "
+                     "wavenumber [rad/m], PSD [m²/(rad/m)]")
+
+
 def check_level(level: str) -> str:
     """``level`` if it is an ORE B176 level (:data:`LEVELS`), else ValueError naming it."""
     _level_constant(level)
     return level
 
 
-def track_psd_time(omega, speed_kmh, level: str = "low") -> np.ndarray:
+def track_psd_time(omega, speed_kmh, track="ore-b176-low") -> np.ndarray:
     """One-sided PSD in time G(ω) = S(ω/V)/V [m²/(rad/s)] seen at speed V > 0 (``speed_kmh``).
 
     speed_kmh: one speed (result shaped like ω), or a 1-D array (nv,) of them (result (nv, *ω.shape)).
     """
+    spectrum = track_spectrum(track)
     v = np.asarray(speed_kmh, dtype=float)
     if v.ndim > 1:
         raise ValueError(f"speed_kmh must be one speed or a 1-D array, not of shape {v.shape}")
     v = array("speed_kmh", v if v.ndim else v[None], "km/h", low_inclusive=False).reshape(v.shape) / 3.6
     w = np.asarray(omega, dtype=float)
     if v.ndim == 0:
-        return track_psd(w / float(v), level) / float(v)
+        return spectrum.psd(w / float(v)) / float(v)
     vb = v.reshape((-1,) + (1,) * w.ndim)
-    return track_psd(w[None, ...] / vb, level) / vb
+    return spectrum.psd(w[None, ...] / vb) / vb
 
 
 def wavenumber_band(band_hz=(0.5, 100.0), speed_kmh=(50.0, 250.0)) -> tuple[float, float]:
@@ -113,7 +238,7 @@ class TrackRealisation:
     harmonic: np.ndarray
     amplitude: np.ndarray
     phase: np.ndarray
-    level: str
+    track: str  # the spectrum's name
     seed: int | None
     points_per_wavelength: int = 32
     _grid: tuple = field(init=False, repr=False)
@@ -202,11 +327,12 @@ def random_track(
     *,
     speed_kmh=(50.0, 250.0),
     band_hz=(0.5, 100.0),
-    level: str = "low",
+    track="ore-b176-low",
     seed: int | None = 0,
     points_per_wavelength: int = 32,
 ) -> TrackRealisation:
-    """A seeded ORE B176 realisation of period L = ``period`` [m].
+    """A seeded realisation of period L = ``period`` [m] of the spectrum ``track`` (see
+    :func:`track_spectrum`; ORE B176 low by default).
 
     It holds the harmonics Ω_k = 2πk/L of :func:`wavenumber_band` (band_hz, speed_kmh), the
     edge ones weighted by the part of their cell ΔΩ inside the band: the time band ``band_hz``
@@ -216,7 +342,7 @@ def random_track(
     L ≥ V T + (axle spread, 21.56 m for the paper's vehicle).
     """
     L = positive("track period L", period, "m")
-    _level_constant(level)
+    spectrum = track_spectrum(track)
     integer("points_per_wavelength", points_per_wavelength, 4)
     w_lo, w_hi = wavenumber_band(band_hz, speed_kmh)
     dw = 2 * np.pi / L
@@ -229,7 +355,7 @@ def random_track(
         )
     cell = np.clip(np.minimum((k + 0.5) * dw, w_hi) - np.maximum((k - 0.5) * dw, w_lo), 0.0, None)
     mid = np.clip(k * dw, w_lo + 0.5 * cell, w_hi - 0.5 * cell)  # midpoint of the part inside
-    amp = np.sqrt(2.0 * track_psd(mid, level) * cell)
+    amp = np.sqrt(2.0 * spectrum.psd(mid) * cell)
     rng = np.random.default_rng(seed)
     phase = rng.uniform(0.0, 2 * np.pi, k.size)
-    return TrackRealisation(L, k, amp, phase, level, seed, int(points_per_wavelength))
+    return TrackRealisation(L, k, amp, phase, spectrum.name, seed, int(points_per_wavelength))

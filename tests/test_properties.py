@@ -22,7 +22,7 @@ def vehicles(draw):
     lc = draw(st.floats(15.0, 35.0))
     lc2 = lc * draw(st.floats(0.08, 0.3))
     lc1 = lc - lc * draw(st.floats(0.08, 0.3))  # not necessarily symmetric
-    ab = min(draw(st.floats(0.8, 1.6)), 0.9 * lc2)  # the axles under the body
+    ab = min(draw(st.floats(0.8, 1.6)), 0.9 * lc2, 0.9 * (lc - lc1))  # the axles under the body
     carriage = Carriage(**scaled, lc=lc, lc1=lc1, lc2=lc2, ab=ab,
                         Jc=scaled["mc"] * lc**2 / 12 * draw(st.floats(0.8, 1.2)))
     span = lc1 - lc2  # the supports lie between the secondary suspensions

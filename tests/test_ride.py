@@ -100,7 +100,7 @@ def test_adaptive_grid_converged(abb):
 def test_levels_standards_and_zero_speed(abb):
     sp = np.arange(0.0, 251.0, 50.0)
     low = spectral_ride(abb, POINTS, sp)
-    high = spectral_ride(abb, POINTS, sp, level="high")
+    high = spectral_ride(abb, POINTS, sp, track="ore-b176-high")
     assert np.all(low.rms_acceleration[0] == 0) and not np.any(np.isnan(low.comfort_index))
     np.testing.assert_allclose(high.rms_acceleration[1:] / low.rms_acceleration[1:], math.sqrt(1.080e-6 / 4.032e-7), rtol=1e-12)
     iso = spectral_ride(abb, POINTS, sp, standard="ISO2631")
@@ -114,8 +114,8 @@ def test_bad_inputs(abb):
         spectral_ride(abb, "body-centre", [-10.0])
     with pytest.raises(ValueError, match="band_hz"):
         spectral_ride(abb, "body-centre", [100.0], band_hz=(50, 10))
-    with pytest.raises(ValueError, match="level"):
-        spectral_ride(abb, "body-centre", [100.0], level="bad")
+    with pytest.raises(ValueError, match="track = 'bad' must be one of ore-b176-low, ore-b176-high"):
+        spectral_ride(abb, "body-centre", [100.0], track="bad")
     with pytest.raises(ValueError, match="bar-centre"):
         spectral_ride(reduced.build(paper_vehicle("none")), "bar-centre", [100.0])
     undamped = reduced.build(paper_vehicle("none")).undamped()

@@ -101,7 +101,7 @@ def ride(model: LinearModel, speeds_kmh, points=RIDE_POINTS):
 @lru_cache(maxsize=None)
 def _ride(model: LinearModel, speeds_kmh: tuple, points: tuple):
     """Spectral ride values (carriage.ride.spectral_ride) over 0.5–100 Hz, ORE B176 low, EN 12299."""
-    return spectral_ride(model, list(points), np.array(speeds_kmh), band_hz=(0.5, 100.0), level="low",
+    return spectral_ride(model, list(points), np.array(speeds_kmh), band_hz=(0.5, 100.0), track="ore-b176-low",
                          standard="EN12299")
 
 

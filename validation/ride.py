@@ -1,7 +1,7 @@
 """Ride values vs speed on the ORE B176 track: r.m.s. acceleration and comfort index N = 6 aw.
 
     python -m validation.ride [--model reduced|full] [vehicle options] [--point P]
-                              [--speeds START:STOP:STEP] [--level low|high]
+                              [--speeds START:STOP:STEP] [--track NAME|FILE]
                               [--standard EN12299|ISO2631] [--band LO:HI] [--json]
 
 Spectral values (carriage.ride.spectral_ride) of the reduced model (reduced.build, one body
@@ -18,7 +18,7 @@ import sys
 
 import numpy as np
 
-from carriage.cli import add_vehicle_arguments, positive_int, run, vehicle_from_args
+from carriage.cli import add_track_argument, add_vehicle_arguments, positive_int, run, track_from_args, vehicle_from_args
 from carriage.linear import POINTS
 from carriage.ride import spectral_ride
 from reduced.bases import BASES
@@ -73,21 +73,22 @@ def main(argv=None) -> int:
     add_vehicle_arguments(p)
     p.add_argument("--point", choices=list(POINTS), default="body-centre")
     p.add_argument("--speeds", default="0:250:10", metavar="START:STOP:STEP", help="km/h (0:250:10)")
-    p.add_argument("--level", choices=["low", "high"], default="low", help="ORE B176 level (low)")
+    add_track_argument(p)
     p.add_argument("--standard", choices=["EN12299", "ISO2631"], default="EN12299", help="Wb set")
     p.add_argument("--band", default="0.5:100", metavar="LO:HI", help="integration band [Hz] (0.5:100)")
     p.add_argument("--json", action="store_true", help='print {"points": [{speed_kmh, rms_acceleration, comfort_index}, ...]}')
     args = p.parse_args(argv)
     speeds = parse_range(args.speeds)
     band = _band(args.band)
+    track = track_from_args(args)
     model = build_model(args)
-    r = spectral_ride(model, args.point, speeds, band_hz=band, level=args.level, standard=args.standard)
+    r = spectral_ride(model, args.point, speeds, band_hz=band, track=track, standard=args.standard)
     recs = r.as_records(0)
     if args.json:
         json.dump({"points": recs}, sys.stdout, indent=1)
         sys.stdout.write("\n")
         return 0
-    print(f"# {model.name}, {args.point}, ORE B176 {args.level}, Wb {args.standard}, {band[0]:g}-{band[1]:g} Hz")
+    print(f"# {model.name}, {args.point}, track {track.name}, Wb {args.standard}, {band[0]:g}-{band[1]:g} Hz")
     print(f"{'speed [km/h]':>12}  {'r.m.s. acc. [m/s²]':>18}  {'comfort index N':>15}")
     for x in recs:
         print(f"{x['speed_kmh']:12.1f}  {x['rms_acceleration']:18.5f}  {x['comfort_index']:15.4f}")

@@ -45,11 +45,11 @@ import time
 
 import numpy as np
 
-from carriage.cli import add_vehicle_arguments, run, vehicle_from_args
+from carriage.cli import add_track_argument, add_vehicle_arguments, run, track_from_args, vehicle_from_args
 from carriage.comfort import wb_weight
 from carriage.linear import POINTS
 from carriage.ride import lsim_response, spectral_ride, steady_state_response, time_ride
-from carriage.track import random_track
+from carriage.track import random_track, track_spectrum
 from carriage.validate import non_negative, number, positive
 
 DEFAULT_SPEEDS_KMH = (100.0, 160.0, 250.0)
@@ -79,7 +79,7 @@ def _rel_rms(a, b):
 
 def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: float = 15.0,
              fade: float = 1.0, seed: int = 0, step: float = STEP, points=None,
-             lin=None, progress: bool = False, series: bool = False) -> dict:
+             lin=None, progress: bool = False, series: bool = False, track="ore-b176-low") -> dict:
     """One speed: simulate, then the time-vs-linear and time-vs-spectral comparisons.
 
     Returns a dict per point with the r.m.s. acceleration [m/s²] and comfort indices of the
@@ -91,6 +91,7 @@ def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: fl
     from models.timedomain import simulate
 
     positive("speed_kmh", speed_kmh, "km/h")
+    spectrum = track_spectrum(track)
     positive("record_s", record_s, "s")
     fade = non_negative("fade", fade, "s")
     number("discard_s (at least the fade-in)", discard_s, "s", low=fade, low_inclusive=True)
@@ -99,7 +100,7 @@ def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: fl
     V = speed_kmh / 3.6
     lin = models.build_linear(vehicle) if lin is None else lin
     points = [p for p in (points or POINTS) if p != "bar-centre" or lin.has_bars]
-    track = random_track(V * record_s, speed_kmh=speed_kmh, band_hz=(0.5, 100.0), seed=seed)
+    track = random_track(V * record_s, speed_kmh=speed_kmh, band_hz=(0.5, 100.0), seed=seed, track=spectrum)
     duration = discard_s + record_s
     t0 = time.perf_counter()
     sim = simulate(vehicle, track, speed_kmh=speed_kmh, duration_s=duration, step_s=h, fade=fade, progress=progress)
@@ -119,8 +120,8 @@ def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: fl
 
     a_lin = lsim_response(lin, t, z, zd, points)  # from rest, same input
     a_ss = steady_state_response(lin, track, t[rec], points, speed_kmh=speed_kmh)
-    spec = spectral_ride(lin, points, [speed_kmh])
-    out = {"speed_kmh": float(speed_kmh), "record_s": record_s, "discard_s": discard_s, "fade_s": fade,
+    spec = spectral_ride(lin, points, [speed_kmh], track=spectrum)
+    out = {"speed_kmh": float(speed_kmh), "track": spectrum.name, "record_s": record_s, "discard_s": discard_s, "fade_s": fade,
            "step_s": h, "seed": seed, "track_period_m": track.period, "harmonics": int(track.harmonic.size),
            "wall_s": wall, "points": {}}
     for j, p in enumerate(points):
@@ -189,10 +190,12 @@ def main(argv=None) -> int:
                    help=f"time step [s] (default {STEP:.6g}; see validation.timedomain.STEP)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--out", default=None, metavar="FILE", help="also write the JSON here (atomically)")
+    add_track_argument(p)
     args = p.parse_args(argv)
     vehicle = vehicle_from_args(args).like_for_like()
+    track = track_from_args(args)
     cases = time_vs_spectral(vehicle, args.speeds, record_s=args.record, discard_s=args.discard,
-                             seed=args.seed, step=args.step, progress=True)
+                             seed=args.seed, step=args.step, progress=True, track=track)
     if args.out:
         from carriage.atomic import write_json
 
