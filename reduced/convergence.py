@@ -41,6 +41,7 @@ K_RATIOS = (0.5, 1.0, 2.0, 5.0, math.inf)
 FRF_BAND_HZ = (0.5, 30.0)
 FRF_POINTS = 2951  # 0.01 Hz: ≥ 10 points per half-power width of the bars' modes (ζ = 0.0025)
 SPEEDS_KMH = np.arange(10.0, 251.0, 10.0)
+TRACK = "ore-b176-low"
 REFERENCE_ELEMENT = DEFAULT_MAX_ELEMENT  # [m]
 
 
@@ -111,24 +112,26 @@ def frf_error(model: LinearModel, ref: LinearModel, speed_kmh: float = 200.0,
     return float(np.linalg.norm(h1 - h0) / np.linalg.norm(h0))
 
 
-def comfort_index(model: LinearModel, speeds_kmh=SPEEDS_KMH, point="body-centre") -> np.ndarray:
-    """Comfort index N at ``point`` for each speed (EN 12299 Wb, ORE B176 low level)."""
+def comfort_index(model: LinearModel, speeds_kmh=SPEEDS_KMH, point="body-centre", track=TRACK) -> np.ndarray:
+    """Comfort index N at ``point`` for each speed (EN 12299 Wb, the track spectrum ``track``)."""
     from carriage.ride import spectral_ride
 
-    return spectral_ride(model, point, speeds_kmh, method="modal").comfort_index[:, 0]
+    return spectral_ride(model, point, speeds_kmh, method="modal", track=track).comfort_index[:, 0]
 
 
-def comfort_error(model: LinearModel, ref: LinearModel, speeds_kmh=SPEEDS_KMH) -> float:
+def comfort_error(model: LinearModel, ref: LinearModel, speeds_kmh=SPEEDS_KMH, track=TRACK) -> float:
     """max over speeds of |N/N_ref − 1| at the body centre."""
-    return float(np.max(np.abs(comfort_index(model, speeds_kmh) / _ref_comfort(ref, tuple(speeds_kmh)) - 1.0)))
+    return float(np.max(np.abs(comfort_index(model, speeds_kmh, track=track)
+                               / _ref_comfort(ref, tuple(speeds_kmh), track) - 1.0)))
 
 
 @lru_cache(maxsize=64)
-def _ref_comfort(ref: LinearModel, speeds: tuple) -> np.ndarray:
-    return comfort_index(ref, np.array(speeds))
+def _ref_comfort(ref: LinearModel, speeds: tuple, track=TRACK) -> np.ndarray:
+    return comfort_index(ref, np.array(speeds), track=track)
 
 
-def errors(model: LinearModel, ref: LinearModel, comfort: bool = True, min_mac: float = 0.5) -> dict:
+def errors(model: LinearModel, ref: LinearModel, comfort: bool = True, min_mac: float = 0.5,
+           track=None) -> dict:
     """{"n_dof", "frequency" (worst), "frf" (displacement), "frf_acceleration", "comfort",
     "unpaired", "modes"} of ``model``."""
     modes = mode_errors(model, ref, min_mac=min_mac)
@@ -137,7 +140,7 @@ def errors(model: LinearModel, ref: LinearModel, comfort: bool = True, min_mac: 
         "frequency": max(m.error for m in modes),
         "frf": frf_error(model, ref),
         "frf_acceleration": frf_error(model, ref, acceleration=True),
-        "comfort": comfort_error(model, ref) if comfort else math.nan,
+        "comfort": comfort_error(model, ref, track=TRACK if track is None else track) if comfort else math.nan,
         "unpaired": sum(not math.isfinite(m.f_model) for m in modes),
         "modes": modes,
     }
@@ -167,7 +170,7 @@ def accuracy_table(cases=CASES, bases=("modal", "enriched"), comfort: bool = Tru
 
 
 def dof_error_curve(vehicle: Vehicle, modal_sizes=(1, 2, 3, 5, 10, 20), corrections=(0, 1, 2, 3),
-                    comfort: bool = True, progress=True, ref: LinearModel | None = None):
+                    comfort: bool = True, progress=True, ref: LinearModel | None = None, track=None):
     """Error against number of DOF for both bases, for one vehicle.
 
     modal: n body (and, with bars, n bar) free-free modes for n in ``modal_sizes``;
@@ -181,11 +184,12 @@ def dof_error_curve(vehicle: Vehicle, modal_sizes=(1, 2, 3, 5, 10, 20), correcti
     for n in modal_sizes:
         if progress:
             print(f"modal {n}", file=sys.stderr, flush=True)
-        out["modal"].append({"size": n, **errors(build(vehicle, n, n), ref, comfort)})
+        out["modal"].append({"size": n, **errors(build(vehicle, n, n), ref, comfort, track=track)})
     for r in corrections:
         if progress:
             print(f"enriched +{r}", file=sys.stderr, flush=True)
-        out["enriched"].append({"size": r, **errors(build(vehicle, basis="enriched", corrections=r), ref, comfort)})
+        out["enriched"].append({"size": r, **errors(build(vehicle, basis="enriched", corrections=r), ref, comfort,
+                                                    track=track)})
     for k in out:
         out[k].sort(key=lambda e: e["n_dof"])
     return out

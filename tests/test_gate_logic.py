@@ -130,7 +130,7 @@ def test_convergence_comfort_error_takes_the_worst_speed(monkeypatch, fresh_refe
     model, ref = object(), object()
     values = {model: ref_n * (1 + rel), ref: ref_n}
 
-    def comfort_index(m, speeds_kmh, point="body-centre"):
+    def comfort_index(m, speeds_kmh, point="body-centre", track=None):
         np.testing.assert_array_equal(speeds_kmh, speeds)
         return values[m]
 

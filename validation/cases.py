@@ -9,7 +9,8 @@ Vehicles are frozen dataclasses, so they are cache keys.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from dataclasses import dataclass, replace
+from pathlib import Path
 from functools import lru_cache
 
 import numpy as np
@@ -21,6 +22,8 @@ from carriage.ride import spectral_ride
 from carriage.linear import LinearModel
 from carriage.modes import Modes, undamped_modes
 from carriage.parameters import Variant, Vehicle, paper_vehicle
+from carriage.track import OREB176, TabulatedSpectrum, TrackSpectrum, track_spectrum
+from carriage.vehicle_file import PAPER_FILE, load_vehicle
 
 KZ_VALUES = (1e7, 1e8, 1e9, 1e10)  # fastening vertical stiffness [N/m] (docs/model.md §7.2)
 K_VALUES = (0.5, 1.0, 2.0, 5.0, math.inf)  # kx/k
@@ -28,12 +31,120 @@ BAR_LENGTHS = (5.28, 6.08, 6.88, 7.68, 8.48)  # [m]
 PAPER_SPEED_KMH = 200.0  # the paper's FRF speed
 
 
-def abb(kz: float, K: float = math.inf, length: float | None = None) -> Vehicle:
-    """The new ABB model with fastening (kz, K); integrated modal values for l ≠ 5.28 m."""
-    v = paper_vehicle(Variant.ABB, kz=kz, K=K)
-    if length is not None and not math.isclose(length, 5.28):
-        v = replace(v, modal_values="integrated").with_bar_length(length)
-    return v
+@dataclass(frozen=True, eq=False)
+class Catalogue:
+    """The cases of one run: a vehicle (as its file gives it: variant, fastening, modelling
+    choices), a track spectrum, and whether it is the paper's vehicle (the paper's figures and
+    reported values apply only to it). ``file_text`` is the vehicle file, for the report."""
+
+    vehicle: Vehicle
+    track: TrackSpectrum = OREB176("low")
+    name: str = "paper"
+    paper: bool = True
+    file: str = ""
+    file_text: str = ""
+    track_text: str = ""
+
+    @classmethod
+    def from_files(cls, vehicle_file=None, track="ore-b176-low") -> "Catalogue":
+        """The catalogue of a vehicle file (None: vehicles/paper.toml) and a track name or file."""
+        path = Path(vehicle_file) if vehicle_file is not None else PAPER_FILE
+        v, meta = load_vehicle(path)
+        spectrum = track_spectrum(track)
+        track_text = Path(track).read_text(encoding="utf-8") if isinstance(spectrum, TabulatedSpectrum) else ""
+        return cls(v, spectrum, meta["name"], v == paper_vehicle(), str(path), path.read_text(encoding="utf-8"),
+                   track_text)
+
+    @property
+    def has_bars(self) -> bool:
+        return self.vehicle.bars is not None
+
+    def variant(self, variant) -> Vehicle:
+        return replace(self.vehicle, variant=Variant(variant))
+
+    def abb(self, kz: float | None = None, K: float | None = None, length: float | None = None) -> Vehicle:
+        """The new ABB model with fastening (kz, K) (None: the file's); integrated modal values
+        for a bar length other than the file's."""
+        v = self.variant(Variant.ABB).with_fastening(kz=kz, K=K)
+        if length is not None and not math.isclose(length, v.bars.l):
+            v = replace(v, modal_values="integrated").with_bar_length(length)
+        return v
+
+    @property
+    def design(self) -> Vehicle:
+        """The new ABB model at the file's own fastening (the paper's: kz = 1 GN/m, K = ∞)."""
+        return self.abb()
+
+    def reference(self) -> list[Vehicle]:
+        """Without ABBs and, with bars, the ABBs–spring model."""
+        return [self.variant("none")] + ([self.variant("spring")] if self.has_bars else [])
+
+    def kz_family(self, quick: bool) -> list[Vehicle]:
+        """The new ABB model at each kz of KZ_VALUES (K: the file's), or only the design point."""
+        if not self.has_bars:
+            return []
+        return [self.design] if quick else [self.abb(kz) for kz in KZ_VALUES]
+
+    def vehicles(self, study: str, quick: bool) -> list[Vehicle]:
+        """The vehicles a study runs on, for this catalogue (empty: the study does not apply)."""
+        none, bars = self.variant("none"), self.has_bars
+        soft_K = 5.0 if math.isinf(self.vehicle.fastening.K) else math.inf
+        if study == "truncation-ref":
+            return [none] + ([] if quick or not bars else [self.variant("spring")])
+        if study == "truncation-abb":
+            return self.kz_family(quick)
+        if study == "attribution":
+            return self.reference() + self.kz_family(quick)
+        if study == "mesh":
+            if quick:
+                return [self.design] if bars else [none]
+            return self.reference() + ([self.design, self.abb(K=soft_K), self.abb(kz=1e7)] if bars else [])
+        if study == "enriched":
+            if not bars:
+                return [none]
+            return [self.design] if quick else [self.variant("spring"), self.design, self.abb(1e7, 0.5)]
+        if study == "time":
+            return [(self.design if bars else none).like_for_like()]
+        raise ValueError(f"study = {study!r} has no vehicle list")
+
+    def enriched_cases(self, quick: bool) -> list[tuple[str, Vehicle]]:
+        """(name, like-for-like vehicle) of the enriched basis's gate: for the paper's vehicle every
+        case of docs/model.md §7.2; for another, the reference cases and the kz × K grid at the
+        file's bar length."""
+        from reduced.convergence import CASES
+
+        if self.paper:
+            return [(n, v) for n, v in CASES if not quick or n in QUICK_ENRICHED]
+        out = [(describe(v), v.like_for_like()) for v in self.reference()]
+        if self.has_bars:
+            grid = [self.design] if quick else [self.abb(kz, K) for kz in KZ_VALUES for K in K_VALUES]
+            out += [(describe(v), v.like_for_like()) for v in grid]
+        return out
+
+
+QUICK_ENRICHED = ("without ABBs", "ABBs-spring", "ABB kz=1e+09 K=inf l=5.28")
+
+_CATALOGUE = Catalogue(paper_vehicle())
+
+
+def configure(catalogue: Catalogue) -> None:
+    """Make ``catalogue`` the one the studies of this process take their cases from."""
+    global _CATALOGUE
+    _CATALOGUE = catalogue
+
+
+def catalogue() -> Catalogue:
+    return _CATALOGUE
+
+
+def abb(kz: float | None = None, K: float = math.inf, length: float | None = None) -> Vehicle:
+    """The configured vehicle as the new ABB model with fastening (kz, K) (paper's figures)."""
+    return _CATALOGUE.abb(kz, K, length)
+
+
+def variant(name) -> Vehicle:
+    """The configured vehicle as another variant ("none", "spring", "abb")."""
+    return _CATALOGUE.variant(name)
 
 
 def describe(v: Vehicle) -> str:
@@ -94,14 +205,14 @@ def ride_speeds(quick: bool) -> np.ndarray:
 
 
 def ride(model: LinearModel, speeds_kmh, points=RIDE_POINTS):
-    """Spectral ride values, cached per model, speeds and points (see :func:`_ride`)."""
-    return _ride(model, tuple(float(s) for s in np.atleast_1d(speeds_kmh)), tuple(points))
+    """Spectral ride values on the configured track, cached per model, speeds, points and track."""
+    return _ride(model, tuple(float(s) for s in np.atleast_1d(speeds_kmh)), tuple(points), _CATALOGUE.track)
 
 
 @lru_cache(maxsize=None)
-def _ride(model: LinearModel, speeds_kmh: tuple, points: tuple):
-    """Spectral ride values (carriage.ride.spectral_ride) over 0.5–100 Hz, ORE B176 low, EN 12299."""
-    return spectral_ride(model, list(points), np.array(speeds_kmh), band_hz=(0.5, 100.0), track="ore-b176-low",
+def _ride(model: LinearModel, speeds_kmh: tuple, points: tuple, track):
+    """Spectral ride values (carriage.ride.spectral_ride) over 0.5–100 Hz, EN 12299 Wb."""
+    return spectral_ride(model, list(points), np.array(speeds_kmh), band_hz=(0.5, 100.0), track=track,
                          standard="EN12299")
 
 

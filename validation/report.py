@@ -90,6 +90,23 @@ def _check_rows(checks):
              "passed" if c["passed"] else "FAILED", c["detail"]] for c in checks]
 
 
+def _vehicle_html(doc: dict) -> str:
+    """Which vehicle and track the run used, with the files' contents."""
+    v, t = doc.get("vehicle"), doc.get("track")
+    if not v:
+        return ""
+    kind = "the paper's vehicle" if v.get("paper") else "not the paper's vehicle: the paper's figures and values do not apply"
+    out = [f"<p><b>Vehicle:</b> {html.escape(str(v.get('name')))} (<code>{html.escape(str(v.get('file')))}</code>, "
+           f"{kind}); <b>track:</b> {html.escape(str(t.get('name')))}.</p>"]
+    if doc.get("not_applicable"):
+        out.append(f"<p class='note'>Studies not applicable to this vehicle: "
+                   f"{html.escape(', '.join(doc['not_applicable']))}.</p>")
+    out.append(f"<details><summary>vehicle file</summary><pre>{html.escape(v.get('contents', ''))}</pre></details>")
+    if t.get("contents"):
+        out.append(f"<details><summary>track file</summary><pre>{html.escape(t['contents'])}</pre></details>")
+    return "".join(out)
+
+
 def report_html(results: Iterable[Result], doc: dict, summary: list[str]) -> str:
     """The whole report as one HTML string; every image is a data: URI."""
     results = list(results)
@@ -101,6 +118,7 @@ def report_html(results: Iterable[Result], doc: dict, summary: list[str]) -> str
          f"<p class='note'>Generated {html.escape(doc.get('generated_utc', ''))}; "
          f"mode: {'quick subset' if doc.get('quick') else 'full run'}; thresholds version "
          f"{html.escape(str(doc.get('thresholds_version')))}; total {doc.get('seconds', 0):.1f} s.</p>",
+         _vehicle_html(doc),
          "<div class='summary'><h2 style='margin-top:.2em'>Summary of findings</h2><ul>"]
     p += [f"<li>{html.escape(s)}</li>" for s in summary]
     p.append("</ul>")

@@ -26,6 +26,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 from carriage import atomic
+from . import cases
 from .checks import format_table, load_thresholds
 from .report import report_html, results_json
 from .study import Context, Result
@@ -43,6 +44,7 @@ def run_study(name: str, ctx: Context) -> Result:
     from .studies import by_name
 
     study = by_name(name)
+    cases.configure(ctx.catalogue)
     t0 = time.perf_counter()
     try:
         res = study.func(ctx)
@@ -62,7 +64,14 @@ def parse_args(argv=None):
     ap.add_argument("--only", nargs="+", metavar="STUDY", help="run only these studies (names as in the report)")
     ap.add_argument("--thresholds", default=None, metavar="TOML",
                     help="thresholds file (default: the versioned validation/thresholds.toml)")
+    ap.add_argument("--vehicle", default=None, metavar="FILE",
+                    help="vehicle file (default vehicles/paper.toml); the paper's figures and reported values "
+                         "apply only to the paper's vehicle, every other study to any")
+    ap.add_argument("--track", default="ore-b176-low", metavar="NAME|FILE",
+                    help="track spectrum: ore-b176-low (default), ore-b176-high, or a CSV file of wavenumber "
+                         "[rad/m], one-sided PSD [m²/(rad/m)]")
     args = ap.parse_args(argv)
+    args.catalogue = cases.Catalogue.from_files(args.vehicle, args.track)  # refused here, before any work
     if args.jobs < 1:
         raise ValueError(f"--jobs = {args.jobs!r} must be an integer >= 1")
     out = Path(args.out)
@@ -84,10 +93,16 @@ def _log(msg: str):
 def run(args) -> int:
     t_start = time.perf_counter()
     thresholds = load_thresholds(args.thresholds) if args.thresholds else load_thresholds()
-    ctx = Context(quick=args.quick, thresholds=thresholds)
+    cat = args.catalogue
+    ctx = Context(quick=args.quick, thresholds=thresholds, catalogue=cat)
     studies = [s for s in _studies() if (s.name in args.only if args.only else (s.in_quick or not args.quick))]
+    skipped = [s.name for s in studies if not s.applies(cat)]
+    studies = [s for s in studies if s.applies(cat)]
+    if skipped:
+        _log(f"vehicle {cat.name}: not applicable ({'paper only' if not cat.paper else 'needs bars'}): "
+             + ", ".join(skipped))
     order = {s.name: i for i, s in enumerate(studies)}
-    jobs = min(args.jobs, len(studies))
+    jobs = max(1, min(args.jobs, len(studies)))
     _log(f"validation: {len(studies)} studies{' (quick subset)' if args.quick else ''} on {jobs} process(es)")
     results: list[Result] = []
 
@@ -125,6 +140,9 @@ def run(args) -> int:
         "thresholds_file": str(args.thresholds or "validation/thresholds.toml"),
         "seconds": time.perf_counter() - t_start,
         "environment": _environment(),
+        "vehicle": {"name": cat.name, "file": cat.file, "paper": cat.paper, "contents": cat.file_text},
+        "track": {"name": cat.track.name, "contents": cat.track_text},
+        "not_applicable": skipped,
     }
     doc = results_json(results, meta=meta, headline=headline)
     atomic.write_json(out / "results.json", doc)

@@ -9,13 +9,20 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Callable
 
+from carriage.parameters import paper_vehicle
+
+from .cases import Catalogue
 from .checks import Check
 
 
 @dataclass(frozen=True)
 class Context:
+    """What every study is given: the run's mode, the gate's thresholds and the case catalogue
+    (vehicle, track) it takes its cases from (picklable: studies run in worker processes)."""
+
     quick: bool
     thresholds: dict
+    catalogue: Catalogue = field(default_factory=lambda: Catalogue(paper_vehicle()))
 
 
 @dataclass
@@ -58,3 +65,8 @@ class Study:
     func: Callable[[Context], Result]
     in_quick: bool = False  # part of the --quick subset
     cost: float = 1.0  # rough relative run time (schedules the longest first)
+    scope: str = "any"  # "paper": the paper's vehicle only; "bars": vehicles with bars; "any"
+
+    def applies(self, catalogue: Catalogue) -> bool:
+        """Whether the study runs for this catalogue's vehicle."""
+        return {"paper": catalogue.paper, "bars": catalogue.has_bars, "any": True}[self.scope]

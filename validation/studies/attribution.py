@@ -21,7 +21,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from carriage.parameters import Variant, paper_vehicle
+from carriage.parameters import Variant
 from carriage.pairing import pair_modes
 from models import build_linear
 from models.builder import BODY_AXIAL_STIFFNESS
@@ -39,11 +39,6 @@ CLASS = {"Jc": "modelling choice", "table vs integrated": "modelling choice", "b
          "discretisation": "discretisation", "remainder": "unexplained"}
 AGREE = 1e-4  # |full − paper| below this fraction of f: nothing to attribute
 RIGID_AXIAL_FACTOR = 100.0  # body axial stiffness ×100: "axially rigid" for the remainder
-
-
-def _vehicles(quick: bool):
-    vs = [paper_vehicle(Variant.NONE), paper_vehicle(Variant.SPRING)]
-    return vs + [cases.abb(kz) for kz in ((1e9,) if quick else cases.KZ_VALUES)]
 
 
 def _freqs(model, ref, mref, min_mac):
@@ -107,7 +102,7 @@ def attribution_study(ctx: Context) -> Result:
     res = Result("attribution", "Attribution of discrepancies")
     res.data["bending"] = []
     bars = []
-    for v in _vehicles(ctx.quick):
+    for v in cases.catalogue().vehicles("attribution", ctx.quick):
         a = attribute(ctx, v)
         name = a["vehicle"]
         red1 = cases.modes(cases.paper(v))

@@ -4,9 +4,9 @@ the modal basis — error against number of DOF, and the enriched model against 
 from __future__ import annotations
 
 import reduced
-from carriage.parameters import Variant, paper_vehicle
+from carriage.parameters import Variant
 from carriage.pairing import pair_modes, unpaired
-from reduced.convergence import CASES, TOLERANCE, dof_error_curve, errors, plot_dof_error
+from reduced.convergence import TOLERANCE, dof_error_curve, errors, plot_dof_error
 
 from .. import cases
 from ..checks import at_most
@@ -15,18 +15,15 @@ from ..study import Context, Figure, Result, Table
 from .truncation import frf_metrics
 
 
-def _vehicles(quick):
-    return [cases.abb(1e9)] if quick else [paper_vehicle(Variant.SPRING), cases.abb(1e9), cases.abb(1e7, 0.5)]
-
-
 def enriched_study(ctx: Context) -> Result:
     res = Result("enriched", "Enriched basis")
     f = cases.metric_grid()
-    for v in _vehicles(ctx.quick):
+    for v in cases.catalogue().vehicles("enriched", ctx.quick):
         name = cases.describe(v)
         full = cases.full(v)
         against = "the full model"
-        curves = dof_error_curve(v.like_for_like(), comfort=not ctx.quick, progress=False, ref=full)
+        curves = dof_error_curve(v.like_for_like(), comfort=not ctx.quick, progress=False, ref=full,
+                                 track=cases.catalogue().track)
         tag = name.replace(" ", "_").replace("=", "").replace("–", "-").replace("∞", "inf")
         res.figures.append(Figure(f"enriched_dof_error_{tag}", f"Error against DOF, modal vs enriched basis — {name}",
                                   png(plot_dof_error(curves, name, against)),
@@ -61,7 +58,6 @@ def enriched_study(ctx: Context) -> Result:
     return res
 
 
-QUICK_CASES = ("without ABBs", "ABBs-spring", "ABB kz=1e+09 K=inf l=5.28")
 
 
 def enriched_cases_study(ctx: Context) -> Result:
@@ -69,13 +65,14 @@ def enriched_cases_study(ctx: Context) -> Result:
     the full model on every case of §7.2 (like-for-like vehicles); the paper-sized modal basis beside it."""
     res = Result("enriched-cases", "Enriched basis against the full model, every case")
     th = ctx.thresholds["enriched"]
-    chosen = [(n, v) for n, v in CASES if not ctx.quick or n in QUICK_CASES]
+    chosen = cases.catalogue().enriched_cases(ctx.quick)
     rows, worst, worst_acc = [], {"frequency": 0.0, "frf": 0.0, "comfort": 0.0}, 0.0
     for name, v in chosen:
         full = cases.full(v)
         mac = ctx.thresholds["pairing"]["min_mac"]
-        enr = errors(reduced.build(v, basis="enriched"), full, min_mac=mac)
-        plain = errors(reduced.build(v, basis="modal"), full, min_mac=mac)
+        track = cases.catalogue().track
+        enr = errors(reduced.build(v, basis="enriched"), full, min_mac=mac, track=track)
+        plain = errors(reduced.build(v, basis="modal"), full, min_mac=mac, track=track)
         for key in worst:
             worst[key] = max(worst[key], enr[key])
             res.checks.append(at_most(f"enriched vs full, {name}: {_WHAT[key]}", enr[key], th[f"{key}_rel"],
@@ -89,7 +86,8 @@ def enriched_cases_study(ctx: Context) -> Result:
                      plain["n_dof"], *(_pct(plain[k]) for k in worst), _pct(plain["frf_acceleration"])])
         if v.variant is Variant.NONE:
             # "no worse than the plain one": against the modal basis of the same size
-            same = errors(reduced.build(v, basis="modal", body_modes=enr["n_dof"] - 6), full, min_mac=mac)
+            same = errors(reduced.build(v, basis="modal", body_modes=enr["n_dof"] - 6), full, min_mac=mac,
+                          track=track)
             for key in worst:
                 res.checks.append(at_most(
                     f"without ABBs: enriched minus same-size modal basis, {_WHAT[key]}",

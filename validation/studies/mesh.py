@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 
-from carriage.parameters import Variant, paper_vehicle
 from carriage.pairing import pair_modes
 
 from .. import cases
@@ -31,13 +30,6 @@ def finest() -> tuple[int, int]:
     return meshes(False)[-1]
 
 
-def _vehicles(quick: bool):
-    if quick:
-        return [cases.abb(1e9)]
-    return [paper_vehicle(Variant.NONE), paper_vehicle(Variant.SPRING), cases.abb(1e9), cases.abb(1e9, 5.0),
-            cases.abb(1e7)]
-
-
 def mesh_series(ctx: Context, v, meshes):
     """{label: [f per mesh]} for the modes of the finest mesh below 30 Hz, MAC-paired."""
     ref = cases.full(v, *meshes[-1])
@@ -60,7 +52,7 @@ def mesh_study(ctx: Context) -> Result:
     fig, axes = figure(1, 1, width=7.5, height=4.2)
     ax = axes[0, 0]
     k = 0
-    for v in _vehicles(ctx.quick):
+    for v in cases.catalogue().vehicles("mesh", ctx.quick):
         name = cases.describe(v)
         series = mesh_series(ctx, v, ms)
         rows = []

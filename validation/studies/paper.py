@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from carriage.beam import FreeFreeModes
-from carriage.parameters import Variant, paper_vehicle
+from carriage.parameters import Variant
 from carriage.reference import PAPER_FREQUENCIES_HZ
 from carriage.pairing import pair_modes
 
@@ -36,7 +36,7 @@ def _pairing(ctx):
 def modes_study(ctx: Context) -> Result:
     res = Result("modes", "Mode tables")
     tol = ctx.thresholds["paper"]["frequency_rel"]
-    vehicles = [paper_vehicle(Variant.NONE), paper_vehicle(Variant.SPRING)]
+    vehicles = [cases.variant("none"), cases.variant("spring")]
     vehicles += [cases.abb(kz) for kz in (cases.KZ_VALUES[2:3] if ctx.quick else cases.KZ_VALUES)]
     res.data["variants"] = {}
     for v in vehicles:
@@ -120,7 +120,7 @@ def fig3(ctx: Context) -> Result:
     f = cases.plot_grid(ctx.quick)
     fig, axes = figure(1, 2, width=6.0, height=3.8)
     for ax, var, tag in zip(axes.flat, (Variant.NONE, Variant.SPRING), ("(a) without ABBs", "(b) ABBs–spring")):
-        peaks = _frf_curves(ax, paper_vehicle(var), ["body-centre", "bogie1"], f, False, COLOURS, "", res)
+        peaks = _frf_curves(ax, cases.variant(var), ["body-centre", "bogie1"], f, False, COLOURS, "", res)
         res.data.setdefault("peaks", []).extend(peaks)
         frf_axes(ax, f"{tag}: undamped displacement FRF, 200 km/h")
         legend(ax, loc="lower left")
@@ -196,7 +196,7 @@ def bending_slope_at_supports(model, index: int, l1: float, l2: float) -> float:
 
 def fig8(ctx: Context) -> Result:
     res = Result("fig8", "Fig. 8")
-    c = paper_vehicle().carriage
+    c = cases.catalogue().vehicle.carriage
     ff = FreeFreeModes(c.lc, 1)
     x = np.linspace(0.0, c.lc, 400)
     fig, axes = figure(1, 2, width=6.0, height=3.8)

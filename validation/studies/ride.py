@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from carriage.parameters import Variant, paper_vehicle
+from carriage.parameters import Variant
 
 from .. import cases
 from ..checks import at_most
@@ -51,7 +51,7 @@ def _finish(res, fig, axes, name, title):
 def fig9(ctx, res, speeds):
     fig, axes = figure(2, 2, width=5.6, height=3.4)
     for row, var in enumerate((Variant.NONE, Variant.SPRING)):
-        v = paper_vehicle(var)
+        v = cases.variant(var)
         for k in range(3):
             _curves(res, axes[row], v, PT[cases.RIDE_POINTS[k]], COLOURS[k], speeds, k)
         _style(axes[row], cases.describe(v))
@@ -60,7 +60,7 @@ def fig9(ctx, res, speeds):
 
 def fig10(ctx, res, speeds):
     fig, axes = figure(1, 2, width=5.6, height=3.6)
-    cases_ = [("without ABBs", paper_vehicle(Variant.NONE)), ("ABBs–spring", paper_vehicle(Variant.SPRING))]
+    cases_ = [("without ABBs", cases.variant("none")), ("ABBs–spring", cases.variant("spring"))]
     cases_ += [(f"kz = {kz:.0e}", cases.abb(kz)) for kz in cases.KZ_VALUES]
     for c, (lab, v) in enumerate(cases_):
         _curves(res, axes[0], v, lab, COLOURS[c % len(COLOURS)], speeds)
@@ -91,7 +91,7 @@ def fig12(ctx, res, speeds):
 def headline(ctx, res):
     """Comfort index at body centre at 178 and 250 km/h: paper's model, converged reduced, full."""
     sp = np.array(HEADLINE_SPEEDS)
-    vs = [paper_vehicle(Variant.NONE), paper_vehicle(Variant.SPRING)] + [cases.abb(kz) for kz in cases.KZ_VALUES]
+    vs = [cases.variant("none"), cases.variant("spring")] + [cases.abb(kz) for kz in cases.KZ_VALUES]
     rows, recs = [], []
     nconv = ctx.thresholds["converged"]["body_modes"]
     for v in vs:

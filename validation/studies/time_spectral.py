@@ -18,15 +18,17 @@ QUICK = dict(record_s=10.0, discard_s=6.0)  # shorter record for --quick (one sp
 
 
 def vehicle():
-    """The new ABB model, kz = 1 GN/m, K = ∞, like-for-like (the full model's parameters)."""
-    return cases.abb(1e9).like_for_like()
+    """The vehicle's design point (the paper's: the new ABB model, kz = 1 GN/m, K = ∞),
+    like-for-like (the full model's parameters)."""
+    return cases.catalogue().vehicles("time", False)[0]
 
 
 def run_speed(ctx: Context, speed: float) -> Result:
     res = Result(f"time-{speed:g}", f"Time vs spectral, {speed:g} km/h")
     th = ctx.thresholds["timedomain"]
     name = f"time vs spectral, {speed:g} km/h"
-    case = run_case(vehicle(), speed, series=True, **(QUICK if ctx.quick else {}))  # step: timedomain.STEP
+    case = run_case(vehicle(), speed, series=True, track=cases.catalogue().track,
+                    **(QUICK if ctx.quick else {}))  # step: timedomain.STEP
     rows = []
     for p, r in case["points"].items():
         res.checks.append(at_most(f"{name}, {p}: r.m.s. acceleration, time vs spectral", abs(r["rms_rel_error"]),
@@ -74,7 +76,7 @@ def _figure(series, speed: float) -> bytes:
     f = np.geomspace(0.5, 100.0, 3000)
     w = 2 * np.pi * f
     H = track_frf(lin, f, pts, speed_kmh=speed).response
-    Ga_hz = 2 * np.pi * (w**4 * track_psd_time(w, speed))[:, None] * np.abs(H) ** 2  # (m/s²)²/Hz
+    Ga_hz = 2 * np.pi * (w**4 * track_psd_time(w, speed, cases.catalogue().track))[:, None] * np.abs(H) ** 2
     for k, p in enumerate(pts):
         a, al = series["exudyn"][p], series["linear"][p]
         ax = axes[0, k]

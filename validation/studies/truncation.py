@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from carriage.modes import undamped_modes
-from carriage.parameters import Variant, paper_vehicle
+from carriage.parameters import Variant
 from carriage.pairing import pair_modes, unpaired
 
 from .. import cases
@@ -41,12 +41,6 @@ def ride_errors(rv, rref) -> dict:
     e_n = np.abs(rv.comfort_index[pos] / rref.comfort_index[pos] - 1.0)
     return {"rms_max_rel": e_rms.max(axis=0).tolist(), "comfort_max_rel": e_n.max(axis=0).tolist(),
             "comfort_rel_by_speed": (rv.comfort_index[pos, 0] / rref.comfort_index[pos, 0] - 1.0).tolist()}
-
-
-def _variants(quick: bool):
-    if quick:
-        return [paper_vehicle(Variant.NONE), cases.abb(1e9)]
-    return [paper_vehicle(Variant.NONE), paper_vehicle(Variant.SPRING)] + [cases.abb(kz) for kz in cases.KZ_VALUES]
 
 
 def convergence(ctx: Context, v) -> dict:
@@ -273,11 +267,9 @@ def _study(ctx: Context, vehicles, name: str) -> Result:
 
 def truncation_reference(ctx: Context) -> Result:
     """Without ABBs and the ABBs–spring model."""
-    vs = [paper_vehicle(Variant.NONE)] + ([] if ctx.quick else [paper_vehicle(Variant.SPRING)])
-    return _study(ctx, vs, "truncation-ref")
+    return _study(ctx, cases.catalogue().vehicles("truncation-ref", ctx.quick), "truncation-ref")
 
 
 def truncation_abb(ctx: Context) -> Result:
-    """The new ABB model, K = ∞, each kz."""
-    kzs = (1e9,) if ctx.quick else cases.KZ_VALUES
-    return _study(ctx, [cases.abb(kz) for kz in kzs], "truncation-abb")
+    """The new ABB model at each kz (the paper's vehicle: K = ∞)."""
+    return _study(ctx, cases.catalogue().vehicles("truncation-abb", ctx.quick), "truncation-abb")
