@@ -17,7 +17,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import reduced  # noqa: E402
 from carriage.frf import track_frf  # noqa: E402
-from carriage.parameters import Variant, paper_vehicle  # noqa: E402
+from validation.cases import Catalogue  # noqa: E402
 from reduced.convergence import reference  # noqa: E402
 
 
@@ -31,7 +31,8 @@ def _best(fn, repeat=3):
 
 
 def main():
-    v = paper_vehicle(Variant.ABB, kz=1e9).like_for_like()
+    vehicle = sys.argv[1] if len(sys.argv) > 1 else None  # a vehicle file (default: the paper's)
+    v = Catalogue.from_files(vehicle).design.like_for_like()
     f = np.linspace(0.5, 30.0, 2951)
     makers = {
         "modal (paper, 1+1 modes)": lambda: reduced.build(v),

@@ -27,6 +27,7 @@ def _parse():
     p.add_argument("--repeat", type=int, default=3, help="interleaved repeats (best time kept)")
     p.add_argument("--quick", action="store_true", help="smaller studies")
     p.add_argument("--threads", type=int, default=1, help="BLAS threads (default 1)")
+    p.add_argument("--vehicle", default=None, metavar="FILE", help="vehicle file (default: the paper's)")
     return p.parse_args()
 
 
@@ -46,7 +47,15 @@ import models  # noqa: E402
 import reduced  # noqa: E402
 from carriage.frf import as_omega, track_frf, wheelset_response  # noqa: E402
 from carriage.modes import damped_modes  # noqa: E402
-from carriage.parameters import paper_vehicle  # noqa: E402
+from validation.cases import Catalogue  # noqa: E402
+
+CAT = Catalogue.from_files(ARGS.vehicle if ARGS is not None else None)
+
+
+def paper_vehicle(variant="abb", **fastening):
+    """The benchmark's vehicle (default: the paper's) as a variant, with a fastening."""
+    v = CAT.variant(variant)
+    return v.with_fastening(**fastening) if fastening else v
 from carriage.track import random_track  # noqa: E402
 from models.studies import (axial_stiffness_study, free_free_body, gravity_study,  # noqa: E402
                             mesh_study, tracked_frequencies)

@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import reduced  # noqa: E402
 from carriage.frf import track_phases, wheelset_response  # noqa: E402
-from carriage.parameters import paper_vehicle  # noqa: E402
+from validation.cases import Catalogue  # noqa: E402
 
 from carriage.linear import POINTS  # noqa: E402
 
@@ -68,8 +68,9 @@ def main(argv=None) -> int:
     p.add_argument("--body-modes", type=int, default=1)
     p.add_argument("--bar-modes", type=int, default=1)
     p.add_argument("--repeat", type=int, default=7, help="runs of each way; the shortest counts")
+    p.add_argument("--vehicle", default=None, metavar="FILE", help="vehicle file (default: the paper's)")
     args = p.parse_args(argv)
-    model = reduced.build(paper_vehicle("abb"), args.body_modes, args.bar_modes)
+    model = reduced.build(Catalogue.from_files(args.vehicle).design, args.body_modes, args.bar_modes)
     rows, _ = model.output_rows(list(POINTS))
     print(f"model: {model.name}, {model.n} DOF, {len(POINTS)} output points, "
           f"shortest of {args.repeat} runs")

@@ -20,8 +20,9 @@ sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from carriage.comfort import wb_magnitude  # noqa: E402
 from carriage.frf import track_frf  # noqa: E402
-from carriage.parameters import paper_vehicle  # noqa: E402
-from carriage.ride import _method, spectral_ride  # noqa: E402
+from validation.cases import Catalogue  # noqa: E402
+from carriage.frf import choose_method  # noqa: E402
+from carriage.ride import spectral_ride  # noqa: E402
 from carriage.track import track_psd  # noqa: E402
 from validation.ride import parse_range  # noqa: E402
 
@@ -57,9 +58,10 @@ def main(argv=None) -> int:
     p.add_argument("--speeds", default="0:250:10")
     p.add_argument("--point", default="body-centre")
     p.add_argument("--repeat", type=int, default=3)
+    p.add_argument("--vehicle", default=None, metavar="FILE", help="vehicle file (default: the paper's)")
     args = p.parse_args(argv)
     speeds = parse_range(args.speeds)
-    v = paper_vehicle("abb")
+    v = Catalogue.from_files(args.vehicle).design
     if args.model == "full":
         import models
 
@@ -68,7 +70,7 @@ def main(argv=None) -> int:
         import reduced
 
         model = reduced.build(v)
-    method = _method(model, "auto")
+    method = choose_method(model, "auto")
     t_phase, r = best_of(lambda: spectral_ride(model, args.point, speeds), args.repeat)
     f = r.freq_hz
     t_solve, (a, n) = best_of(lambda: per_speed(model, args.point, speeds, f, method), args.repeat)
