@@ -171,3 +171,34 @@ def test_check_text_output(capsys):
     out = capsys.readouterr().out
     assert "illustrative values" in out and "traction rods: none" in out
     assert re.search(r"design rule .*: (met|NOT met)", out)
+
+
+def test_every_command_takes_a_vehicle_file(tmp_path, capsys):
+    """The CLIs build the file's vehicle (plumbing: their modes are the library's for that
+    vehicle); a bad file or an impossible variant is exit code 2 before any work."""
+    import reduced
+    from carriage.cli import run
+    from carriage.modes import undamped_modes
+    from models import cli as mcli
+    from reduced import cli as rcli
+    from validation import run_all
+
+    regional = str(VEHICLES / "regional.toml")
+    assert rcli.cli(["modes", "--vehicle", regional, "--json"]) == 0
+    got = [m["frequency_hz"] for m in json.loads(capsys.readouterr().out)["modes"]]
+    want = undamped_modes(reduced.build(load_vehicle(regional)[0])).frequency_hz
+    assert got == pytest.approx(list(want), rel=1e-12)
+    assert mcli.cli(["modes", "--vehicle", regional, "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["modes"]
+    no_bars = tmp_path / "nobars.toml"
+    text = PAPER_FILE.read_text(encoding="utf-8")
+    no_bars.write_text(text[: text.index("[bars]")], encoding="utf-8")
+    assert rcli.cli(["modes", "--vehicle", str(no_bars), "--variant", "abb"]) == 2
+    assert "variant = 'abb' needs bars" in capsys.readouterr().err
+    bad = _write(tmp_path, _paper_with("mass = 34000.0", "mas = 34000.0"))
+    for main in (rcli.cli, mcli.cli):
+        assert main(["modes", "--vehicle", str(bad)]) == 2
+        assert "did you mean 'mass'" in capsys.readouterr().err
+    out = tmp_path / "out"
+    assert run_all.main(["--vehicle", str(bad), "--out", str(out)]) == 2
+    assert "did you mean 'mass'" in capsys.readouterr().err and not out.exists()
