@@ -73,6 +73,9 @@ BAD = [
     (("front_support = 15.84", "front_support = 24.0"), ["[bars]", "front_support = 24.0", "between the secondary"]),
     (("rear_support = 10.56", "rear_support = 3.7"), ["[bars]", "rear_support = 3.7", "may not coincide"]),
     (("front_support = 15.84", "length = 30.0"), ["[bars] give length", "not both"]),
+    (("front_support = 15.84             # m from the body's rear end (l1)\nrear_support = 10.56",
+      "length = 20.0\n#"),  # longer than the span between the secondary suspensions
+     ["[bars] length = 20.0 m (supports at 3.2 and 23.2 m)", "between the secondary suspensions"]),
     (("modal_stiffness = 88.998e6", "modal_stiffness = 95e6"),
      ["tabulated modal stiffness", "+6.74 %", "deliberate"]),
     (("longitudinal_ratio = \"inf\"", "longitudinal_ratio = \"rigid\""),
