@@ -357,19 +357,13 @@ class Vehicle:
     def body_eta(self) -> float:
         """Kelvin–Voigt factor η [s] of the body: c_n = η k_n (cmc/kmc, or 2ζ/p1 of bending 1)."""
         c = self.carriage
-        if c.cmc is not None:
-            return c.cmc / c.kmc
-        m, k = self._body_mass_stiffness(1)
-        return 2.0 * c.zeta / math.sqrt(k[0] / m[0])
+        return _eta(c.cmc, c.kmc, c.zeta, self._body_mass_stiffness)
 
     @property
     def bar_eta(self) -> float:
         """Kelvin–Voigt factor η [s] of the bars (cm/km, or 2ζ/p1 of the bar's bending 1)."""
         b = self.bars
-        if b.cm is not None:
-            return b.cm / b.km
-        m, k = self._bar_mass_stiffness(1)
-        return 2.0 * b.zeta / math.sqrt(k[0] / m[0])
+        return _eta(b.cm, b.km, b.zeta, self._bar_mass_stiffness)
 
     def _body_mass_stiffness(self, n: int):
         c = self.carriage
@@ -435,6 +429,14 @@ class Vehicle:
     def like_for_like(self) -> "Vehicle":
         """The choices that a uniform-beam full model makes: integrated modal values, Jc = mc lc²/12."""
         return replace(self, modal_values="integrated", jc="uniform")
+
+
+def _eta(c_table, k_table, zeta, mass_stiffness) -> float:
+    """η = c/k of the tabulated first mode, or 2ζ/p1 with p1 of the first mode's mass and stiffness."""
+    if c_table is not None:
+        return c_table / k_table
+    m, k = mass_stiffness(1)
+    return 2.0 * zeta / math.sqrt(k[0] / m[0])
 
 
 def _table_agrees(part: str, table, beam, deliberate: bool) -> None:
