@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .atomic import write_csv
+from .limits import MAX_FREQUENCIES, MAX_FREQUENCY_HZ, MAX_SPEED_KMH
 from .linear import LinearModel
 from .validate import array, number
 
@@ -30,8 +31,13 @@ METHODS = ("auto", "direct", "modal")
 
 
 def as_omega(freq_hz) -> np.ndarray:
-    """Angular frequencies [rad/s] of frequencies [Hz]; rejects non-finite or negative ones."""
-    return 2 * np.pi * array("frequencies freq_hz", freq_hz, "Hz")
+    """Angular frequencies [rad/s] of frequencies [Hz]; rejects non-finite or negative ones, those
+    above :data:`carriage.limits.MAX_FREQUENCY_HZ` and more than
+    :data:`~carriage.limits.MAX_FREQUENCIES` of them."""
+    if np.size(freq_hz) > MAX_FREQUENCIES:
+        raise ValueError(f"frequencies freq_hz: {np.size(freq_hz)} points exceed the limit of {MAX_FREQUENCIES} "
+                         "(carriage.limits.MAX_FREQUENCIES: memory and time)")
+    return 2 * np.pi * array("frequencies freq_hz", freq_hz, "Hz", high=MAX_FREQUENCY_HZ)
 
 
 def choose_method(model: LinearModel, method: str = "auto") -> str:
@@ -94,9 +100,9 @@ def track_phases(model: LinearModel, omega, speed_kmh) -> np.ndarray:
     V = 0 is allowed (all phases 1; the track is then a single wavelength-free input).
     """
     omega = np.asarray(omega, dtype=float)
-    v = np.asarray(speed_kmh, dtype=float)
-    array("speed_kmh", v if v.ndim else v[None], "km/h")
-    v = v / 3.6
+    scalar = np.ndim(speed_kmh) == 0
+    v = array("speed_kmh", speed_kmh, "km/h", high=MAX_SPEED_KMH)
+    v = (v[0] if scalar else v) / 3.6
     with np.errstate(divide="ignore", invalid="ignore"):
         delay = np.where(v[..., None] > 0, model.axle_offsets / np.where(v > 0, v, 1.0)[..., None], 0.0)
     angle = omega[..., :, None] * delay[..., None, :] if v.ndim else np.outer(omega, delay)
@@ -164,6 +170,9 @@ def track_frf(model: LinearModel, freq_hz, points="body-centre", *, speed_kmh, a
     points: see :meth:`LinearModel.output_rows`; acceleration=True gives (m/s²)/m.
     """
     V = number("speed_kmh", speed_kmh, "km/h") if np.ndim(speed_kmh) == 0 else None
+    if V is not None and V > MAX_SPEED_KMH:
+        raise ValueError(f"speed_kmh = {speed_kmh!r} km/h must be at most {MAX_SPEED_KMH:g} km/h "
+                         "(carriage.limits.MAX_SPEED_KMH)")
     if V is None:
         raise ValueError(f"speed_kmh = {speed_kmh!r} km/h must be a single number > 0 for a harmonic track "
                          "(for several speeds use wheelset_response and track_phases)")

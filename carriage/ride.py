@@ -24,6 +24,7 @@ from scipy import integrate, signal
 from .atomic import write_csv
 from .comfort import ComfortIndex, check_standard, en12299_comfort, wb_magnitude, wb_weight
 from .frf import _CHUNK_BYTES, track_phases, wheelset_response
+from .limits import MAX_SPEED_KMH, MAX_SPEEDS
 from .linear import LinearModel
 from .track import _band, check_level, track_psd_time
 from .validate import array, integer, positive
@@ -66,13 +67,17 @@ def frequency_grid(model: LinearModel, band_hz, speeds_kmh, *, points_per_width:
     (:func:`damped_peaks`).
     """
     f_lo, f_hi = band_hz
-    v = array("speeds_kmh", speeds_kmh, "km/h") / 3.6
+    v = array("speeds_kmh", speeds_kmh, "km/h", high=MAX_SPEED_KMH) / 3.6
     vpos = v[v > 0]
     spread = float(np.ptp(model.axle_offsets))
     df = 0.02
     if vpos.size and spread > 0:
         df = min(df, vpos.min() / spread / points_per_period)
-    n_base = int(math.ceil((f_hi - f_lo) / df)) + 1
+    n_base = math.ceil((f_hi - f_lo) / df) + 1  # float division: finite for any band (≤ MAX_FREQUENCY_HZ)
+    if n_base > MAX_GRID:  # before allocating it
+        raise ValueError(
+            f"the frequency grid needs {n_base:.3g} points (> {MAX_GRID}): the band {band_hz} Hz is too "
+            f"wide for the lowest positive speed {vpos.min() * 3.6 if vpos.size else 0:g} km/h")
     base = np.linspace(f_lo, f_hi, n_base)
     df = base[1] - base[0]
     keep = np.ones(base.size, dtype=bool)
@@ -168,7 +173,10 @@ def spectral_ride(
     Simpson's rule in ω on the grid.
     """
     f_lo, f_hi = _band(band_hz)
-    v_kmh = array("speeds_kmh", speeds_kmh, "km/h")
+    v_kmh = array("speeds_kmh", speeds_kmh, "km/h", high=MAX_SPEED_KMH)
+    if v_kmh.size > MAX_SPEEDS:
+        raise ValueError(f"speeds_kmh: {v_kmh.size} speeds exceed the limit of {MAX_SPEEDS} "
+                         "(carriage.limits.MAX_SPEEDS: time)")
     rows, labels = model.output_rows(points)
     check_level(level)
     check_standard(standard)
@@ -176,7 +184,7 @@ def spectral_ride(
     if n_freq is None:
         f = frequency_grid(model, (f_lo, f_hi), v_kmh)
     else:
-        n = integer("n_freq", n_freq, 2)
+        n = integer("n_freq", n_freq, 2, MAX_GRID)  # MAX_GRID: memory and time
         damped_peaks(model, (f_lo, f_hi))  # the undamped-mode check of the adaptive grid
         f = np.linspace(f_lo, f_hi, n)
     w = 2 * np.pi * f

@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.fft import irfft, next_fast_len
 
+from .limits import MAX_FREQUENCY_HZ
 from .reference import ORE_B176
 from .validate import array, integer, positive
 
@@ -91,8 +92,9 @@ def _band(band_hz) -> tuple[float, float]:
         lo, hi = (float(b) for b in band_hz)
     except (TypeError, ValueError):
         raise ValueError(f"band_hz = {band_hz!r} must be a pair (low, high) in Hz") from None
-    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
-        raise ValueError(f"band_hz = {band_hz!r} must satisfy 0 < low < high < ∞ Hz")
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi <= MAX_FREQUENCY_HZ):
+        raise ValueError(f"band_hz = {band_hz!r} must satisfy 0 < low < high <= {MAX_FREQUENCY_HZ:g} Hz "
+                         "(carriage.limits.MAX_FREQUENCY_HZ)")
     return lo, hi
 
 

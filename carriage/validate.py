@@ -61,22 +61,31 @@ def integer(name: str, value, low: int, high: int | None = None) -> int:
 
 
 def array(name: str, value, unit: str = "", *, low: float = 0.0, low_inclusive: bool = True,
-          ndim: int = 1, nonempty: bool = True) -> np.ndarray:
+          high: float = math.inf, high_inclusive: bool = True, ndim: int = 1,
+          nonempty: bool = True) -> np.ndarray:
     """A float array of ``ndim`` dimensions (scalars promoted for ndim 1), every entry finite and
-    above ``low`` (>= by default): e.g. frequencies [Hz] or speeds [km/h]. The message names the
+    in [low, high] (by default [low, ∞)): e.g. frequencies [Hz] or speeds [km/h]. Complex,
+    boolean and string entries are refused (never silently converted). The message names the
     first offending entry."""
     u = f" {unit}" if unit else ""
-    rng = _interval(low, math.inf, low_inclusive, False)
+    rng = _interval(low, high, low_inclusive, high_inclusive and high != math.inf)
     try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} = {_short(value)} must be an array of numbers in {rng}") from None
+        raw = np.asarray(value)
+        ok = raw.dtype.kind in "iuf" or (raw.dtype.kind == "O" and all(
+            isinstance(x, numbers.Real) and not isinstance(x, bool) for x in raw.ravel()))
+        a = raw.astype(float) if ok else None
+    except (TypeError, ValueError, OverflowError):
+        ok = False
+    if not ok:
+        raise ValueError(f"{name} = {_short(value)} must be an array of real numbers in {rng}") from None
     if ndim == 1:
         a = np.atleast_1d(a)
     if a.ndim != ndim or (nonempty and a.size == 0):
         raise ValueError(f"{name} must be a {'non-empty ' if nonempty else ''}{ndim}-D array, "
                          f"not of shape {a.shape}")
-    bad = ~np.isfinite(a) | ~(a >= low if low_inclusive else a > low)
+    with np.errstate(invalid="ignore"):
+        bad = (~np.isfinite(a) | ~(a >= low if low_inclusive else a > low)
+               | ~(a <= high if high_inclusive else a < high))
     if np.any(bad):
         i = tuple(int(k) for k in np.argwhere(bad)[0])
         where = f"[{', '.join(map(str, i))}]" if a.ndim else ""

@@ -43,9 +43,11 @@ import numpy as np
 import exudyn as exu
 import exudyn.itemInterface as ei
 
+from carriage.limits import MAX_BAR_ELEMENTS, MAX_BODY_ELEMENTS, check_fastening, mesh_inverse_mass
 from carriage.parameters import Variant, Vehicle
 from carriage.validate import positive
 
+from .console import quiet_stdout
 from .mesh import bar_nodes, body_nodes
 
 BODY_AXIAL_STIFFNESS = 1.0e13  # [N]; see models/__init__.py for its influence
@@ -128,9 +130,21 @@ def add_beam(mbs, x0: float, y: float, xn: np.ndarray, rho: float, EI: float, EA
     return nodes, elems
 
 
+def check_elements(body_elements=None, bar_elements=None) -> None:
+    """ValueError for element counts above :data:`carriage.limits.MAX_BODY_ELEMENTS` /
+    :data:`~carriage.limits.MAX_BAR_ELEMENTS` (work and memory; the lower bounds are models.mesh's)."""
+    for name, n, high in (("body_elements", body_elements, MAX_BODY_ELEMENTS),
+                          ("bar_elements", bar_elements, MAX_BAR_ELEMENTS)):
+        if isinstance(n, (int, float)) and not isinstance(n, bool) and n > high:
+            raise ValueError(f"{name} = {n!r} must be an integer in [1, {high}] (the limit of work and "
+                             f"memory, carriage.limits.MAX_{name.split('_')[0].upper()}_ELEMENTS)")
+
+
+@quiet_stdout
 def build_free_body(vehicle: Vehicle, body_elements=None, *, body_axial_stiffness: float = BODY_AXIAL_STIFFNESS):
     """The body alone, free-free, on the model's body mesh: (SC, mbs, node x [m], nodes)."""
     c = vehicle.carriage
+    check_elements(body_elements)
     xb = body_nodes(vehicle, body_elements)
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
@@ -149,6 +163,8 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
     if not isinstance(vehicle, Vehicle):
         raise ValueError(f"vehicle = {vehicle!r} must be a carriage.parameters.Vehicle")
     positive("body_axial_stiffness", body_axial_stiffness, "N")
+    check_fastening(vehicle)
+    check_elements(body_elements, bar_elements)
     v, c, b = vehicle, vehicle.carriage, vehicle.bars
     xb = body_nodes(v, body_elements)
     with_bars = v.variant is Variant.ABB

@@ -16,6 +16,7 @@ from carriage.linear import LinearModel
 from carriage.parameters import Variant, Vehicle
 
 from .builder import FullSystem, axle_offsets, build_system
+from .console import quiet_stdout
 from .shape import vertical_rows
 
 # Static solve with gravity: the weights are O(1e5) N; the residual's round-off floor is
@@ -162,6 +163,7 @@ def linearise(fs: FullSystem) -> LinearModel:
     )
 
 
+@quiet_stdout
 def build_linear(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gravity: bool = False,
                  body_axial_stiffness: float | None = None) -> LinearModel:
     """The full model's LinearModel (None element counts: the documented defaults).

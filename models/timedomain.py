@@ -42,11 +42,13 @@ import numpy as np
 import exudyn as exu
 import exudyn.itemInterface as ei
 
+from carriage.limits import MAX_TIME_STEPS
 from carriage.linear import POINTS, resolve_point
 from carriage.parameters import Vehicle
 from carriage.validate import non_negative, number, positive
 
 from .builder import FullSystem, axle_offsets, build_system
+from .console import quiet_stdout
 from .linearise import linearise, reduction
 
 DEFAULT_STEP = 2.5e-4  # [s]; see the module docstring
@@ -122,6 +124,7 @@ def _points(fs: FullSystem):
     return out
 
 
+@quiet_stdout
 def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, step_s: float = DEFAULT_STEP,
              body_elements=None, bar_elements=None, initial: str = "rest", fade: float = 1.0,
              progress: bool = False) -> Simulation:
@@ -136,6 +139,9 @@ def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, 
     h = positive("step_s", step_s, "s")
     if h > T:
         raise ValueError(f"step_s = {step_s!r} s must not exceed duration_s = {duration_s!r} s")
+    if T / h > MAX_TIME_STEPS:
+        raise ValueError(f"duration_s / step_s = {T:g} s / {h:g} s = {T / h:.3g} steps exceeds the limit of "
+                         f"{MAX_TIME_STEPS} steps (carriage.limits.MAX_TIME_STEPS: memory and time)")
     if initial not in ("rest", "steady-state"):
         raise ValueError(f"initial = {initial!r} must be 'rest' or 'steady-state'")
     if not (hasattr(profile, "elevation") and hasattr(profile, "slope")):

@@ -14,6 +14,8 @@ from .bases import BASES, make_bases
 
 def build(vehicle: Vehicle, body_modes=None, bar_modes=None, *, basis: str = "modal", **options) -> LinearModel:
     """The reduced model of ``vehicle`` on the named basis (:data:`reduced.bases.BASES`)."""
+    if not isinstance(vehicle, Vehicle):
+        raise ValueError(f"vehicle = {vehicle!r} must be a carriage.parameters.Vehicle")
     return assemble(vehicle, *make_bases(vehicle, basis, body_modes, bar_modes, **options))
 
 

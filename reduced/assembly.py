@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from carriage.limits import basis_eigenvalue, basis_inverse_mass, check_fastening
 from carriage.linear import LinearModel
 from carriage.parameters import Variant, Vehicle
 
@@ -58,6 +59,8 @@ def assemble(vehicle: Vehicle, body: Basis, bars: Basis | None = None) -> Linear
     coordinates (the new ABB model). Bases are made by :func:`reduced.bases.make_bases`, or
     are any object with the :class:`reduced.basis.Basis` interface.
     """
+    if not isinstance(vehicle, Vehicle):
+        raise ValueError(f"vehicle = {vehicle!r} must be a carriage.parameters.Vehicle")
     with_bars = vehicle.variant.has_bar_dofs
     for name, basis, length in (("body", body, vehicle.carriage.lc),
                                 ("bars", bars, vehicle.bars.l if with_bars else None)):
@@ -70,6 +73,8 @@ def assemble(vehicle: Vehicle, body: Basis, bars: Basis | None = None) -> Linear
         if not abs(basis.length - length) <= 1e-9 * length:
             raise ValueError(f"{name} basis of length {basis.length!r} m does not fit the vehicle's {name}, "
                              f"{length!r} m long")
+    if with_bars:  # before any matrix is assembled
+        check_fastening(vehicle, basis_inverse_mass(vehicle, body, bars), basis_eigenvalue(body, bars))
     v, c = vehicle, vehicle.carriage
 
     nb = body.size

@@ -6,9 +6,11 @@ for :func:`reduced.assemble`. A new basis is a module with such a factory and a 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Callable
 
+from carriage.limits import MAX_MODES
 from carriage.parameters import Vehicle
 from carriage.validate import integer
 
@@ -58,6 +60,11 @@ def make_bases(vehicle: Vehicle, basis: str = "modal", body_modes=None, bar_mode
     if basis not in BASES:
         raise ValueError(f"basis = {basis!r} must be one of {tuple(BASES)}")
     kind = BASES[basis]
+    for name, n in (("body_modes", body_modes), ("bar_modes", bar_modes)):
+        if not isinstance(n, bool) and isinstance(n, (int, float)) and math.isfinite(n) and n > MAX_MODES:
+            # the size limit (work and memory); the bases check the rest
+            raise ValueError(f"{name} = {n!r} must be an integer in [1, {MAX_MODES}] (the limit of work and "
+                             "memory, carriage.limits.MAX_MODES)")
     for key in options:
         if key not in kind.options:
             allowed = ", ".join(kind.options) or "none"

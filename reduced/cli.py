@@ -17,6 +17,7 @@ import numpy as np
 
 from carriage.cli import add_vehicle_arguments, check_output_file, positive_int, print_modes, run, vehicle_from_args
 from carriage.frf import track_frf
+from carriage.limits import MAX_FREQUENCIES, MAX_FREQUENCY_HZ, MAX_SPEED_KMH
 from carriage.linear import POINTS, resolve_point
 from carriage.modes import damped_modes, undamped_modes
 
@@ -46,8 +47,8 @@ def _speed(text: str) -> float:
         v = float(text)
     except ValueError:
         v = math.nan
-    if not (math.isfinite(v) and v > 0):
-        raise argparse.ArgumentTypeError(f"speed = {text!r} km/h must be finite and > 0")
+    if not (math.isfinite(v) and 0 < v <= MAX_SPEED_KMH):
+        raise argparse.ArgumentTypeError(f"speed = {text!r} km/h must be finite and > 0, at most {MAX_SPEED_KMH:g} km/h")
     return v
 
 
@@ -59,11 +60,13 @@ def parse_grid(text: str) -> np.ndarray:
         ok = len(parts) == 3
     except (ValueError, IndexError):
         ok = False
-    ok = ok and math.isfinite(start) and math.isfinite(stop) and 0 <= start <= stop and n >= 1
+    ok = ok and math.isfinite(start) and math.isfinite(stop) and 0 <= start <= stop <= MAX_FREQUENCY_HZ
+    ok = ok and 1 <= n <= MAX_FREQUENCIES  # checked before allocating the grid
     if not (ok and (n == 1 or start < stop)):
         raise argparse.ArgumentTypeError(
-            f"frequency grid = {text!r} must be START:STOP:N [Hz] with 0 <= START < STOP and "
-            "an integer N >= 1 (START = STOP only for N = 1)"
+            f"frequency grid = {text!r} must be START:STOP:N [Hz] with 0 <= START < STOP <= "
+            f"{MAX_FREQUENCY_HZ:g} and an integer N >= 1, at most {MAX_FREQUENCIES} (START = STOP only for "
+            "N = 1; the limits: carriage.limits)"
         )
     return np.linspace(start, stop, n)
 

@@ -19,8 +19,11 @@ import sys
 import numpy as np
 
 from carriage.cli import add_vehicle_arguments, positive_int, run, vehicle_from_args
+from carriage.limits import MAX_SPEED_KMH, MAX_SPEEDS
 from carriage.linear import POINTS
 from carriage.ride import spectral_ride
+from carriage.track import _band as band_hz_check
+from carriage.validate import array
 from reduced.bases import BASES
 
 
@@ -37,8 +40,11 @@ def parse_range(text: str, name: str = "speeds") -> np.ndarray:
     a, b, s = parts
     if not all(math.isfinite(x) for x in parts) or s <= 0 or b < a:
         raise ValueError(f"--{name} = {text!r} needs finite START <= STOP and STEP > 0")
-    n = int(math.floor((b - a) / s + 1e-9)) + 1
-    return a + s * np.arange(n)
+    count = (b - a) / s + 1e-9  # a float, inf when STOP − START overflows: checked before allocating
+    if not count < MAX_SPEEDS:
+        raise ValueError(f"--{name} = {text!r} gives {count + 1:.3g} values, more than the limit of "
+                         f"{MAX_SPEEDS} (carriage.limits.MAX_SPEEDS)")
+    return a + s * np.arange(int(math.floor(count)) + 1)
 
 
 def _band(text: str):
@@ -47,6 +53,14 @@ def _band(text: str):
     except ValueError:
         raise ValueError(f"--band = {text!r} must be LO:HI in Hz") from None
     return lo, hi
+
+
+def check_band(band):
+    """The library's check of the band [Hz], as a --band message."""
+    try:
+        return band_hz_check(band)
+    except ValueError as e:
+        raise ValueError(f"--band: {e}") from None
 
 
 def build_model(args):
@@ -78,8 +92,8 @@ def main(argv=None) -> int:
     p.add_argument("--band", default="0.5:100", metavar="LO:HI", help="integration band [Hz] (0.5:100)")
     p.add_argument("--json", action="store_true", help='print {"points": [{speed_kmh, rms_acceleration, comfort_index}, ...]}')
     args = p.parse_args(argv)
-    speeds = parse_range(args.speeds)
-    band = _band(args.band)
+    speeds = array("--speeds", parse_range(args.speeds), "km/h", high=MAX_SPEED_KMH)
+    band = check_band(_band(args.band))
     model = build_model(args)
     r = spectral_ride(model, args.point, speeds, band_hz=band, level=args.level, standard=args.standard)
     recs = r.as_records(0)
