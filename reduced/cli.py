@@ -114,7 +114,7 @@ def main(argv=None) -> int:
         points = args.point or ["body-centre"]
         for p in points:
             resolve_point(p, vehicle.geometry, vehicle.variant.has_bar_dofs, f"variant {vehicle.variant.value!r}")
-        if args.csv:
+        if args.csv is not None:  # '' is refused, not ignored
             check_output_file("--csv", args.csv)
     model = build(vehicle, args.body_modes, args.bar_modes, basis=args.basis)
     if args.command == "modes":
@@ -125,7 +125,7 @@ def main(argv=None) -> int:
     if not args.damped:
         model = model.undamped()
     H = track_frf(model, args.freq, points, speed_kmh=args.speed, acceleration=args.acceleration)
-    if args.csv:
+    if args.csv is not None:
         H.to_csv(args.csv)
         print(f"wrote {H.freq_hz.size} frequencies × {len(points)} points to {args.csv}", file=sys.stderr)
     else:

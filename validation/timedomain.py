@@ -45,12 +45,13 @@ import time
 
 import numpy as np
 
-from carriage.cli import add_vehicle_arguments, run, vehicle_from_args
+from carriage.cli import add_vehicle_arguments, check_output_file, run, vehicle_from_args
 from carriage.comfort import wb_weight
 from carriage.linear import POINTS
 from carriage.ride import lsim_response, spectral_ride, steady_state_response, time_ride
 from carriage.track import random_track
-from carriage.validate import non_negative, number, positive
+from carriage.limits import MAX_SPEED_KMH, MAX_TIME_STEPS
+from carriage.validate import integer, non_negative, number, positive
 
 DEFAULT_SPEEDS_KMH = (100.0, 160.0, 250.0)
 STEP = 2.0**-13
@@ -72,6 +73,25 @@ def fade_window(t, T):
     return 0.5 * (1 - np.cos(np.pi * s)), np.where((t > 0) & (t < T), 0.5 * np.pi / T * np.sin(np.pi * s), 0.0)
 
 
+def check_case(speed_kmh: float, record_s: float, discard_s: float, fade: float, step: float, seed: int = 0):
+    """The arguments of :func:`run_case`, checked before any work: (V [km/h], record, discard, fade,
+    step [s]); ValueError naming the first bad one (the steps of the run are bounded by
+    :data:`carriage.limits.MAX_TIME_STEPS`)."""
+    v = number("speed_kmh", speed_kmh, "km/h", high=MAX_SPEED_KMH, high_inclusive=True)
+    # EN 12299's comfort index of the record takes 5-s windows (carriage.ride.time_ride)
+    record_s = number("record_s (at least one 5-s EN 12299 window)", record_s, "s", low=5.0, low_inclusive=True)
+    fade = non_negative("fade", fade, "s")
+    discard_s = number("discard_s (at least the fade-in)", discard_s, "s", low=fade, low_inclusive=True)
+    h = number("step (content to 100 Hz)", step, "s", high=1e-3, high_inclusive=True)
+    integer("seed", seed, 0, 2**32 - 1)
+    steps = (discard_s + record_s) / h
+    if not steps <= MAX_TIME_STEPS:
+        raise ValueError(f"(discard_s + record_s) / step = ({discard_s:g} + {record_s:g}) s / {h:g} s = {steps:.3g} "
+                         f"steps exceeds the limit of {MAX_TIME_STEPS} (carriage.limits.MAX_TIME_STEPS: memory "
+                         "and time)")
+    return v, record_s, discard_s, fade, h
+
+
 def _rel_rms(a, b):
     """‖a − b‖ / ‖b‖ (r.m.s.)."""
     return float(np.sqrt(np.mean((a - b) ** 2) / np.mean(b**2)))
@@ -90,11 +110,7 @@ def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: fl
     import models
     from models.timedomain import simulate
 
-    positive("speed_kmh", speed_kmh, "km/h")
-    positive("record_s", record_s, "s")
-    fade = non_negative("fade", fade, "s")
-    number("discard_s (at least the fade-in)", discard_s, "s", low=fade, low_inclusive=True)
-    h = number("step (content to 100 Hz)", step, "s", high=1e-3, high_inclusive=True)
+    _, record_s, discard_s, fade, h = check_case(speed_kmh, record_s, discard_s, fade, step, seed)
     fs = 1.0 / h
     V = speed_kmh / 3.6
     lin = models.build_linear(vehicle) if lin is None else lin
@@ -155,6 +171,9 @@ def time_vs_spectral(vehicle, speeds_kmh=DEFAULT_SPEEDS_KMH, *, progress: bool =
     """:func:`run_case` for each speed [km/h], one linear model for all."""
     import models
 
+    for v in speeds_kmh:  # every speed before the first simulation
+        check_case(v, kw.get("record_s", 25.0), kw.get("discard_s", 15.0), kw.get("fade", 1.0),
+                   kw.get("step", STEP), kw.get("seed", 0))
     lin = models.build_linear(vehicle)
     cases = []
     for v in speeds_kmh:
@@ -190,6 +209,10 @@ def main(argv=None) -> int:
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--out", default=None, metavar="FILE", help="also write the JSON here (atomically)")
     args = p.parse_args(argv)
+    for v in args.speeds:  # every argument and the output path before the first computation
+        check_case(v, args.record, args.discard, 1.0, args.step, args.seed)
+    if args.out is not None:
+        check_output_file("--out", args.out)
     vehicle = vehicle_from_args(args).like_for_like()
     cases = time_vs_spectral(vehicle, args.speeds, record_s=args.record, discard_s=args.discard,
                              seed=args.seed, step=args.step, progress=True)
