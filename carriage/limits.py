@@ -38,9 +38,10 @@ check: K = 1e12 gave body pitch 4.04 Hz instead of 1.52 Hz, kz = 1e17 moved body
 - tolerance: δf/f ≤ ROUND_OFF_TOLERANCE = 1e-5 (0.001 %), fifty times below the mesh gate
   (0.05 %), a hundred times below the 0.1 % to the rigid limit that the usable range reaches.
 
-For the paper's vehicle on the finest meshes accepted this gives K ≤ 5.0e3 and kz ≤ 1.5e11 N/m
-(rounded down to two figures; on the default mesh K ≤ 4.1e4, kz ≤ 2.5e13 N/m; the one-mode
-reduced model K ≤ 2.2e5). Measured at the finest-mesh limits (full model, 8/32/64 bar elements): body bounce and pitch
+For the paper's vehicle on the finest meshes accepted this gives K ≤ 4.0e3 and kz ≤ 1.2e11 N/m
+(rounded down to two figures; on the default mesh K ≤ 3.4e4, kz ≤ 2.2e13 N/m; the one-mode
+reduced model K ≤ 4.0e4). Measured just above the finest-mesh limits, at K = 5e3 and kz = 1.5e11 N/m
+(full model, 8/32/64 bar elements): body bounce and pitch
 within 2e-6 of K = ∞ and of the rigid fastening (extrapolated from kz = 1e9, 1e10 N/m); body
 bending within 2.2e-5 of K = ∞ (ke = k K/(2 + K); the one-mode reduced model 1.3e-4) and 4e-6
 of the rigid fastening (150 times the paper's 1 GN/m). K = inf is the exact rigid limit (a
@@ -133,13 +134,13 @@ def basis_eigenvalue(*bases) -> float:
 
 def fastening_limits(vehicle, inverse_mass=None, own_eigenvalue: float = 0.0) -> dict[str, float]:
     """{"kz": largest kz [N/m], "K": largest finite K = kx/k} that the models resolve (module
-    docstring). inverse_mass: (t, r) of the discretisation, None: the finest meshes accepted;
-    own_eigenvalue: λ_own of a basis [rad²/s²]."""
+    docstring), rounded down to two figures. inverse_mass: (t, r) of the discretisation, None: the
+    finest meshes accepted; own_eigenvalue: λ_own of a basis [rad²/s²]."""
     t, r = mesh_inverse_mass(vehicle) if inverse_mass is None else inverse_mass
     lam_max = 2 * ROUND_OFF_TOLERANCE * _bounce_pitch_omega2(vehicle) / (ROUND_OFF_FACTOR * ROUND_OFF)
     lam_max = max(lam_max, own_eigenvalue)
     per_kz = 2.0 * t + 2.0 * vehicle.b**2 / 3.0 * r  # λ_f per unit kz: 2kz t + 2kθ r, kθ = kz b²/3
-    return {"kz": lam_max / per_kz, "K": lam_max / (2.0 * vehicle.bars.k * t)}
+    return {"kz": _sig(lam_max / per_kz), "K": _sig(lam_max / (2.0 * vehicle.bars.k * t))}
 
 
 def _sig(x: float) -> float:
@@ -154,7 +155,7 @@ def check_fastening(vehicle, inverse_mass=None, own_eigenvalue: float = 0.0) -> 
     if not vehicle.variant.has_bar_dofs:
         return
     lim = fastening_limits(vehicle, inverse_mass, own_eigenvalue)
-    kz_max, K_max = _sig(lim["kz"]), _sig(lim["K"])
+    kz_max, K_max = lim["kz"], lim["K"]
     f = vehicle.fastening
     if f.kz > kz_max:
         raise ValueError(

@@ -1,0 +1,201 @@
+"""Hostile input is refused before any work, naming the parameter and its range: overflowing and
+complex values, sizes beyond the documented limits (carriage/limits.py), empty output paths,
+malformed thresholds files; --json stays JSON when Exudyn warns."""
+
+import json
+import math
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import reduced
+import reduced.cli as rcli
+import validation.ride as vride
+import validation.timedomain as vtd
+from carriage import limits
+from carriage.frf import track_frf
+from carriage.parameters import paper_vehicle
+from carriage.ride import spectral_ride
+from carriage.validate import array
+from validation.checks import THRESHOLDS, load_thresholds
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _cli(func, argv, capsys):
+    try:
+        code = func(argv)
+    except SystemExit as e:  # argparse's own refusals (types): exit 2 with the usage
+        code = e.code
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+# --- B: overflow, complex, sizes ------------------------------------------------------------------
+@pytest.mark.parametrize("value", [[1.0, 2j], np.array([1 + 0j]), [True], ["1.5"]])
+def test_array_refuses_complex_bool_and_text(value):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the old code dropped the imaginary part with a ComplexWarning
+        with pytest.raises(ValueError, match="freq_hz = .* must be an array of real numbers"):
+            array("freq_hz", value, "Hz")
+
+
+def test_frf_refuses_complex_and_huge_frequencies():
+    m = reduced.build(paper_vehicle("abb"))
+    with pytest.raises(ValueError, match="real numbers"):
+        track_frf(m, np.array([1.0, 2.0 + 1j]), speed_kmh=200.0)
+    with pytest.raises(ValueError, match=r"freq_hz\[1\] = 5e\+307 Hz must be a finite number in \[0, 100000\]"):
+        track_frf(m, np.linspace(0.0, 1e308, 3), speed_kmh=200.0)
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["frf", "--freq", "0:1e308:3"], ["--freq", "100000"]),
+    (["frf", "--freq", "0:100:100000000"], ["--freq", "1000000"]),
+    (["frf", "--speed", "1e308"], ["speed", "1000"]),
+    (["frf", "--csv", ""], ["--csv", "empty"]),
+    (["modes", "--body-modes", "5000"], ["body_modes = 5000", "[1, 200]"]),
+    (["modes", "--kz", "1e20"], ["kz", "(0, "]),
+])
+def test_reduced_cli_refuses(argv, words, capsys):
+    code, out, err = _cli(rcli.cli, argv, capsys)
+    assert code == 2 and out == "" and "Traceback" not in err
+    for w in words:
+        assert w in err, err
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["--speeds", "0:1e308:1e-300"], ["--speeds", "10000"]),
+    (["--speeds", "0:1e7:1"], ["--speeds", "10000"]),
+    (["--speeds", "1e308"], ["--speeds", "1000"]),
+    (["--band", "0.5:1e308"], ["band", "100000"]),
+    (["--model", "full", "--K", "1e12"], ["K = kx/k", "or inf"]),
+])
+def test_ride_cli_refuses_before_building(argv, words, capsys, monkeypatch):
+    monkeypatch.setattr(vride, "build_model", lambda args: pytest.fail("built a model"))
+    if "--K" in argv:
+        monkeypatch.undo()  # the fastening is refused while building, before any ride value
+    code, out, err = _cli(lambda a: vride.run(vride.main, a), argv, capsys)
+    assert code == 2 and out == "" and "Traceback" not in err
+    for w in words:
+        assert w in err, err
+
+
+def test_library_size_limits():
+    m = reduced.build(paper_vehicle("none"))
+    with pytest.raises(ValueError, match="n_freq"):
+        spectral_ride(m, "body-centre", [100.0], n_freq=10**9)
+    with pytest.raises(ValueError, match="MAX_SPEEDS"):
+        spectral_ride(m, "body-centre", np.zeros(limits.MAX_SPEEDS + 1))
+    with pytest.raises(ValueError, match="band_hz"):
+        spectral_ride(m, "body-centre", [100.0], band_hz=(0.5, 1e308))
+    with pytest.raises(ValueError, match="MAX_FREQUENCIES"):
+        track_frf(m, np.zeros(limits.MAX_FREQUENCIES + 1), speed_kmh=100.0)
+    with pytest.raises(ValueError, match=r"bar_modes = 1000 must be an integer in \[1, 200\]"):
+        reduced.build(paper_vehicle("abb"), 1, 1000)
+
+
+def test_full_model_size_limits_before_exudyn():
+    import models
+
+    with pytest.raises(ValueError, match=r"body_elements = 1000 must be an integer in \[1, 300\]"):
+        models.build_linear(paper_vehicle("abb"), 1000)
+    with pytest.raises(ValueError, match=r"bar_elements = 65"):
+        models.build_linear(paper_vehicle("abb"), None, 65)
+    with pytest.raises(ValueError, match="MAX_TIME_STEPS"):
+        models.simulate(paper_vehicle("abb"), models.HarmonicProfile(0.001, 20.0), speed_kmh=100.0,
+                        duration_s=40.0, step_s=1e-7)
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["--speeds", "100", "0"], ["speed_kmh = 0.0"]),  # the old code simulated 100 km/h first
+    (["--step", "1e-7"], ["MAX_TIME_STEPS"]),
+    (["--record", "1"], ["record_s"]),
+    (["--seed", "-1"], ["seed"]),
+    (["--out", ""], ["--out", "empty"]),
+    (["--out", "/"], ["--out", "folder"]),
+    (["--out", "/etc/passwd/x"], ["--out"]),
+])
+def test_timedomain_cli_checks_everything_before_simulating(argv, words, capsys, monkeypatch):
+    monkeypatch.setattr(vtd, "time_vs_spectral", lambda *a, **k: pytest.fail("simulated"))
+    code, out, err = _cli(lambda a: vtd.run(vtd.main, a), argv, capsys)
+    assert code == 2 and out == "" and "Traceback" not in err
+    for w in words:
+        assert w in err, err
+
+
+# --- C: JSON on standard output while Exudyn warns ------------------------------------------------
+def _json_stdout(args):
+    r = subprocess.run([sys.executable, *args], cwd=ROOT, capture_output=True, text=True, timeout=300,
+                       env={"MPLBACKEND": "Agg", "PATH": "/usr/bin:/bin", "PYTHONPATH": str(ROOT)})
+    assert r.returncode == 0, r.stderr[-2000:]
+    return json.loads(r.stdout), r.stderr
+
+
+@pytest.mark.slow
+def test_json_outputs_parse_while_exudyn_warns():
+    # 250 body elements: Exudyn warns that the system exceeds 1000 coordinates
+    doc, err = _json_stdout(["-m", "models", "modes", "--body-elements", "250", "--json"])
+    assert doc["modes"] and "WARNING" in err  # the warning went to standard error
+    doc, _ = _json_stdout(["-m", "validation.timedomain", "--speeds", "100", "--record", "5", "--discard", "1",
+                           "--step", "1e-3", "--json"])
+    assert doc["cases"][0]["speed_kmh"] == 100.0
+    for args in (["-m", "reduced", "modes", "--json"], ["-m", "validation.ride", "--speeds", "0:250:50", "--json"],
+                 ["-m", "models", "modes", "--json"]):
+        doc, _ = _json_stdout(args)
+        assert doc
+
+
+def test_exudyn_console_output_goes_to_stderr(capfd):
+    import exudyn as exu
+
+    from models.console import to_stderr
+
+    with to_stderr():
+        exu.Print("exudyn says hello")
+        print("python says hello")
+    out, err = capfd.readouterr()
+    assert "hello" not in out and "exudyn says hello" in err and "python says hello" in err
+
+
+# --- D: the thresholds file ------------------------------------------------------------------------
+SRC = THRESHOLDS.read_text()
+
+
+@pytest.mark.parametrize("text, words", [
+    (SRC + "\n[[[", ["not valid TOML"]),
+    (SRC.replace("version = 1", ""), ["version"]),
+    (SRC.replace("min_mac = 0.8", "min_maac = 0.8"), ["min_maac", "did you mean 'min_mac'"]),
+    (SRC.replace("rms_rel = 0.012", "rms_rel = 1e308"), ["[timedomain] rms_rel = 1e+308", "(0, 1]"]),
+    (SRC.replace("min_mac = 0.8", 'min_mac = "0.8"'), ["[pairing] min_mac = '0.8'"]),
+    (SRC.replace("frf_rel = 0.02\n", ""), ["[enriched] frf_rel is missing"]),
+    (SRC.replace("[mesh]", "[mesch]"), ["[mesch]", "did you mean 'mesh'"]),
+    (SRC.replace("body_modes = 80", "body_modes = 80.5"), ["body_modes = 80.5", "integer"]),
+    (SRC.replace("frequency_rel = 0.005", "frequency_rel = -0.005", 1), ["[paper] frequency_rel = -0.005"]),
+])
+def test_thresholds_are_validated_against_the_shipped_schema(tmp_path, text, words):
+    p = tmp_path / "t.toml"
+    p.write_text(text)
+    with pytest.raises(ValueError) as e:
+        load_thresholds(p)
+    for w in words:
+        assert w in str(e.value), str(e.value)
+
+
+def test_shipped_thresholds_fit_their_schema():
+    assert load_thresholds()["pairing"]["min_mac"] == 0.8
+
+
+def test_run_all_refuses_a_bad_thresholds_file_before_any_study(tmp_path, capsys, monkeypatch):
+    import validation.run_all as ra
+
+    monkeypatch.setattr(ra, "run_study", lambda *a: pytest.fail("a study ran"))
+    p = tmp_path / "t.toml"
+    p.write_text(SRC.replace("min_mac = 0.8", "min_maac = 0.8"))
+    code = ra.cli(["--only", "modes", "--out", str(tmp_path / "o"), "--thresholds", str(p)])
+    err = capsys.readouterr().err
+    assert code == 2 and "min_maac" in err and "Traceback" not in err
+    assert not (tmp_path / "o").exists()
