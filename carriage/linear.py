@@ -55,7 +55,7 @@ def resolve_point(point, geometry: Mapping[str, float], has_bars: bool, name: st
     length = g["lc"] if where == "body" else g["l"]
     if not (math.isfinite(x) and 0.0 <= x <= length):
         what = "body position xc" if where == "body" else "bar position x"
-        raise ValueError(f"{what} = {x!r} m must be in [0, {length:g}] m")
+        raise ValueError(f"point {label!r}: {what} = {x!r} m must be in [0, {length:g}] m")
     return where, x, label
 
 

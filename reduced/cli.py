@@ -17,6 +17,7 @@ import numpy as np
 
 from carriage.cli import add_vehicle_arguments, check_output_file, positive_int, print_modes, run, vehicle_from_args
 from carriage.frf import track_frf
+from carriage.limits import MAX_FREQUENCIES, MAX_FREQUENCY_HZ, MAX_SPEED_KMH
 from carriage.linear import POINTS, resolve_point
 from carriage.modes import damped_modes, undamped_modes
 
@@ -46,8 +47,8 @@ def _speed(text: str) -> float:
         v = float(text)
     except ValueError:
         v = math.nan
-    if not (math.isfinite(v) and v > 0):
-        raise argparse.ArgumentTypeError(f"speed = {text!r} km/h must be finite and > 0")
+    if not (math.isfinite(v) and 0 < v <= MAX_SPEED_KMH):
+        raise argparse.ArgumentTypeError(f"speed = {text!r} km/h must be finite and > 0, at most {MAX_SPEED_KMH:g} km/h")
     return v
 
 
@@ -59,11 +60,13 @@ def parse_grid(text: str) -> np.ndarray:
         ok = len(parts) == 3
     except (ValueError, IndexError):
         ok = False
-    ok = ok and math.isfinite(start) and math.isfinite(stop) and 0 <= start <= stop and n >= 1
+    ok = ok and math.isfinite(start) and math.isfinite(stop) and 0 <= start <= stop <= MAX_FREQUENCY_HZ
+    ok = ok and 1 <= n <= MAX_FREQUENCIES  # checked before allocating the grid
     if not (ok and (n == 1 or start < stop)):
         raise argparse.ArgumentTypeError(
-            f"frequency grid = {text!r} must be START:STOP:N [Hz] with 0 <= START < STOP and "
-            "an integer N >= 1 (START = STOP only for N = 1)"
+            f"frequency grid = {text!r} must be START:STOP:N [Hz] with 0 <= START < STOP <= "
+            f"{MAX_FREQUENCY_HZ:g} and an integer N >= 1, at most {MAX_FREQUENCIES} (START = STOP only for "
+            "N = 1; the limits: carriage.limits)"
         )
     return np.linspace(start, stop, n)
 
@@ -111,7 +114,7 @@ def main(argv=None) -> int:
         points = args.point or ["body-centre"]
         for p in points:
             resolve_point(p, vehicle.geometry, vehicle.variant.has_bar_dofs, f"variant {vehicle.variant.value!r}")
-        if args.csv:
+        if args.csv is not None:  # '' is refused, not ignored
             check_output_file("--csv", args.csv)
     model = build(vehicle, args.body_modes, args.bar_modes, basis=args.basis)
     if args.command == "modes":
@@ -122,7 +125,7 @@ def main(argv=None) -> int:
     if not args.damped:
         model = model.undamped()
     H = track_frf(model, args.freq, points, speed_kmh=args.speed, acceleration=args.acceleration)
-    if args.csv:
+    if args.csv is not None:
         H.to_csv(args.csv)
         print(f"wrote {H.freq_hz.size} frequencies × {len(points)} points to {args.csv}", file=sys.stderr)
     else:
