@@ -16,8 +16,13 @@ from typing import Callable, Mapping
 import numpy as np
 import scipy.linalg as sla
 
-RowMap = Callable[[np.ndarray], np.ndarray]
-"""Maps positions (m,) [m] to output rows (m, n): row @ q is the vertical displacement [m]."""
+RowMap = Callable[..., np.ndarray]
+"""``rows(x, order=0)``: positions x (m,) [m] to output rows (m, n): row @ q is the vertical
+displacement [m] (order 0), the slope [rad] (1) or the curvature [1/m] (2) of the beam at x.
+A model states in :attr:`LinearModel.row_order` the highest order its maps take; a map of
+order 0 only is called as ``rows(x)``."""
+
+ROW_QUANTITIES = ("displacement", "slope", "curvature")  # by derivative order
 
 # Named output points, as functions of the model's geometry.
 POINTS = ("body-centre", "bogie1", "bogie2", "bar-centre")
@@ -91,13 +96,16 @@ class LinearModel:
     dof_labels: a name per coordinate.
     axle_offsets: (4,) axles' positions ahead of the body centre xc = lc/2 [m]; axle j sees the
         track irregularity at ξ = V t + axle_offsets[j].
-    body_rows(xc): output rows for the body's vertical displacement at xc from its rear end.
-    bar_rows(x): the same for the bars at x from their rear end (None without bars).
+    body_rows(xc, order=0): output rows for the body's vertical displacement at xc from its
+        rear end (order 1: its slope, 2: its curvature; see :data:`RowMap`).
+    bar_rows(x, order=0): the same for the bars at x from their rear end (None without bars).
     components: DOF indices of each physical part: "body", "bogie1", "bogie2" and, with
         bar coordinates, "bars" (used to attribute kinetic energy).
     bogie_rows: (2, 2, n): for bogie i, the rows of its bounce [m] and pitch [rad].
     geometry: named lengths [m]: "lc", "lc1", "lc2" and, with bars, "l", "l1", "l2".
     line_density: [kg/m] of "body" and, with bars, "bars" (for mode labels).
+    row_order: the highest derivative order body_rows / bar_rows take (0: displacement only;
+        both builders give 2: slope and curvature too). Read them through :meth:`beam_rows`.
     """
 
     M: np.ndarray
@@ -115,6 +123,7 @@ class LinearModel:
     line_density: Mapping[str, float]
     name: str = "model"
     info: Mapping[str, object] = field(default_factory=dict)
+    row_order: int = 0
     _cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self):
@@ -132,6 +141,8 @@ class LinearModel:
             raise ValueError(f"{len(self.dof_labels)} DOF labels for {n} coordinates")
         if self.bogie_rows.shape != (2, 2, n):
             raise ValueError(f"bogie_rows has shape {self.bogie_rows.shape}, expected (2, 2, {n})")
+        if self.row_order not in (0, 1, 2):
+            raise ValueError(f"row_order = {self.row_order!r} must be 0, 1 or 2")
 
     @property
     def n(self) -> int:
@@ -165,6 +176,31 @@ class LinearModel:
         if not rows:
             raise ValueError("points must name at least one output point")
         return np.array(rows), tuple(labels)
+
+    def beam_rows(self, part: str, x, order: int = 0) -> np.ndarray:
+        """Rows (m, n) along a beam: ``part`` "body" (x = xc [m] from the body's rear end) or
+        "bars" (x [m] from the bars' rear end); ``order`` 0 gives the vertical displacement
+        [m], 1 the slope [rad], 2 the curvature [1/m] (up to :attr:`row_order`).
+
+        The full model's curvature is linear within an element and jumps at nodes (one-sided
+        values: evaluate just beside the node); the reduced model's is smooth.
+        """
+        if part not in ("body", "bars"):
+            raise ValueError(f"part = {part!r} must be 'body' or 'bars'")
+        if part == "bars" and not self.has_bars:
+            raise ValueError(f"part = 'bars' needs bar coordinates; {self.name} has none")
+        if isinstance(order, bool) or not isinstance(order, numbers.Integral) or not 0 <= order <= 2:
+            raise ValueError(f"order = {order!r} must be 0 (displacement), 1 (slope) or 2 (curvature)")
+        if order > self.row_order:
+            raise ValueError(f"order = {order} ({ROW_QUANTITIES[order]}) is beyond what {self.name} provides: "
+                             f"its rows go up to order {self.row_order}")
+        length = self.geometry["lc" if part == "body" else "l"]
+        x = np.atleast_1d(np.asarray(x, dtype=float))
+        if x.ndim != 1 or x.size == 0 or not np.all(np.isfinite(x)) or np.any(x < 0) or np.any(x > length):
+            what = "body position xc" if part == "body" else "bar position x"
+            raise ValueError(f"{what} = {x!r} m must be finite and in [0, {length:g}] m")
+        rows = self.body_rows if part == "body" else self.bar_rows
+        return rows(x) if order == 0 else rows(x, order)
 
     def _point(self, point) -> tuple[np.ndarray, str]:
         where, x, label = resolve_point(point, self.geometry, self.has_bars, self.name)

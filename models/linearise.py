@@ -112,15 +112,15 @@ def linearise(fs: FullSystem) -> LinearModel:
     n = free.size
     body_local = local(fs.body_q)
 
-    def body_rows(xc):
-        return vertical_rows(fs.body_x, body_local, n, xc, name="body position xc")
+    def body_rows(xc, order=0):  # displacement, slope, curvature (LinearModel.beam_rows)
+        return vertical_rows(fs.body_x, body_local, n, xc, name="body position xc", order=order)
 
     bar_rows = None
     if fs.bar_q is not None:
         bar_local = local(fs.bar_q)
 
-        def bar_rows(x):
-            return vertical_rows(fs.bar_x, bar_local, n, x, name="bar position x")
+        def bar_rows(x, order=0):
+            return vertical_rows(fs.bar_x, bar_local, n, x, name="bar position x", order=order)
 
     components = {"body": remap(fs.body_q), "bogie1": remap(fs.bogie_q[0]), "bogie2": remap(fs.bogie_q[1])}
     if fs.bar_q is not None:
@@ -159,6 +159,7 @@ def linearise(fs: FullSystem) -> LinearModel:
             "gravity": fs.gravity, "free_coordinates": free, "T": T, "asymmetry": asym,
             **fs.info,
         },
+        row_order=2,
     )
 
 

@@ -3,7 +3,9 @@
 An element of length L between nodes i and j interpolates the position r(ξ), ξ = s/L ∈ [0, 1],
 from the nodal positions and slopes: r = S1 r_i + S2 r'_i + S3 r_j + S4 r'_j with
 S1 = 1 − 3ξ² + 2ξ³, S2 = L(ξ − 2ξ² + ξ³), S3 = 3ξ² − 2ξ³, S4 = L(ξ³ − ξ²).
-The vertical displacement uses the y and y' coordinates ([x, y, x', y'] per node).
+The vertical displacement uses the y and y' coordinates ([x, y, x', y'] per node); its slope
+and curvature are the x-derivatives of the same interpolation (the reference is straight, so
+the arc length is x): the curvature is linear within an element and jumps at the nodes.
 """
 
 from __future__ import annotations
@@ -11,19 +13,28 @@ from __future__ import annotations
 import numpy as np
 
 
-def hermite(xi: np.ndarray, length: np.ndarray) -> np.ndarray:
-    """(m, 4) values S1..S4 at local coordinates xi (m,) of elements of lengths (m,) [m]."""
+def hermite(xi: np.ndarray, length: np.ndarray, order: int = 0) -> np.ndarray:
+    """(m, 4) values S1..S4 (order 0) or their first / second x-derivatives (order 1 [1/m], 2
+    [1/m²]) at local coordinates xi (m,) of elements of lengths (m,) [m]."""
     xi = np.asarray(xi, dtype=float)
     L = np.asarray(length, dtype=float)
     x2, x3 = xi * xi, xi * xi * xi
-    return np.column_stack([1 - 3 * x2 + 2 * x3, L * (xi - 2 * x2 + x3), 3 * x2 - 2 * x3, L * (x3 - x2)])
+    if order == 0:
+        return np.column_stack([1 - 3 * x2 + 2 * x3, L * (xi - 2 * x2 + x3), 3 * x2 - 2 * x3, L * (x3 - x2)])
+    if order == 1:  # d/dx = (1/L) d/dξ
+        return np.column_stack([(-6 * xi + 6 * x2) / L, 1 - 4 * xi + 3 * x2, (6 * xi - 6 * x2) / L, 3 * x2 - 2 * xi])
+    if order == 2:
+        return np.column_stack([(-6 + 12 * xi) / L**2, (-4 + 6 * xi) / L, (6 - 12 * xi) / L**2, (6 * xi - 2) / L])
+    raise ValueError(f"derivative order = {order!r} must be 0, 1 or 2")
 
 
-def vertical_rows(nodes_x: np.ndarray, node_q: np.ndarray, n_total: int, x, *, name: str = "position") -> np.ndarray:
-    """Rows (m, n_total) giving the vertical displacement at positions x [m] of a beam
-    meshed at nodes_x; node_q (nodes, 4) are the indices of [x, y, x', y'] of each node
-    among the n_total coordinates (only y, y' are used). Positions outside the beam raise
-    ValueError."""
+def vertical_rows(nodes_x: np.ndarray, node_q: np.ndarray, n_total: int, x, *, name: str = "position",
+                  order: int = 0) -> np.ndarray:
+    """Rows (m, n_total) giving the vertical displacement (``order`` 0) [m], its slope (1)
+    [rad] or its curvature (2) [1/m] at positions x [m] of a beam meshed at nodes_x; node_q
+    (nodes, 4) are the indices of [x, y, x', y'] of each node among the n_total coordinates
+    (only y, y' are used). At a node the element to its right is used (the last node: the
+    last element). Positions outside the beam raise ValueError."""
     x = np.atleast_1d(np.asarray(x, dtype=float))
     lo, hi = nodes_x[0], nodes_x[-1]
     tol = 1e-9 * (hi - lo)
@@ -33,7 +44,7 @@ def vertical_rows(nodes_x: np.ndarray, node_q: np.ndarray, n_total: int, x, *, n
     e = np.clip(np.searchsorted(nodes_x, x, side="right") - 1, 0, nodes_x.size - 2)
     L = nodes_x[e + 1] - nodes_x[e]
     xi = (x - nodes_x[e]) / L
-    S = hermite(xi, L)
+    S = hermite(xi, L, order)
     rows = np.zeros((x.size, n_total))
     m = np.arange(x.size)
     for k, (node_off, coord) in enumerate(((0, 1), (0, 3), (1, 1), (1, 3))):

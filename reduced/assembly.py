@@ -142,14 +142,14 @@ def assemble(vehicle: Vehicle, body: Basis, bars: Basis | None = None) -> Linear
         bogie_rows[i, 0, izb[i]] = 1.0
         bogie_rows[i, 1, ith[i]] = 1.0
 
-    def body_rows(xc):
+    def body_rows(xc, order=0):  # displacement, slope, curvature (LinearModel.beam_rows)
         out = np.zeros((np.size(xc), n))
-        out[:, ib] = body.shape(xc)
+        out[:, ib] = (body.shape, body.slope, body.curvature)[order](xc)
         return out
 
-    def bar_rows(x):
+    def bar_rows(x, order=0):
         out = np.zeros((np.size(x), n))
-        out[:, ir] = bars.shape(x)
+        out[:, ir] = (bars.shape, bars.slope, bars.curvature)[order](x)
         return out
 
     # axles relative to the body centre, which the body coordinates refer to
@@ -166,4 +166,5 @@ def assemble(vehicle: Vehicle, body: Basis, bars: Basis | None = None) -> Linear
         line_density={"body": c.rho_c, **({"bars": 2 * v.bars.rho} if with_bars else {})},
         name=_model_name(v.variant.value, n, body.kinds, bars.kinds if with_bars else None),
         info={"kinds": {"body": body.kinds, **({"bars": bars.kinds} if with_bars else {})}},
+        row_order=2,
     )

@@ -40,6 +40,9 @@ class Basis(Protocol):
     def slope(self, x) -> np.ndarray:
         """Φ'(x), (len(x), size): section rotation per coordinate [rad/unit]."""
 
+    def curvature(self, x) -> np.ndarray:
+        """Φ''(x), (len(x), size): curvature per coordinate [1/(m unit)]."""
+
     def mass_matrix(self) -> np.ndarray:
         """(size, size) [kg, kg m, kg m²]."""
 

@@ -55,6 +55,11 @@ class ModalBasis:
         x = np.atleast_1d(np.asarray(x, dtype=float))
         return np.column_stack([np.zeros_like(x), np.ones_like(x), self.modes.slope(x)])
 
+    def curvature(self, x) -> np.ndarray:
+        """Φ''(x), (len(x), size): curvature per coordinate [1/(m unit)] (rigid modes: none)."""
+        x = np.atleast_1d(np.asarray(x, dtype=float))
+        return np.column_stack([np.zeros_like(x), np.zeros_like(x), self.modes.curvature(x)])
+
     def mass_matrix(self) -> np.ndarray:
         return np.diag(np.concatenate([[self.mass, self.pitch_inertia], self.modal_mass]))
 
