@@ -6,13 +6,17 @@ f_full − f_paper is split along a chain of models, each aligning one choice:
     paper-faithful (table values, Jc as printed, 1 mode)
     → Jc = mc lc²/12                              modelling choice: Jc
     → modal values integrated from the shapes      modelling choice: table vs integrated
-    → N = 80 modes                                 truncation (1 → 80)
+    → N = 20 modes                                 truncation (1 → 20)
+    → N = 80 modes                                 truncation (20 → 80)
     → N → ∞ (Richardson, observed order)           truncation (80 → ∞, estimated)
     → full model, finest mesh, body axially rigid  remainder (unexplained physics)
     → body axial stiffness as in the full model    modelling choice: body axial stiffness
     → default mesh                                 discretisation
 
-Each difference is classed by its largest share.
+Each step is the difference of two consecutive models of the chain, so the parts telescope:
+they add up to f_full − f_paper (to round-off; ``closure_hz`` states it). Each difference is
+classed by its largest share. :func:`attribute_case` does it for one vehicle (the study and
+``python -m validation.compare`` use it).
 """
 
 from __future__ import annotations
@@ -32,13 +36,24 @@ from ..study import Context, Figure, Result, Table
 from .common import richardson
 from .mesh import finest
 
-STEPS = ("Jc", "table vs integrated", "truncation 1→80", "truncation 80→∞ (est.)", "remainder",
-         "body axial stiffness", "discretisation")
+# (step, from, to) along the chain; "inf" is the Richardson limit of l20, l40, l80
+CHAIN = (("Jc", "paper", "jc"), ("table vs integrated", "jc", "l1"), ("truncation 1→20", "l1", "l20"),
+         ("truncation 20→80", "l20", "l80"), ("truncation 80→∞ (est.)", "l80", "inf"),
+         ("remainder", "inf", "ideal"), ("body axial stiffness", "ideal", "fine"),
+         ("discretisation", "fine", "full"))
+STEPS = tuple(step for step, _, _ in CHAIN)
+MODELS = {"paper": "paper-faithful reduced model (table values, Jc as printed, 1 body mode)",
+          "jc": "the same with Jc = mc lc²/12", "l1": "like-for-like reduced, 1 mode (integrated modal values)",
+          "l20": "like-for-like reduced, 20 modes", "l40": "like-for-like reduced, 40 modes",
+          "l80": "like-for-like reduced, 80 modes", "inf": "reduced, N → ∞ (Richardson from N = 20, 40, 80)",
+          "ideal": "full model, finest mesh, body axial stiffness ×100",
+          "fine": "full model, finest mesh", "full": "full model, default mesh"}
 CLASS = {"Jc": "modelling choice", "table vs integrated": "modelling choice", "body axial stiffness":
-         "modelling choice", "truncation 1→80": "truncation", "truncation 80→∞ (est.)": "truncation",
-         "discretisation": "discretisation", "remainder": "unexplained"}
+         "modelling choice", "truncation 1→20": "truncation", "truncation 20→80": "truncation",
+         "truncation 80→∞ (est.)": "truncation", "discretisation": "discretisation", "remainder": "unexplained"}
 AGREE = 1e-4  # |full − paper| below this fraction of f: nothing to attribute
 RIGID_AXIAL_FACTOR = 100.0  # body axial stiffness ×100: "axially rigid" for the remainder
+BAND_HZ = 30.0
 
 
 def _vehicles(quick: bool):
@@ -47,32 +62,45 @@ def _vehicles(quick: bool):
 
 
 def _freqs(model, ref, mref, min_mac):
-    pairs = pair_modes(model, cases.modes(model), ref, mref, below_hz=30.0, min_mac=min_mac)
+    pairs = pair_modes(model, cases.modes(model), ref, mref, below_hz=BAND_HZ, min_mac=min_mac)
     return {p.j: p.freq_a for p in pairs}
 
 
-def attribute(ctx: Context, v) -> dict:
-    min_mac = ctx.thresholds["pairing"]["min_mac"]
-    full = cases.full(v)
+def chain_models(v) -> dict:
+    """The models of the chain (keys of :data:`MODELS` but "inf" and "full"), for vehicle ``v``."""
     fine = finest()
-    ideal = build_linear(v.like_for_like(), *fine, body_axial_stiffness=RIGID_AXIAL_FACTOR * BODY_AXIAL_STIFFNESS)
-    fine_model = cases.full(v, *fine)
-    mref = cases.modes(full)
-    chain = {
+    return {
         "paper": cases.paper(v),
         "jc": cases._reduced.build(replace(v, jc="uniform"), 1, 1),
         "l1": cases.reduced(v, 1),
         "l20": cases.reduced(v, 20),
         "l40": cases.reduced(v, 40),
         "l80": cases.reduced(v, 80),
-        "ideal": ideal,
-        "fine": fine_model,
+        "ideal": build_linear(v.like_for_like(), *fine, body_axial_stiffness=RIGID_AXIAL_FACTOR * BODY_AXIAL_STIFFNESS),
+        "fine": cases.full(v, *fine),
     }
+
+
+def attribute_case(v, *, min_mac: float, labels=None) -> dict:
+    """The attribution of f_full − f_paper for every full-model mode below 30 Hz (only those
+    labelled ``labels`` when given) of vehicle ``v``; modes are paired by MAC (``min_mac``).
+
+    Returns {"vehicle", "variant", "rows", "dropped"}; a row: label, paper_hz, full_hz,
+    reduced20_hz, reduced80_hz, reduced_inf_hz, order (observed in N), "chain" (frequency of
+    every model of :data:`MODELS` [Hz]), "parts" {step: Δf [Hz]}, "steps" (step, from, to,
+    their frequencies, Δf, cumulative), total_hz, closure_hz (Σ parts − total), class,
+    largest, paired_by_label, truncation_shrinks. "dropped": modes absent from part of the chain.
+    """
+    full = cases.full(v)
+    mref = cases.modes(full)
+    chain = chain_models(v)
     f = {k: _freqs(m, full, mref, min_mac) for k, m in chain.items()}
     rows, dropped = [], []
     for j in range(len(mref)):
-        if mref.frequency_hz[j] >= 30.0:
+        if mref.frequency_hz[j] >= BAND_HZ:
             break
+        if labels is not None and mref.labels[j] not in labels:
+            continue
         g, by_label = {}, []
         for k, m in chain.items():
             if j in f[k]:
@@ -86,21 +114,31 @@ def attribute(ctx: Context, v) -> dict:
             dropped.append({"label": mref.labels[j], "full_hz": float(mref.frequency_hz[j]),
                             "absent_in": [k for k in chain if k not in g]})
             continue
-        finf, order = richardson(g["l20"], g["l40"], g["l80"])
         ff = float(mref.frequency_hz[j])
-        parts = {"Jc": g["jc"] - g["paper"], "table vs integrated": g["l1"] - g["jc"],
-                 "truncation 1→80": g["l80"] - g["l1"], "truncation 80→∞ (est.)": finf - g["l80"],
-                 "remainder": g["ideal"] - finf, "body axial stiffness": g["fine"] - g["ideal"],
-                 "discretisation": ff - g["fine"]}
-        big = max(parts, key=lambda k: abs(parts[k]))
+        g["inf"], order = richardson(g["l20"], g["l40"], g["l80"])
+        g["full"] = ff
+        parts = {step: g[b] - g[a] for step, a, b in CHAIN}
         total = ff - g["paper"]
+        steps, acc = [], 0.0
+        for step, a, b in CHAIN:
+            acc += parts[step]
+            steps.append({"step": step, "class": CLASS[step], "from": a, "to": b, "from_hz": g[a], "to_hz": g[b],
+                          "delta_hz": parts[step], "cumulative_hz": acc})
+        big = max(parts, key=lambda k: abs(parts[k]))
         cls = CLASS[big] if abs(total) > AGREE * ff else f"agree (|Δ| ≤ {100 * AGREE:g} %)"
         trunc_err = [abs(g[k] - ff) for k in ("l1", "l20", "l40", "l80")]
         rows.append({"label": mref.labels[j], "paper_hz": g["paper"], "full_hz": ff, "reduced20_hz": g["l20"],
-                     "reduced80_hz": g["l80"], "reduced_inf_hz": finf, "order": order, "parts": parts,
-                     "class": cls, "largest": big, "paired_by_label": by_label,
+                     "reduced80_hz": g["l80"], "reduced_inf_hz": g["inf"], "order": order,
+                     "chain": {k: g[k] for k in MODELS}, "parts": parts, "steps": steps, "total_hz": total,
+                     "closure_hz": sum(parts.values()) - total, "class": cls, "largest": big,
+                     "paired_by_label": by_label,
                      "truncation_shrinks": bool(all(a >= b for a, b in zip(trunc_err, trunc_err[1:])))})
     return {"vehicle": cases.describe(v), "variant": v.variant.value, "rows": rows, "dropped": dropped}
+
+
+def attribute(ctx: Context, v) -> dict:
+    """:func:`attribute_case` with the thresholds' MAC limit."""
+    return attribute_case(v, min_mac=ctx.thresholds["pairing"]["min_mac"])
 
 
 def attribution_study(ctx: Context) -> Result:
@@ -145,8 +183,8 @@ def attribution_study(ctx: Context) -> Result:
                                 ["mode", "paper-faithful", "full", "full − paper"] + list(STEPS) +
                                 ["class (largest share)", "truncation error shrinks with N",
                                  "paired by label (MAC < limit)"], table,
-                                note="Steps: Jc → mc lc²/12; table → integrated modal values; 1 → 80 modes; "
-                                     "80 → ∞ by Richardson extrapolation with the observed order; remainder: "
+                                note="Steps: Jc → mc lc²/12; table → integrated modal values; 1 → 20 → 80 "
+                                     "modes; 80 → ∞ by Richardson extrapolation with the observed order; remainder: "
                                      "full model (finest mesh, body axial stiffness ×100) − reduced N→∞; body "
                                      "axial stiffness back to the full model's; finest → default mesh. Where a "
                                      "model's mode has no MAC partner, the mode of the same label is used "
