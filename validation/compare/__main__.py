@@ -1,0 +1,7 @@
+import sys
+
+from carriage.cli import run
+
+from .cli import main
+
+sys.exit(run(main))
