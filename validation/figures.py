@@ -50,3 +50,24 @@ def legend(ax, **kw):
     h, lab = ax.get_legend_handles_labels()
     if h:
         ax.legend(**{"fontsize": 7, **kw})
+
+
+# The three models of a comparison: paper-sized reduced (solid), enriched basis (dotted), full (dashed)
+MODEL_STYLE = {"paper": dict(color=COLOURS[0], ls="-", lw=1.4), "enriched": dict(color=COLOURS[2], ls=":", lw=1.8),
+               "full": dict(color=COLOURS[3], ls="--", lw=1.4)}
+MODEL_SHORT = {"paper": "paper-sized", "enriched": "enriched", "full": "full"}
+
+
+def mark_attachments(ax, geometry, part: str = "body"):
+    """Vertical lines at the suspension points lc1, lc2 (dash-dotted) and the bar supports l1,
+    l2 (dotted) along the body, or at the bar ends (at the supports) along the bars."""
+    g = geometry
+    if part == "body":
+        for k, lab in (("lc2", "suspensions lc1, lc2"), ("lc1", None)):
+            ax.axvline(g[k], color="0.45", lw=0.8, ls="-.", label=lab)
+        if "l1" in g:
+            for k, lab in (("l2", "bar supports l1, l2"), ("l1", None)):
+                ax.axvline(g[k], color="0.2", lw=0.8, ls=(0, (1, 1)), label=lab)
+    else:
+        for x, lab in ((0.0, "bar ends (at the supports)"), (g["l"], None)):
+            ax.axvline(x, color="0.2", lw=0.8, ls=(0, (1, 1)), label=lab)

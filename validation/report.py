@@ -32,7 +32,7 @@ def jsonable(x):
     return x
 
 
-def results_json(results: Iterable[Result], *, meta: dict, headline: dict) -> dict:
+def results_json(results: Iterable[Result], *, meta: dict, headline: dict, headline_figure: str | None = None) -> dict:
     results = list(results)
     checks = [dict(c.as_dict(), study=r.name) for r in results for c in r.checks]
     return jsonable({
@@ -41,6 +41,7 @@ def results_json(results: Iterable[Result], *, meta: dict, headline: dict) -> di
         "passed": all(c["passed"] for c in checks) and not any(r.error for r in results),
         "checks": checks,
         "headline": headline,
+        "headline_figure": headline_figure,
         "missing": sorted({m for r in results for m in r.missing}),
         "studies": [
             {"name": r.name, "title": r.title, "seconds": r.seconds, "error": r.error,
@@ -61,6 +62,7 @@ th{background:#eee}td:first-child,th:first-child{text-align:left}
 .fail{background:#fdd}.pass{background:#dfd}.missing{color:#a00}.note{font-size:.85em;color:#555}
 img{max-width:100%;border:1px solid #ddd;margin:.4em 0}figure{margin:1em 0}figcaption{font-size:.85em;color:#444}
 .summary{background:#f6f8fa;border:1px solid #ddd;padding:.6em 1em}
+table.headline td{white-space:nowrap}table.headline th{text-align:center}
 """
 
 
@@ -90,8 +92,60 @@ def _check_rows(checks):
              "passed" if c["passed"] else "FAILED", c["detail"]] for c in checks]
 
 
-def report_html(results: Iterable[Result], doc: dict, summary: list[str]) -> str:
-    """The whole report as one HTML string; every image is a data: URI."""
+def _with_error(x, err, spec=".3f"):
+    if x is None:
+        return None
+    return format(x, spec) + ("" if err is None else f" ({100 * err:+.2f} %)")
+
+
+def headline_rows(table: list[dict]) -> tuple[list[str], list[list]]:
+    """(columns, rows) of the headline table: per variant, body bending 1 [Hz] and the comfort
+    index at each headline speed of the paper's model, the enriched basis and the full model,
+    the first two with their error against the full model."""
+    speeds = next((r["speeds_kmh"] for r in table if r["speeds_kmh"]), [])
+    names = {"paper": "paper's model", "enriched": "enriched basis", "full": "full model"}
+    cols = ["variant"] + [f"body bending 1 [Hz], {names[m]}" for m in names]
+    for s in speeds:
+        cols += [f"comfort index N at {s:g} km/h, {names[m]}" for m in names]
+    rows = []
+    for r in table:
+        row = [r["variant"]]
+        for m in names:
+            row.append(_with_error(r["body_bending_hz"][m], r["body_bending_error"].get(m)))
+        for j, _ in enumerate(speeds):
+            for m in names:
+                N = r["comfort_index"][m]
+                e = r["comfort_error"].get(m)
+                row.append(None if N is None else _with_error(N[j], None if e is None else e[j]))
+        rows.append(row)
+    return cols, rows
+
+
+def _headline_table(table: list[dict]) -> str:
+    """The headline table with grouped headers: a column group per quantity, a column per model."""
+    cols, rows = headline_rows(table)
+    models = ["paper's model", "enriched basis", "full model"]
+    groups = ["body bending 1 [Hz]"] + [c.split(", ")[0] for c in cols[4::3]]
+    out = ["<table class='headline'><tr><th rowspan='2'>variant</th>"]
+    out += [f"<th colspan='3'>{html.escape(g)}</th>" for g in groups]
+    out.append("</tr><tr>" + "".join(f"<th>{m}</th>" for _ in groups for m in models) + "</tr>")
+    for r in rows:
+        out.append("<tr>" + "".join(f"<td>{_cell(v)}</td>" for v in r) + "</tr>")
+    out.append("</table>")
+    return "".join(out)
+
+
+def _figure_html(name: str, png_bytes: bytes, title: str, caption: str = "") -> str:
+    b64 = base64.b64encode(png_bytes).decode("ascii")
+    cap = html.escape(title) + (" — " + html.escape(caption) if caption else "")
+    return (f"<figure><img alt='{html.escape(title)}' src='data:image/png;base64,{b64}'>"
+            f"<figcaption>{cap}</figcaption></figure>")
+
+
+def report_html(results: Iterable[Result], doc: dict, summary: list[str], headline_png: bytes | None = None) -> str:
+    """The whole report as one HTML string; every image is a data: URI. It leads with the
+    answer (the headline table and figure), then the gate's verdict, the contents and the
+    summary; then a section per study and every check."""
     results = list(results)
     checks = doc["checks"]
     bad = [c for c in checks if not c["passed"]]
@@ -100,12 +154,27 @@ def report_html(results: Iterable[Result], doc: dict, summary: list[str]) -> str
          "<h1>How far can the reduced modal model be trusted? — validation report</h1>",
          f"<p class='note'>Generated {html.escape(doc.get('generated_utc', ''))}; "
          f"mode: {'quick subset' if doc.get('quick') else 'full run'}; thresholds version "
-         f"{html.escape(str(doc.get('thresholds_version')))}; total {doc.get('seconds', 0):.1f} s.</p>",
-         "<div class='summary'><h2 style='margin-top:.2em'>Summary of findings</h2><ul>"]
-    p += [f"<li>{html.escape(s)}</li>" for s in summary]
-    p.append("</ul>")
+         f"{html.escape(str(doc.get('thresholds_version')))}; total {doc.get('seconds', 0):.1f} s.</p>"]
+    table = doc.get("headline", {}).get("table", [])
+    p.append("<div class='summary'><h2 id='answer' style='margin-top:.2em'>The answer</h2>")
+    if table:
+        p.append(_headline_table(table))
+        names = {r.name for r in results}
+        why = [f"<a href='#{n}'>{t}</a>" for n, t in (("shapes", "mode shapes"), ("attribution", "attribution"))
+               if n in names]
+        p.append("<p class='note'>Body bending 1 (undamped) and the comfort index N at the body centre (ORE B176 "
+                 "low, EN 12299 Wb); in brackets the error against the full model; '—': not computed in this run. "
+                 + (f"Why they differ: {', '.join(why)}; " if why else "") +
+                 "one case in depth: <code>python -m validation.compare</code>.</p>")
+    else:
+        p.append("<p class='note'>The headline table needs the attribution, ride and enriched-cases studies, "
+                 "not all run here.</p>")
+    if headline_png:
+        p.append(_figure_html("headline", headline_png, "Headline: body bending 1 and the comfort index, "
+                                                          "paper's model, enriched basis and full model"))
     status = "PASSED" if doc["passed"] else "FAILED"
-    p.append(f"<p><b>CI gate: {status}</b> — {len(checks) - len(bad)} of {len(checks)} checks passed.</p>")
+    p.append(f"<p id='gate'><b>CI gate: {status}</b> — {len(checks) - len(bad)} of {len(checks)} checks passed"
+             f"{' (failed checks listed below)' if bad else ''}.</p>")
     if doc["missing"]:
         p.append("<p class='missing'><b>Not computed (pieces missing or failing):</b></p><ul class='missing'>")
         p += [f"<li>{html.escape(m)}</li>" for m in doc["missing"]]
@@ -118,7 +187,16 @@ def report_html(results: Iterable[Result], doc: dict, summary: list[str]) -> str
     if bad:
         p.append(_table("Failed checks", ["check", "value", "limit", "", "detail"], _check_rows(bad),
                         row_class=lambda i: "fail"))
-    p.append(_table("Studies and their run times", ["study", "title", "time [s]", "figures", "status"],
+    p.append("<nav><h2 id='contents'>Contents</h2><ol>"
+             "<li><a href='#findings'>Summary of findings</a></li>"
+             "<li><a href='#studies'>Studies and their run times</a></li>" +
+             "".join(f"<li><a href='#{html.escape(r.name)}'>{html.escape(r.title)}</a></li>" for r in results) +
+             "<li><a href='#all-checks'>All checks</a></li></ol></nav>")
+    p.append("<h2 id='findings'>Summary of findings</h2><ul>")
+    p += [f"<li>{html.escape(s)}</li>" for s in summary]
+    p.append("</ul>")
+    p.append("<h2 id='studies'>Studies and their run times</h2>")
+    p.append(_table("", ["study", "title", "time [s]", "figures", "status"],
                     [[r.name, r.title, round(r.seconds, 2), len(r.figures),
                       "crashed" if r.error else ("incomplete" if r.missing else "ok")] for r in results]))
     for r in results:
@@ -131,13 +209,10 @@ def report_html(results: Iterable[Result], doc: dict, summary: list[str]) -> str
         if r.error:
             p.append(f"<pre class='missing'>{html.escape(r.error)}</pre>")
         for f in r.figures:
-            b64 = base64.b64encode(f.png).decode("ascii")
-            p.append(f"<figure><img alt='{html.escape(f.title)}' src='data:image/png;base64,{b64}'>"
-                     f"<figcaption>{html.escape(f.title)}{' — ' + html.escape(f.caption) if f.caption else ''}"
-                     f"</figcaption></figure>")
+            p.append(_figure_html(f.name, f.png, f.title, f.caption))
         for t in r.tables:
             p.append(_table(t.title, t.columns, t.rows, t.note))
-    p.append("<h2>All checks</h2>")
+    p.append("<h2 id='all-checks'>All checks</h2>")
     p.append(_table("", ["check", "value", "limit", "", "detail"], _check_rows(checks),
                     row_class=lambda i: "pass" if checks[i]["passed"] else "fail"))
     p.append("</body></html>\n")

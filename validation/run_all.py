@@ -29,7 +29,10 @@ from carriage import atomic
 from .checks import format_table, load_thresholds
 from .report import report_html, results_json
 from .study import Context, Result
-from .summary import headline_and_summary
+from .summary import headline_and_summary, headline_figure
+
+
+HEADLINE_FIGURE = "headline"  # figures/headline.png: the report's headline figure
 
 
 def _studies():
@@ -111,14 +114,17 @@ def run(args) -> int:
     results.sort(key=lambda r: order[r.name])
 
     out = Path(args.out)
+    headline, summary = headline_and_summary(results)
+    head_png = headline_figure(headline)
     written = set()
+    if head_png is not None:
+        written.add(atomic.write_bytes(out / "figures" / f"{HEADLINE_FIGURE}.png", head_png).name)
     for r in results:
         for f in r.figures:
             written.add(atomic.write_bytes(out / "figures" / f"{f.name}.png", f.png).name)
     for old in (out / "figures").glob("*.png"):  # figures of an earlier run: not this report's
         if old.name not in written:
             old.unlink()
-    headline, summary = headline_and_summary(results)
     meta = {
         "generated_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
         "quick": bool(args.quick), "jobs": jobs, "thresholds_version": thresholds["version"],
@@ -126,10 +132,11 @@ def run(args) -> int:
         "seconds": time.perf_counter() - t_start,
         "environment": _environment(),
     }
-    doc = results_json(results, meta=meta, headline=headline)
+    doc = results_json(results, meta=meta, headline=headline,
+                       headline_figure=None if head_png is None else f"figures/{HEADLINE_FIGURE}.png")
     atomic.write_json(out / "results.json", doc)
-    atomic.write_text(out / "report.html", report_html(results, doc, summary))
-    _log(f"wrote {out / 'report.html'}, {out / 'results.json'}, {sum(len(r.figures) for r in results)} figures "
+    atomic.write_text(out / "report.html", report_html(results, doc, summary, head_png))
+    _log(f"wrote {out / 'report.html'}, {out / 'results.json'}, {len(written)} figures "
          f"in {doc['seconds']:.1f} s")
     bad = [c for r in results for c in r.checks if not c.passed]
     crashed = [r.name for r in results if r.error]

@@ -13,12 +13,9 @@ import tempfile
 
 import numpy as np
 
-from ..figures import COLOURS, figure, legend, plt, png
+from ..figures import COLOURS, MODEL_SHORT as SHORT, MODEL_STYLE as STYLE, figure, legend, plt, png
+from ..figures import mark_attachments as _marks
 from ..report import _CSS, _table
-
-STYLE = {"paper": dict(color=COLOURS[0], ls="-", lw=1.4), "enriched": dict(color=COLOURS[2], ls=":", lw=1.8),
-         "full": dict(color=COLOURS[3], ls="--", lw=1.4)}
-SHORT = {"paper": "paper-sized", "enriched": "enriched", "full": "full"}
 SECTIONS = (("summary", "The answer for this case"), ("models", "The three models"),
             ("modes", "Modes, MAC-paired with the full model"), ("shapes", "Mode shapes along body and bars"),
             ("curvature", "Curvature of body bending 1"), ("animation", "Body bending 1, animated"),
@@ -30,19 +27,6 @@ GIF_FPS = 10
 
 def slug(text: str) -> str:
     return re.sub(r"[^a-z0-9]+", "_", text.lower()).strip("_")
-
-
-def _marks(ax, g, part="body"):
-    """Suspension points (lc1, lc2) and bar supports (l1, l2) as vertical lines."""
-    if part == "body":
-        for k, name in (("lc2", "suspension"), ("lc1", None)):
-            ax.axvline(g[k], color="0.45", lw=0.8, ls="-.", label=f"suspensions lc1, lc2" if name else None)
-        if "l1" in g:
-            for k, name in (("l2", "supports"), ("l1", None)):
-                ax.axvline(g[k], color="0.2", lw=0.8, ls=(0, (1, 1)), label="bar supports l1, l2" if name else None)
-    else:
-        for x, name in ((0.0, "on"), (g["l"], None)):
-            ax.axvline(x, color="0.2", lw=0.8, ls=(0, (1, 1)), label="bar ends (at the supports)" if name else None)
 
 
 def _mac_figure(d) -> bytes:

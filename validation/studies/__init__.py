@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..study import Study
-from . import attribution, enriched, mesh, paper, ride, time_spectral, truncation
+from . import attribution, enriched, mesh, paper, ride, shapes, time_spectral, truncation
 
 STUDIES: tuple[Study, ...] = (
     Study("modes", "Mode tables: reduced (paper-faithful) vs paper vs full model", paper.modes_study, True),
@@ -24,6 +24,8 @@ STUDIES: tuple[Study, ...] = (
     Study("mesh", "Full-model mesh convergence", mesh.mesh_study, True, cost=2),
     Study("attribution", "Attribution of each discrepancy: modelling choice, truncation, discretisation",
           attribution.attribution_study, True, cost=4),
+    Study("shapes", "Mode shapes: body bending 1 of the headline cases, reduced vs full, with curvature",
+          shapes.shapes_study, True),
     Study("enriched", "Enriched basis: error against DOF, and against the full model",
           enriched.enriched_study, False, cost=3),
     Study("enriched-cases", "Enriched basis against the full model on every case of the paper's studies",

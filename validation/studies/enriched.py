@@ -3,6 +3,8 @@ the modal basis — error against number of DOF, and the enriched model against 
 
 from __future__ import annotations
 
+import math
+
 import reduced
 from carriage.parameters import Variant, paper_vehicle
 from carriage.pairing import pair_modes, unpaired
@@ -12,6 +14,7 @@ from .. import cases
 from ..checks import at_most
 from ..figures import png
 from ..study import Context, Figure, Result, Table
+from .ride import HEADLINE_SPEEDS
 from .truncation import frf_metrics
 
 
@@ -71,10 +74,14 @@ def enriched_cases_study(ctx: Context) -> Result:
     th = ctx.thresholds["enriched"]
     chosen = [(n, v) for n, v in CASES if not ctx.quick or n in QUICK_CASES]
     rows, worst, worst_acc = [], {"frequency": 0.0, "frf": 0.0, "comfort": 0.0}, 0.0
+    headline = []
     for name, v in chosen:
         full = cases.full(v)
         mac = ctx.thresholds["pairing"]["min_mac"]
-        enr = errors(reduced.build(v, basis="enriched"), full, min_mac=mac)
+        model = reduced.build(v, basis="enriched")
+        enr = errors(model, full, min_mac=mac)
+        if _is_headline(v):
+            headline.append(_headline(v, model, full, mac))
         plain = errors(reduced.build(v, basis="modal"), full, min_mac=mac)
         for key in worst:
             worst[key] = max(worst[key], enr[key])
@@ -107,7 +114,7 @@ def enriched_cases_study(ctx: Context) -> Result:
              f"beside it), {100 * TOLERANCE['comfort']:g} % (comfort index, 10–250 km/h). 'inf': a full-model "
              "mode below 30 Hz has no partner in the model. Part of what remains is the bars' longitudinal "
              "inertia, which only the full model has (body bending 2: ~0.3 %)."))
-    res.data = {"rows": rows, "worst": worst, "worst_acceleration_frf": worst_acc}
+    res.data = {"rows": rows, "worst": worst, "worst_acceleration_frf": worst_acc, "headline": headline}
     if rows:
         sizes = sorted({r[1] for r in rows})
         res.findings.append(
@@ -116,6 +123,22 @@ def enriched_cases_study(ctx: Context) -> Result:
             f"FRF {100 * worst['frf']:.3f} %, comfort index {100 * worst['comfort']:.3f} % (gates 0.5 / 2 / 1 %); "
             f"acceleration FRF, not gated: up to {100 * worst_acc:.2f} %.")
     return res
+
+
+def _is_headline(v) -> bool:
+    """The variants of the report's headline table: both references and the new ABB model with
+    K = ∞ at the paper's bar length (each kz)."""
+    return v.variant is not Variant.ABB or (math.isinf(v.fastening.K) and math.isclose(v.bars.l, 5.28))
+
+
+def _headline(v, model, full, min_mac) -> dict:
+    """The enriched basis's headline numbers: body bending 1 [Hz] (MAC-paired with the full
+    model's) and the comfort index at the body centre at the headline speeds (as the ride study)."""
+    pairs = pair_modes(model, cases.modes(model), full, cases.modes(full), below_hz=30.0, min_mac=min_mac)
+    bend = next((p.freq_a for p in pairs if p.label == "carriage body bending 1"), None)
+    N = cases.ride(model, HEADLINE_SPEEDS, ("body-centre",)).comfort_index[:, 0]
+    return {"variant": cases.describe(v), "dof": model.n, "body_bending_hz": bend,
+            "speeds_kmh": list(HEADLINE_SPEEDS), "comfort_index": N.tolist()}
 
 
 _WHAT = {"frequency": "worst mode < 30 Hz, relative", "frf": "body-centre FRF relative norm",
