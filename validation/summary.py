@@ -139,7 +139,8 @@ def headline_and_summary(results: list[Result]) -> tuple[dict, list[str]]:
 def headline_figure(headline: dict) -> bytes | None:
     """Body bending 1 [Hz] and the comfort index's error against the full model, per variant
     and model (None without the headline table's data)."""
-    table = [r for r in headline.get("table", []) if r["body_bending_hz"]["full"] is not None]
+    everything = headline.get("table", [])
+    table = [r for r in everything if r["body_bending_hz"]["full"] is not None]
     if not table:
         return None
     fig, axes = figure(1, 2, width=6.0, height=3.1)
@@ -155,7 +156,7 @@ def headline_figure(headline: dict) -> bytes | None:
     ax.grid(axis="y", alpha=0.3)
     legend(ax, fontsize=7, loc="upper left")
     ax = axes[0, 1]
-    rated = [r for r in table if r["comfort_error"]["paper"] is not None]
+    rated = [r for r in everything if r["comfort_error"]["paper"] is not None]
     speeds = rated[0]["speeds_kmh"] if rated else []
     xr = np.arange(len(rated))
     n = 2 * max(len(speeds), 1)
@@ -168,7 +169,7 @@ def headline_figure(headline: dict) -> bytes | None:
                    hatch=hatch, label=f"{MODEL_NAMES[m]}, {s:g} km/h")
             k += 1
     ax.axhline(0, color="k", lw=0.5)
-    ax.set_xticks(xr, [r["variant"] for r in rated], rotation=12, fontsize=7)
+    ax.set_xticks(xr, [r["variant"] for r in rated], rotation=15, fontsize=6)
     ax.set_ylabel("comfort index N, error vs full model [%]")
     ax.set_title("Comfort index at the body centre (ORE B176 low): error against the full model", fontsize=9)
     ax.grid(axis="y", alpha=0.3)

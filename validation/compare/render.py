@@ -267,8 +267,6 @@ def page(d, figs: dict[str, bytes]) -> str:
          f"<p class='note'>Vehicle: {html.escape(case['vehicle'])} (modal values {case['modal_values']}, "
          f"Jc {case['jc']}); modes below {case['below_hz']:g} Hz; MAC pairing limit {case['min_mac']:g}. "
          f"Produced by <code>python -m validation.compare</code>.</p>"]
-    p.append("<nav class='summary'><b>Contents</b><ol>" + "".join(
-        f"<li><a href='#{sid}'>{html.escape(t)}</a></li>" for sid, t in SECTIONS) + "</ol></nav>")
     h = d["headline"]
     p.append(f"<h2 id='summary'>{SECTIONS[0][1]}</h2>")
     rows = []
@@ -277,7 +275,7 @@ def page(d, figs: dict[str, bytes]) -> str:
         err = h["body_bending_error"].get(k) if k != "full" else None
         N = h["comfort_index"][k]
         Ne = h["comfort_error"].get(k, [None] * len(N)) if k != "full" else [None] * len(N)
-        rows.append([d["models"][k]["name"], d["models"][k]["dof"], _f(f), _pct(err)] +
+        rows.append([f"{SHORT[k]}: {d['models'][k]['name']}", d["models"][k]["dof"], _f(f), _pct(err)] +
                     [x for n, e in zip(N, Ne) for x in (_f(n, ".3f"), _pct(e, "+.2f"))])
     sp = h["speeds_kmh"]
     p.append(_table("", ["model", "DOF", "body bending 1 [Hz]", "vs full [%]"] +
@@ -288,6 +286,15 @@ def page(d, figs: dict[str, bytes]) -> str:
         p.append(f"<p>Body bending 1: full − paper-sized = {att['total_hz']:+.4f} Hz; the largest part is "
                  f"<b>{html.escape(big['step'])}</b> ({html.escape(big['class'])}, {big['delta_hz']:+.4f} Hz). "
                  f"<a href='#attribution'>The whole attribution</a>.</p>")
+    sup = {k: m["supports"]["ratio_outside_inside"][0] for k, m in d["curvature"]["models"].items() if "supports" in m}
+    if "full" in sup:
+        p.append("<p>Why: the full model's body curvature in bending 1 jumps at the bar supports (|κ| outside / "
+                 f"inside {abs(sup['full']):.2f}×" + "".join(f", {SHORT[k]} {abs(v):.2f}×" for k, v in sup.items()
+                                                              if k != "full") +
+                 "): the bars act on the body through concentrated moments, which one smooth free-free mode "
+                 "cannot draw. <a href='#curvature'>The curvature</a>.</p>")
+    p.append("<nav><h2 id='contents'>Contents</h2><ol>" + "".join(
+        f"<li><a href='#{sid}'>{html.escape(t)}</a></li>" for sid, t in SECTIONS) + "</ol></nav>")
     p.append(f"<h2 id='models'>{SECTIONS[1][1]}</h2>")
     p.append(_table("", ["key", "model", "DOF", "what it is"],
                     [[k, m["name"], m["dof"], m["description"]] for k, m in d["models"].items()]))
