@@ -1,12 +1,12 @@
 """``python -m validation.compare``: why two models differ, for one case.
 
-:func:`compute` (numbers, a JSON-able dict) apart from :func:`render` (figures and the
-self-contained compare.html); :func:`write` puts them into a folder atomically. See
-:mod:`validation.compare.cli` for the command line.
+:func:`compute` (numbers, a JSON-able dict, :mod:`.compute`) apart from the rendering
+(:mod:`.render`: figures and the self-contained compare.html); :func:`render_files` gives
+every output file's bytes and :func:`write` puts them into a folder atomically
+(:mod:`.cli`, the command line).
 """
 
+from .cli import main, render_files, write
 from .compute import compute
-from .render import figures, page
-from .cli import main, render, write
 
-__all__ = ["compute", "figures", "page", "render", "write", "main"]
+__all__ = ["compute", "render_files", "write", "main"]

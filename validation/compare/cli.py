@@ -27,7 +27,7 @@ from .compute import DEFAULT_BELOW_HZ, MAX_BELOW_HZ, check_below_hz, compute
 from .render import figures, page
 
 
-def render(data: dict) -> dict[str, bytes]:
+def render_files(data: dict) -> dict[str, bytes]:
     """{path relative to DIR: bytes}: figures/…, compare.json, compare.html."""
     figs = figures(data)
     files = {f"figures/{name}": b for name, b in figs.items()}
@@ -122,7 +122,7 @@ def main(argv=None) -> int:
     with stdout_to_stderr():
         data = compute(vehicle, below_hz=below, progress=say)
         say("figures and page")
-        files = render(data)
+        files = render_files(data)
         write(out, files)
     say(f"wrote {out / 'compare.html'}, {out / 'compare.json'} and {sum(r.startswith('figures/') for r in files)} "
         f"figures")

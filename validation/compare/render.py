@@ -214,6 +214,8 @@ def _gif(d) -> bytes:
                 out.append(line)
         return out
 
+    fig.canvas.draw()  # lay out once, then keep it: constrained layout per frame costs ~4×
+    fig.set_layout_engine("none")
     anim = FuncAnimation(fig, frame, frames=GIF_FRAMES, blit=False)
     fd, tmp = tempfile.mkstemp(suffix=".gif")
     os.close(fd)
