@@ -7,6 +7,7 @@ bad input exits 2 before any work; the output folder is written whole or not at 
 from __future__ import annotations
 
 import base64
+import html
 import json
 import os
 import re
@@ -46,13 +47,7 @@ def _mode_table(text):
     block = text[text.index("<div id='mode-table'>"):]
     block = block[:block.index("</table>")]
     rows = re.findall(r"<tr>(.*?)</tr>", block)[1:]  # header first
-    return [[html_unescape(c) for c in re.findall(r"<td>(.*?)</td>", r)] for r in rows]
-
-
-def html_unescape(s):
-    import html
-
-    return html.unescape(s)
+    return [[html.unescape(c) for c in re.findall(r"<td>(.*?)</td>", r)] for r in rows]
 
 
 @pytest.fixture(scope="module")

@@ -9,8 +9,6 @@ truncation share). ``python -m validation.compare`` shows the same for any one c
 
 from __future__ import annotations
 
-import numpy as np
-
 import reduced
 from carriage.parameters import Variant, paper_vehicle
 from carriage.shapes import beam_grid, mode_shape, support_curvature
