@@ -42,7 +42,10 @@ from . import cases
 from .checks import format_table, load_thresholds
 from .report import report_html, results_json
 from .study import Context, Result
-from .summary import headline_and_summary
+from .summary import headline_and_summary, headline_figure
+
+
+HEADLINE_FIGURE = "headline"  # figures/headline.png: the report's headline figure
 
 
 def _studies():
@@ -243,10 +246,13 @@ def _run(args, out: Path) -> int:
 
 def _write_output(out: Path, args, results, jobs, thresholds, t_start, cat, skipped) -> dict:
     """figures/*.png, results.json and report.html into the (new, temporary) folder ``out``."""
+    headline, summary = headline_and_summary(results)
+    head_png = headline_figure(headline)
+    if head_png is not None:
+        atomic.write_bytes(out / "figures" / f"{HEADLINE_FIGURE}.png", head_png)
     for r in results:
         for f in r.figures:
             atomic.write_bytes(out / "figures" / f"{f.name}.png", f.png)
-    headline, summary = headline_and_summary(results)
     meta = {
         "generated_utc": datetime.now(timezone.utc).isoformat(timespec="seconds"),
         "quick": bool(args.quick), "jobs": jobs, "thresholds_version": thresholds["version"],
@@ -257,9 +263,10 @@ def _write_output(out: Path, args, results, jobs, thresholds, t_start, cat, skip
         "track": {"name": cat.track.name, "contents": cat.track_text},
         "not_applicable": skipped,
     }
-    doc = results_json(results, meta=meta, headline=headline)
+    doc = results_json(results, meta=meta, headline=headline,
+                       headline_figure=None if head_png is None else f"figures/{HEADLINE_FIGURE}.png")
     atomic.write_json(out / "results.json", doc)
-    atomic.write_text(out / "report.html", report_html(results, doc, summary))
+    atomic.write_text(out / "report.html", report_html(results, doc, summary, head_png))
     return doc
 
 
