@@ -214,3 +214,16 @@ def test_stdout_to_stderr_moves_file_descriptor_1(capfd):
     cap = capfd.readouterr()
     assert cap.out == "after\n"
     assert "from C code" in cap.err and "from Python" in cap.err
+
+
+@pytest.mark.slow
+def test_a_vehicle_without_traction_rods():
+    """Without traction rods the bogies pitch without moving the body or the bars: such modes
+    are listed, not drawn (there is no shape along the beams to scale), and the page is made."""
+    from carriage.vehicle_file import VEHICLES, load_vehicle
+    from validation.compare.compute import compute
+
+    v = load_vehicle(VEHICLES / "regional.toml")[0]
+    out = compute(v)
+    assert out["shapes_not_moving_the_beams"] and all("bogie pitch" in s for s in out["shapes_not_moving_the_beams"])
+    assert {r["label"] for r in out["shapes"]} >= {"carriage body bending 1", "carriage body bounce"}

@@ -134,16 +134,22 @@ def compute(v: Vehicle, *, below_hz: float = DEFAULT_BELOW_HZ, min_mac: float | 
     bar_x = beam_grid(full, "bars") if full.has_bars else None
     out["grid"] = {"body_x_m": body_x.tolist(), "bar_x_m": None if bar_x is None else bar_x.tolist(),
                    "units": UNITS}
-    shapes = []
+    shapes, still = [], []
     for row in table:
         rec = {"label": row["label"], "models": {}}
         got = {}
         for k in MODEL_KEYS:
             if row[k] is None:
                 continue
-            s, d = _shape_record(ms[k], und[k], row[k]["index"], body_x, bar_x)
+            try:
+                s, d = _shape_record(ms[k], und[k], row[k]["index"], body_x, bar_x)
+            except ValueError:  # a mode of the bogies alone (e.g. bogie pitch without traction rods)
+                continue
             got[k] = s
             rec["models"][k] = d
+        if "full" not in got:
+            still.append(row["label"])
+            continue
         rec["difference"] = {}
         for k in ("paper", "enriched"):
             if k not in got:
@@ -154,6 +160,7 @@ def compute(v: Vehicle, *, below_hz: float = DEFAULT_BELOW_HZ, min_mac: float | 
             rec["difference"][k] = diff
         shapes.append(rec)
     out["shapes"] = shapes
+    out["shapes_not_moving_the_beams"] = still
 
     say("curvature of body bending 1")
     out["curvature"] = _bending_curvature(v, ms, und, body_x)
