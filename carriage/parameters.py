@@ -404,6 +404,8 @@ class Vehicle:
         mid = 0.5 * self.carriage.lc
         if not l < self.carriage.lc:
             raise ValueError(f"bar length l = {l!r} m must be shorter than the body, lc = {self.carriage.lc!r} m")
+        if not mid + 0.5 * l > mid - 0.5 * l:
+            raise ValueError(f"bar length l = {l!r} m is too short: its two supports would coincide")
         b = self.bars
         at = b.l if b.table_length is None else b.table_length  # the tabulated values stay where they hold
         return replace(self, bars=replace(b, l1=mid + 0.5 * l, l2=mid - 0.5 * l, length=None, table_length=at))

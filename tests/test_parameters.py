@@ -221,6 +221,8 @@ def test_bar_must_fit_between_its_supports():
         replace(V, modal_values="integrated").with_bar_length(27.0)
     with pytest.raises(ValueError, match=r"bar length l = -1.0 m must be a finite number in \(0, ∞\)"):
         V.with_bar_length(-1.0)
+    with pytest.raises(ValueError, match=r"bar length l = 1e-300 m is too short: its two supports would coincide"):
+        V.with_bar_length(1e-300)
 
 
 def test_table_modal_values_only_for_the_papers_bar_length():
