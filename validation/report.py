@@ -92,6 +92,13 @@ def _check_rows(checks):
              "passed" if c["passed"] else "FAILED", c["detail"]] for c in checks]
 
 
+MODEL_DOC = ("The models and what is computed from them are described in the project's docs/model.md: the vehicle "
+             "and its conventions §1, the reduced model §2, the full model §3, the FRF §4, track spectra §5, "
+             "ride comfort (Wb, comfort index) §6, the paper's studies and the accuracy targets §7 (§7.5), "
+             "the design rule §8.1; the thresholds of the gate, each with its reason, are in "
+             "validation/thresholds.toml.")
+
+
 def _vehicle_html(doc: dict) -> str:
     """Which vehicle and track the run used, with the files' contents."""
     v, t = doc.get("vehicle"), doc.get("track")
@@ -192,6 +199,7 @@ def report_html(results: Iterable[Result], doc: dict, summary: list[str], headli
     status = "PASSED" if doc["passed"] else "FAILED"
     p.append(f"<p id='gate'><b>CI gate: {status}</b> — {len(checks) - len(bad)} of {len(checks)} checks passed"
              f"{' (failed checks listed below)' if bad else ''}.</p>")
+    p.append(f"<p class='note'>{MODEL_DOC}</p>")
     if doc["missing"]:
         p.append("<p class='missing'><b>Not computed (pieces missing or failing):</b></p><ul class='missing'>")
         p += [f"<li>{html.escape(m)}</li>" for m in doc["missing"]]

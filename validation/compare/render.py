@@ -267,7 +267,8 @@ def page(d, figs: dict[str, bytes]) -> str:
          f"<style>{_CSS}</style></head><body>", f"<h1>{html.escape(title)}</h1>",
          f"<p class='note'>Vehicle: {html.escape(case['vehicle'])} (modal values {case['modal_values']}, "
          f"Jc {case['jc']}); modes below {case['below_hz']:g} Hz; MAC pairing limit {case['min_mac']:g}. "
-         f"Produced by <code>python -m validation.compare</code>.</p>"]
+         f"Produced by <code>python -m validation.compare</code>. The models: docs/model.md §2 (reduced), §3 "
+         f"(full), the attribution's steps §3.11 and §7.5.</p>"]
     h = d["headline"]
     p.append(f"<h2 id='summary'>{SECTIONS[0][1]}</h2>")
     rows = []
