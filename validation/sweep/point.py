@@ -1,0 +1,207 @@
+"""One point of a sweep: its models, modes and ride values as rows of the tidy table.
+
+:class:`Task` is what a worker needs (picklable, small); :func:`evaluate` turns it into rows,
+one per (model, speed), with the columns of :data:`COLUMNS` (docs/sweep.md). A model that
+fails (ValueError, RuntimeError, numpy LinAlgError) gives rows carrying its message in
+``error``; it never ends the sweep.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import tempfile
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .spec import build_vehicle, point_key
+
+MODEL_NAMES = ("modal-1", "modal-N", "enriched", "full", "full-time")
+FAILURES = (ValueError, RuntimeError, np.linalg.LinAlgError, ArithmeticError)
+MODES_BELOW_HZ = 1000.0
+"""Modes are computed (and labelled) below this frequency [Hz]; the bars' first bending lies
+between 120 and 250 Hz for the paper's bars."""
+FULL_TIME_RECORD_S = 5.0
+"""full-time: record [s] after FULL_TIME_DISCARD_S of start-up, at models.DEFAULT_STEP."""
+FULL_TIME_DISCARD_S = 5.0
+_BAR_BENDING = re.compile(r"^bars bending \d+$")
+
+COLUMNS = {  # name -> unit (after the parameters' own columns)
+    "point_key": "", "model": "", "speed_kmh": "km/h", "body_bending_hz": "Hz", "bar_bending_hz": "Hz",
+    "rms_acceleration": "m/s2", "comfort_index": "-", "bar_mass_kg": "kg", "body_bending_rel_error": "-",
+    "comfort_rel_error": "-", "seconds": "s", "error": "",
+}
+STRING_COLUMNS = ("point_key", "model", "error")
+
+
+def check_models(text) -> tuple[str, ...]:
+    """'modal-1,enriched,full' -> names; ValueError naming a bad one (modal-N: 1 <= N <= MAX_MODES)."""
+    from carriage.limits import MAX_MODES
+
+    names = [m.strip() for m in (text.split(",") if isinstance(text, str) else text)]
+    if not names or any(not m for m in names):
+        raise ValueError(f"--models = {text!r} must be a comma-separated list of {', '.join(MODEL_NAMES)}")
+    for m in names:
+        g = re.fullmatch(r"modal-(\d+)", m)
+        if g and 1 <= int(g.group(1)) <= MAX_MODES:
+            continue
+        if m in ("enriched", "full", "full-time"):
+            continue
+        raise ValueError(f"--models: {m!r} is not a model; models: modal-1, modal-N (N modes per beam, "
+                         f"1 <= N <= {MAX_MODES}), enriched, full, full-time")
+    if len(set(names)) != len(names):
+        raise ValueError(f"--models = {text!r} names a model twice")
+    return tuple(names)
+
+
+@dataclass(frozen=True)
+class Task:
+    """One point to evaluate: its key, parameter values, the vehicle file's text (and its name for
+    messages), the track (a spectrum's name, or a CSV file's text with ``track_csv``), the models
+    and the speeds [km/h]."""
+
+    key: str
+    params: dict
+    vehicle_text: str
+    track: str
+    models: tuple[str, ...]
+    speeds: tuple[float, ...]
+    track_csv: bool = False
+    vehicle_source: str = "vehicle file"
+
+
+def make_tasks(points, vehicle_text, track, models, speeds, *, track_csv=False,
+               vehicle_source="vehicle file") -> list[Task]:
+    """A :class:`Task` per point (dict name -> value), keyed by :func:`point_key`."""
+    models, speeds = tuple(models), tuple(float(s) for s in speeds)
+    return [Task(point_key(p, vehicle_text, track, models, speeds), dict(p), vehicle_text, track, models,
+                 speeds, track_csv, vehicle_source) for p in points]
+
+
+def _spectrum(task: Task):
+    from carriage.track import TabulatedSpectrum, track_spectrum
+
+    if not task.track_csv:
+        return track_spectrum(task.track)
+    with tempfile.TemporaryDirectory() as d:
+        path = os.path.join(d, "track.csv")
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(task.track)
+        s = TabulatedSpectrum.from_csv(path)
+    return TabulatedSpectrum("track CSV", s.wavenumber, s.values)
+
+
+def _linear_model(name: str, vehicle):
+    if name.startswith("modal-"):
+        import reduced
+
+        n = int(name.split("-")[1])
+        return reduced.build(vehicle, n, n)
+    if name == "enriched":
+        import reduced
+
+        return reduced.build(vehicle, basis="enriched")
+    import models
+
+    return models.build_linear(vehicle)
+
+
+def _modes(model) -> tuple[float | None, float | None]:
+    """(body bending 1, lowest 'bars bending k') undamped frequencies [Hz], None where absent."""
+    from carriage.modes import undamped_modes
+
+    m = undamped_modes(model, below_hz=MODES_BELOW_HZ)
+    body = bar = None
+    for f, lab in zip(m.frequency_hz, m.labels):
+        if body is None and lab == "carriage body bending 1":
+            body = float(f)
+        if bar is None and _BAR_BENDING.match(lab):
+            bar = float(f)
+    return body, bar
+
+
+def _model_values(name: str, vehicle, spectrum, speeds) -> list[dict]:
+    """Per speed: body_bending_hz, bar_bending_hz, rms_acceleration, comfort_index (error None)."""
+    from carriage.ride import spectral_ride
+
+    lin = _linear_model("full" if name == "full-time" else name, vehicle)
+    body, bar = _modes(lin)
+    out = []
+    if name == "full-time":
+        from models import DEFAULT_STEP
+        from validation.timedomain import run_case
+
+        for v in speeds:
+            row = {"body_bending_hz": body, "bar_bending_hz": bar, "error": None}
+            try:
+                r = run_case(vehicle, v, record_s=FULL_TIME_RECORD_S, discard_s=FULL_TIME_DISCARD_S,
+                             step=DEFAULT_STEP, points=["body-centre"], lin=lin, track=spectrum)
+                p = r["points"]["body-centre"]
+                row.update(rms_acceleration=p["rms_time"], comfort_index=p["comfort_rms_time"])
+            except FAILURES as e:
+                row.update(rms_acceleration=None, comfort_index=None, error=_message(e))
+            out.append(row)
+        return out
+    r = spectral_ride(lin, "body-centre", np.asarray(speeds, float), track=spectrum)
+    for i in range(len(speeds)):
+        out.append({"body_bending_hz": body, "bar_bending_hz": bar, "error": None,
+                    "rms_acceleration": float(r.rms_acceleration[i, 0]),
+                    "comfort_index": float(r.comfort_index[i, 0])})
+    return out
+
+
+def _message(e: BaseException) -> str:
+    return f"{type(e).__name__}: {e}"
+
+
+def _rel(a, b):
+    if a is None or b is None or not (math.isfinite(a) and math.isfinite(b)) or b == 0:
+        return None
+    return a / b - 1.0
+
+
+def evaluate(task: Task) -> list[dict]:
+    """The rows of one point: one per (model, speed) in the order of ``task.models``, ``task.speeds``."""
+    t0 = time.perf_counter()
+    per_model: dict[str, list[dict]] = {}
+    bar_mass = None
+    try:
+        vehicle = build_vehicle(task.vehicle_text, task.params, task.vehicle_source)
+        spectrum = _spectrum(task)
+        if vehicle.bars is not None and vehicle.variant.value != "none":
+            bar_mass = 2.0 * vehicle.bars.m
+        fail = None
+    except FAILURES as e:
+        fail = _message(e)
+    for name in task.models:
+        if fail is None:
+            try:
+                per_model[name] = _model_values(name, vehicle, spectrum, task.speeds)
+                continue
+            except FAILURES as e:
+                msg = _message(e)
+        else:
+            msg = fail
+        per_model[name] = [{"body_bending_hz": None, "bar_bending_hz": None, "rms_acceleration": None,
+                            "comfort_index": None, "error": msg} for _ in task.speeds]
+    full = per_model.get("full")
+    seconds = time.perf_counter() - t0
+    rows = []
+    for name in task.models:
+        for i, v in enumerate(task.speeds):
+            r = per_model[name][i]
+            ref = full[i] if full is not None and name != "full" else None
+            rows.append({
+                **{k: float(x) for k, x in task.params.items()},
+                "point_key": task.key, "model": name, "speed_kmh": float(v),
+                "body_bending_hz": r["body_bending_hz"], "bar_bending_hz": r["bar_bending_hz"],
+                "rms_acceleration": r["rms_acceleration"], "comfort_index": r["comfort_index"],
+                "bar_mass_kg": bar_mass,
+                "body_bending_rel_error": None if ref is None else _rel(r["body_bending_hz"], ref["body_bending_hz"]),
+                "comfort_rel_error": None if ref is None else _rel(r["comfort_index"], ref["comfort_index"]),
+                "seconds": seconds, "error": r["error"],
+            })
+    return rows
