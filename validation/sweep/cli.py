@@ -1,0 +1,139 @@
+"""python -m validation.sweep: design-space sweeps of the reduced and full models (docs/sweep.md).
+
+    python -m validation.sweep [--vehicle FILE] [--track NAME|FILE]
+        (--spec FILE | --param NAME=LO:HI[:N][:log] ... | --points CSV)
+        [--sample grid|sobol|halton|lhs --n N --seed S]
+        --models modal-1,enriched,full --speeds 50:250:50 --out DIR [--csv]
+        [--workers N] [--scheduler ADDRESS] [--chunk N]
+
+Every argument, and the vehicle of every point, is checked before any work (exit 2 naming what
+is wrong); a rerun computes only the points missing from DIR; Ctrl-C exits 130 with the part
+files written so far intact.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import sys
+from pathlib import Path
+
+from carriage.cli import add_track_argument, positive_int, run
+from carriage.limits import MAX_SPEED_KMH
+from carriage.track import track_spectrum
+from carriage.validate import array
+
+from . import engine
+from .point import check_models, evaluate, make_tasks
+from .spec import (SAMPLES, Spec, check_points, code_version, default_vehicle_text, load_points_csv, load_spec,
+                   parse_param)
+from .store import Store
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m validation.sweep", description=__doc__.split("\n")[0])
+    p.add_argument("--vehicle", default=None, metavar="FILE",
+                   help="vehicle file (docs/vehicle_file.md; default vehicles/paper.toml)")
+    add_track_argument(p)
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("--spec", metavar="FILE", help="TOML spec of the parameters and sampling (docs/sweep.md)")
+    src.add_argument("--param", action="append", metavar="NAME=LO:HI[:N][:log]|NAME=a,b,c",
+                     help="a parameter and its range or values (repeat for more)")
+    src.add_argument("--points", metavar="CSV", help="explicit points: columns name the parameters, a row a point")
+    p.add_argument("--sample", choices=SAMPLES, default=None,
+                   help="grid (product of the values; default) or a quasi-random sample of --n points")
+    p.add_argument("--n", type=int, default=None, help="points of a quasi-random sample")
+    p.add_argument("--seed", type=int, default=None, help="seed of a quasi-random sample (default 0)")
+    p.add_argument("--models", default="modal-1,enriched,full",
+                   help="comma-separated: modal-1, modal-N, enriched, full, full-time (default modal-1,enriched,full)")
+    p.add_argument("--speeds", default="50:250:50", metavar="START:STOP:STEP", help="km/h (default 50:250:50)")
+    p.add_argument("--out", required=True, metavar="DIR", help="results folder (a rerun resumes it)")
+    p.add_argument("--csv", action="store_true", help="also write DIR/results.csv")
+    p.add_argument("--workers", type=positive_int("--workers"), default=None,
+                   help="worker processes (distributed engine; the serial engine ignores it)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="Dask scheduler address (distributed engine; the serial engine ignores it)")
+    p.add_argument("--chunk", type=positive_int("--chunk"), default=None,
+                   help=f"points per part file (default {engine.DEFAULT_CHUNK})")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    return p
+
+
+def _spec(args) -> Spec:
+    if args.spec is not None:
+        s = load_spec(args.spec)
+        over = {k: getattr(args, k) for k in ("sample", "n", "seed") if getattr(args, k) is not None}
+        return Spec(s.params, sample=over.get("sample", s.sample), n=over.get("n", s.n), seed=over.get("seed", s.seed))
+    if args.points is not None:
+        if args.sample not in (None, "grid") or args.n is not None:
+            raise ValueError("--sample and --n do not apply to --points (the CSV gives the points)")
+        return load_points_csv(args.points)
+    return Spec(tuple(parse_param(t) for t in args.param), sample=args.sample or "grid", n=args.n,
+                seed=0 if args.seed is None else args.seed)
+
+
+def prepare(args):
+    """(tasks, store) of the arguments; every check done, nothing computed. ValueError names the
+    first problem."""
+    from validation.ride import parse_range
+
+    from carriage.vehicle_file import vehicle_from_data
+
+    if args.vehicle is None:
+        vehicle_text, source = default_vehicle_text(), "vehicles/paper.toml"
+    else:
+        try:
+            vehicle_text = Path(args.vehicle).read_text(encoding="utf-8")
+        except OSError as e:
+            raise ValueError(f"--vehicle {args.vehicle!r} cannot be read: {e.strerror}") from None
+        source = args.vehicle
+    import tomllib
+
+    try:
+        vehicle_from_data(tomllib.loads(vehicle_text), source)
+    except tomllib.TOMLDecodeError as e:
+        raise ValueError(f"{source}: not valid TOML: {e}") from None
+    spectrum = track_spectrum(args.track)
+    track_csv = Path(args.track).suffix.lower() in (".csv", ".txt") and args.track not in ("low", "high")
+    track = Path(args.track).read_text(encoding="utf-8") if track_csv else spectrum.name
+    models = check_models(args.models)
+    speeds = array("--speeds", parse_range(args.speeds), "km/h", high=MAX_SPEED_KMH)
+    pos = speeds[speeds > 0]
+    if pos.size:  # the spectrum must cover the band 0.5-100 Hz at every speed (as spectral_ride asks)
+        import math
+
+        spectrum.psd([2 * math.pi * 0.5 / (pos.max() / 3.6), 2 * math.pi * 100.0 / (pos.min() / 3.6)])
+    if "full-time" in models and not pos.size == speeds.size:
+        raise ValueError("--speeds: full-time needs speeds > 0 km/h (a track realisation is run at each)")
+    spec = _spec(args)
+    points = spec.points()
+    check_points(points, vehicle_text, source)
+    tasks = make_tasks(points, vehicle_text, track, models, speeds, track_csv=track_csv, vehicle_source=source)
+    manifest = {
+        "parameters": list(spec.names), "spec": spec.describe(),
+        "vehicle_source": source, "vehicle_sha256": hashlib.sha256(vehicle_text.encode()).hexdigest(),
+        "track": spectrum.name if not track_csv else "csv:" + hashlib.sha256(track.encode()).hexdigest(),
+        "models": list(models), "speeds_kmh": [float(s) for s in speeds], "code_version": code_version(),
+        "points": len(tasks),
+    }
+    store = Store.open(args.out, manifest)
+    return tasks, store
+
+
+def main(argv=None) -> int:
+    args = _parser().parse_args(argv)
+    tasks, store = prepare(args)
+    if args.workers is not None or args.scheduler is not None:
+        print("note: the serial engine ignores --workers and --scheduler", file=sys.stderr)
+    counts = engine.run(tasks, evaluate, store, workers=args.workers, scheduler=args.scheduler, chunk=args.chunk,
+                        progress=not args.quiet)
+    df = store.finish(counts, csv=args.csv)
+    failed_total = int(df.loc[df["error"].notna(), "point_key"].nunique()) if len(df) else 0
+    print(f"{counts['total']} points ({len(df)} rows): {counts['computed']} computed, {counts['done_before']} "
+          f"done before, {failed_total} failed; {counts['seconds']:.1f} s; results in "
+          f"{store.out / 'results.parquet'}")
+    return 0
+
+
+def cli(argv=None) -> int:
+    return run(main, argv)

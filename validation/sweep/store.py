@@ -1,0 +1,157 @@
+"""A sweep's results on disk: Parquet part files written as points finish, and the final table.
+
+    DIR/sweep.json          the spec, code version, vehicle, track, models, speeds, counts
+    DIR/parts/<id>.parquet  rows of a chunk of points (written to a temporary name, then renamed)
+    DIR/results.parquet     all rows, at the end (atomically); DIR/results.csv with csv=True
+
+The table on disk is always a set of complete points: a rerun reads the parts' point_key column
+(:meth:`Store.done_keys`) and computes only the rest. :func:`load` reads it as a DataFrame.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import os
+from pathlib import Path
+
+from carriage.atomic import write_bytes, write_json
+
+from .point import COLUMNS, STRING_COLUMNS
+
+IDENTITY = ("parameters", "spec", "vehicle_sha256", "track", "models", "speeds_kmh", "code_version")
+"""sweep.json entries that must agree for a rerun into the same folder."""
+
+
+def _schema(param_names):
+    import pyarrow as pa
+
+    fields = [pa.field(n, pa.float64()) for n in param_names]
+    fields += [pa.field(c, pa.string() if c in STRING_COLUMNS else pa.float64()) for c in COLUMNS]
+    return pa.schema(fields)
+
+
+def _parquet_bytes(table) -> bytes:
+    import pyarrow.parquet as pq
+
+    buf = io.BytesIO()
+    pq.write_table(table, buf)
+    return buf.getvalue()
+
+
+class Store:
+    """The results folder of one sweep; :meth:`open` checks that it holds this sweep or nothing."""
+
+    def __init__(self, out, manifest: dict):
+        self.out = Path(out)
+        self.parts = self.out / "parts"
+        self.manifest = dict(manifest)
+        self.param_names = tuple(manifest["parameters"])
+        self.schema = _schema(self.param_names)
+
+    @classmethod
+    def open(cls, out, manifest: dict) -> "Store":
+        """The store for ``manifest`` (JSON-able: at least the :data:`IDENTITY` entries) in ``out``;
+        ValueError, before anything is written, if ``out`` holds another sweep or is not a folder."""
+        out = Path(out)
+        check_out(out)
+        old = out / "sweep.json"
+        if old.exists():
+            try:
+                prev = json.loads(old.read_text(encoding="utf-8"))
+            except (OSError, ValueError) as e:
+                raise ValueError(f"--out {str(out)!r}: its sweep.json cannot be read ({e}): use another folder") from None
+            diff = [k for k in IDENTITY if prev.get(k) != json.loads(json.dumps(manifest.get(k)))]
+            if diff:
+                raise ValueError(f"--out {str(out)!r} holds the results of another sweep (different "
+                                 f"{', '.join(diff)}): use another folder, or remove it")
+        elif out.exists() and any(out.iterdir()):
+            raise ValueError(f"--out {str(out)!r} is a folder with other files and no sweep.json: use a new "
+                             "or empty folder")
+        store = cls(out, manifest)
+        store.parts.mkdir(parents=True, exist_ok=True)
+        write_json(out / "sweep.json", store.manifest)
+        return store
+
+    # --- reading ----------------------------------------------------------------------------
+    def part_files(self) -> list[Path]:
+        return sorted(self.parts.glob("*.parquet")) if self.parts.is_dir() else []
+
+    def done_keys(self) -> set[str]:
+        """Point keys already on disk (only the point_key column of each part is read)."""
+        import pyarrow.parquet as pq
+
+        keys: set[str] = set()
+        for f in self.part_files():
+            keys.update(pq.read_table(f, columns=["point_key"]).column(0).to_pylist())
+        return keys
+
+    # --- writing ----------------------------------------------------------------------------
+    def write_part(self, rows: list[dict]) -> Path | None:
+        """Write the rows of whole points as one part, atomically; its name from their keys."""
+        import pyarrow as pa
+
+        if not rows:
+            return None
+        keys = sorted({r["point_key"] for r in rows})
+        name = hashlib.sha256("\n".join(keys).encode()).hexdigest()[:16]
+        cols = {f.name: [r.get(f.name) for r in rows] for f in self.schema}
+        table = pa.Table.from_pydict(cols, schema=self.schema)
+        return write_bytes(self.parts / f"{name}.parquet", _parquet_bytes(table))
+
+    def finish(self, counts: dict, *, csv: bool = False):
+        """sweep.json with the counts; results.parquet of all rows (and results.csv), atomically."""
+        df = load_parts(self.out, self.schema)
+        write_bytes(self.out / "results.parquet", _parquet_bytes(_table(df, self.schema)))
+        if csv:
+            write_bytes(self.out / "results.csv", df.to_csv(index=False).encode("utf-8"))
+        self.manifest["counts"] = {**counts, "rows": int(len(df))}
+        write_json(self.out / "sweep.json", self.manifest)
+        return df
+
+
+def _table(df, schema):
+    import pyarrow as pa
+
+    return pa.Table.from_pandas(df, schema=schema, preserve_index=False)
+
+
+def check_out(out: Path) -> None:
+    """ValueError unless ``out`` is a folder, or can be made one (its parent exists and is writable)."""
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {str(out)!r} is a file, not a folder")
+    parent = out if out.exists() else out.resolve().parent
+    if not parent.is_dir():
+        raise ValueError(f"--out {str(out)!r}: folder {str(parent)!r} does not exist")
+    if not os.access(parent, os.W_OK):
+        raise ValueError(f"--out {str(out)!r}: folder {str(parent)!r} is not writable")
+
+
+def load_parts(out, schema=None):
+    """All rows of the part files as a DataFrame (a point written twice kept once)."""
+    import pandas as pd
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    files = sorted((Path(out) / "parts").glob("*.parquet"))
+    if not files:
+        return schema.empty_table().to_pandas() if schema is not None else pd.DataFrame()
+    table = pa.concat_tables([pq.read_table(f) for f in files], promote_options="default")
+    df = table.to_pandas()
+    return df.drop_duplicates(subset=["point_key", "model", "speed_kmh"], keep="last").reset_index(drop=True)
+
+
+def load(out):
+    """The results of a sweep folder as a pandas DataFrame: results.parquet when it is complete
+    (written at the end), else the part files written so far."""
+    import pandas as pd
+
+    out = Path(out)
+    if not (out / "sweep.json").exists():
+        raise ValueError(f"{str(out)!r} is not a sweep folder (no sweep.json)")
+    final = out / "results.parquet"
+    parts = sorted((out / "parts").glob("*.parquet"))
+    if final.exists() and all(p.stat().st_mtime <= final.stat().st_mtime for p in parts):
+        return pd.read_parquet(final)
+    return load_parts(out)
