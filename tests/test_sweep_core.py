@@ -1,0 +1,261 @@
+"""The sweep's core: spec parsing and refusals, point keys, the table against the library's own
+values computed independently, failed points, resume, the table on disk, another sweep's --out."""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import models
+import reduced
+from carriage.modes import undamped_modes
+from carriage.parameters import paper_vehicle
+from carriage.ride import spectral_ride
+from validation.sweep import cli, engine, load
+from validation.sweep.point import COLUMNS, check_models, evaluate, make_tasks
+from validation.sweep.spec import Spec, build_vehicle, default_vehicle_text, load_points_csv, load_spec, parse_param, point_key
+from validation.sweep.store import Store
+
+PAPER_LENGTHS = (5.28, 6.08, 6.88, 7.68, 8.48)  # docs/model.md §7.2, typed here
+
+
+def _refused(capsys, argv, *words):
+    """The CLI exits 2 with one line naming each of ``words``."""
+    assert cli.cli(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and err.startswith("error:"), err
+    for w in words:
+        assert w in err, (w, err)
+    return err
+
+
+# --- spec ---------------------------------------------------------------------------------------
+def test_param_syntax():
+    p = parse_param("bar_length=3:9:4")
+    assert np.allclose(p.grid(), [3, 5, 7, 9])
+    q = parse_param("kz=1e7:1e9:3:log")
+    assert np.allclose(q.grid(), [1e7, 1e8, 1e9], rtol=1e-12)
+    k = parse_param("K=0.5,1,2,5,inf")
+    assert k.values == (0.5, 1.0, 2.0, 5.0, math.inf)
+    s = Spec((p, k))
+    pts = s.points()
+    assert len(pts) == 20 and pts[0] == {"bar_length": 3.0, "K": 0.5} and pts[-1] == {"bar_length": 9.0, "K": math.inf}
+
+
+def test_quasi_random_in_range_and_log_uniform():
+    s = Spec((parse_param("kz=1e6:1e10:log"), parse_param("bar_length=4:8")), sample="sobol", n=256, seed=3)
+    pts = s.points()
+    kz = np.array([p["kz"] for p in pts])
+    bl = np.array([p["bar_length"] for p in pts])
+    assert len(pts) == 256 and kz.min() >= 1e6 and kz.max() <= 1e10 and bl.min() >= 4 and bl.max() <= 8
+    # log-uniform: the median of log10 kz at the range's log-centre 8 (uniform would put it near 9.7);
+    # a Sobol sample of 256 is balanced to ~1/256 per dimension, so 0.05 decades is loose
+    assert abs(np.median(np.log10(kz)) - 8.0) < 0.05
+    assert Spec(s.params, sample="sobol", n=256, seed=3).points() == pts  # the seed fixes it
+    assert Spec(s.params, sample="sobol", n=256, seed=4).points() != pts
+
+
+def test_spec_file(tmp_path):
+    f = tmp_path / "s.toml"
+    f.write_text('sample = "lhs"\nn = 5\nseed = 1\n[parameters]\nbar_length = {lo = 4.0, hi = 8.0}\n'
+                 'K = [0.5, "inf"]\n"body.bending_stiffness" = "2e9:4e9"\n')
+    s = load_spec(f)
+    assert s.sample == "lhs" and s.n == 5 and [p.name for p in s.params] == ["bar_length", "K", "body.bending_stiffness"]
+    assert all(p["K"] in (0.5, math.inf) for p in s.points())
+
+
+@pytest.mark.parametrize("param, words", [
+    ("bar_lenght=3:9:3", ["'bar_lenght'", "did you mean 'bar_length'"]),
+    ("secondary.vertical_stifness_per_bogie=1e6,2e6", ["did you mean 'secondary.vertical_stiffness_per_bogie'"]),
+    ("bar_length=9:3:3", ["bar_length", "9:3", "reversed"]),
+    ("bar_length=3:3:3", ["bar_length", "3:3", "empty"]),
+    ("bar_length=3:9:1", ["bar_length", "N = 1", ">= 2"]),
+    ("bar_length=3:9", ["bar_length", "needs the number of values"]),
+    ("kz=0:1e9:3:log", ["kz", "log range needs LO > 0"]),
+    ("bar_length=3,inf", ["bar_length", "finite (only K may be inf)"]),
+])
+def test_bad_param_refused(capsys, tmp_path, param, words):
+    out = tmp_path / "out"
+    _refused(capsys, ["--param", param, "--out", str(out), "--quiet"], *words)
+    assert not out.exists()  # before any work
+
+
+def test_bad_sample_count_refused(capsys, tmp_path):
+    _refused(capsys, ["--param", "bar_length=3:9", "--sample", "sobol", "--n", "0", "--out", str(tmp_path / "o")],
+             "--n = 0", ">= 1")
+
+
+@pytest.mark.parametrize("param, words", [
+    ("bar_length=5.28,30", ["point 2", "bar_length = 30", "shorter than the body"]),
+    ("body.bending_stiffness=3e9,-1", ["point 2", "bending_stiffness = -1", "(0, ∞)"]),
+    ("K=5,0", ["point 2", "K = 0", "(0, ∞]"]),
+    ("bar_diameter=0.17,-0.1", ["point 2", "bar_diameter = -0.1", "bar diameter d"]),
+])
+def test_vehicle_out_of_range_refused_naming_point(capsys, tmp_path, param, words):
+    out = tmp_path / "out"
+    _refused(capsys, ["--param", param, "--models", "modal-1", "--out", str(out)], *words)
+    assert not out.exists()
+
+
+def test_points_csv(capsys, tmp_path):
+    f = tmp_path / "p.csv"
+    f.write_text("bar_length,K\n5.28,5\n6.88,inf\n")
+    assert load_points_csv(f).points() == [{"bar_length": 5.28, "K": 5.0}, {"bar_length": 6.88, "K": math.inf}]
+    f.write_text("bar_length,colour\n5.28,5\n")
+    _refused(capsys, ["--points", str(f), "--out", str(tmp_path / "o")], "column", "'colour'", "not a sweep parameter")
+
+
+def test_models_refused(capsys, tmp_path):
+    _refused(capsys, ["--param", "K=5", "--models", "modal-1,modal-0", "--out", str(tmp_path / "o")], "'modal-0'")
+    with pytest.raises(ValueError, match="twice"):
+        check_models("full,full")
+
+
+# --- keys ---------------------------------------------------------------------------------------
+def test_point_keys_stable_and_sensitive():
+    text = default_vehicle_text()
+    base = dict(params={"bar_length": 5.28, "K": 5.0}, vehicle_text=text, track="ore-b176-low",
+                models=("modal-1", "full"), speeds=(100.0, 200.0), version="v1")
+    k = point_key(**base)
+    assert len(k) == 16 and int(k, 16) >= 0
+    assert point_key(**base) == k
+    assert point_key(**{**base, "params": {"K": 5.0, "bar_length": 5.28}}) == k  # order does not matter
+    assert point_key(**{**base, "params": {"bar_length": 5.28, "K": 5}}) == k  # 5 and 5.0 are one value
+    changed = [
+        {"params": {"bar_length": 5.2800001, "K": 5.0}},
+        {"params": {"bar_length": 5.28, "K": math.inf}},
+        {"vehicle_text": text + "\n# edited\n"},
+        {"track": "ore-b176-high"},
+        {"models": ("modal-1",)},
+        {"speeds": (100.0, 250.0)},
+        {"version": "v2"},
+    ]
+    keys = {point_key(**{**base, **c}) for c in changed}
+    assert k not in keys and len(keys) == len(changed)
+
+
+# --- values against the library, computed independently ----------------------------------------
+def _direct(l):
+    """The paper's design point built through carriage.parameters (not the vehicle file), its models,
+    modes and ride values by direct calls."""
+    v = paper_vehicle(kz=1e9, K=5.0).like_for_like().with_bar_length(l)
+    out = {}
+    for name, m in (("modal-1", reduced.build(v, 1, 1)), ("full", models.build_linear(v))):
+        md = undamped_modes(m, below_hz=1000.0)
+        body = md.frequency_hz[md.find("carriage body bending 1")]
+        r = spectral_ride(m, "body-centre", [100.0, 200.0], track="ore-b176-low")
+        out[name] = (body, r.rms_acceleration[:, 0], r.comfort_index[:, 0])
+    return out
+
+
+def test_paper_design_points_equal_library(tmp_path):
+    pts = [{"bar_length": l, "kz": 1e9, "K": 5.0} for l in PAPER_LENGTHS]
+    tasks = make_tasks(pts, default_vehicle_text(), "ore-b176-low", ("modal-1", "full"), (100.0, 200.0))
+    rows = [r for t in tasks for r in evaluate(t)]
+    df = pd.DataFrame(rows)
+    assert len(df) == 5 * 2 * 2 and df["error"].isna().all()
+    for l in PAPER_LENGTHS:
+        d = _direct(l)
+        for name in ("modal-1", "full"):
+            sel = df[(df.bar_length == l) & (df.model == name)].sort_values("speed_kmh")
+            body, rms, comfort = d[name]
+            # the same computations on equal vehicles: equal to round-off
+            assert np.allclose(sel.body_bending_hz, body, rtol=1e-12, atol=0)
+            assert np.allclose(sel.rms_acceleration, rms, rtol=1e-10, atol=0)
+            assert np.allclose(sel.comfort_index, comfort, rtol=1e-10, atol=0)
+            assert np.allclose(sel.bar_mass_kg, 2 * 178.18 * l, rtol=1e-12)  # two bars, Table 2's ρ
+        m1 = df[(df.bar_length == l) & (df.model == "modal-1")].sort_values("speed_kmh")
+        assert np.allclose(m1.body_bending_rel_error, d["modal-1"][0] / d["full"][0] - 1, rtol=1e-9)
+        assert np.allclose(m1.comfort_rel_error, d["modal-1"][2] / d["full"][2] - 1, rtol=1e-9)
+        assert df[(df.bar_length == l) & (df.model == "full")].body_bending_rel_error.isna().all()
+    # the paper's vehicle at 5.28 m: like-for-like full model body bending 1 near 10 Hz (models/__init__)
+    assert 9.5 < df[(df.bar_length == 5.28) & (df.model == "full")].body_bending_hz.iloc[0] < 10.5
+
+
+def test_file_key_parameter_applies():
+    text = default_vehicle_text()
+    v = build_vehicle(text, {"body.bending_stiffness": 2 * 3.158e9, "secondary.vertical_stiffness_per_bogie": 2.4e6})
+    assert v.carriage.EcIc == 2 * 3.158e9 and v.carriage.kzc == 1.2e6  # per bogie -> per spring (÷ 2)
+    d = build_vehicle(text, {"bar_diameter": 0.34})
+    assert math.isclose(d.bars.rho, 4 * 178.18, rel_tol=1e-12)  # mass ∝ d²
+
+
+# --- failures, resume, disk ---------------------------------------------------------------------
+def _args(out, *extra):
+    return ["--param", "bar_length=5.28,6.08,6.88", "--models", "modal-1", "--speeds", "100", "--out", str(out),
+            "--quiet", "--chunk", "1", *extra]
+
+
+def test_failed_point_is_rows_with_error(tmp_path, monkeypatch):
+    real = models.build_linear
+
+    def flaky(vehicle, *a, **k):
+        if math.isclose(vehicle.bars.l, 6.08):
+            raise np.linalg.LinAlgError("singular matrix (test)")
+        return real(vehicle, *a, **k)
+
+    monkeypatch.setattr(models, "build_linear", flaky)
+    out = tmp_path / "out"
+    argv = ["--param", "bar_length=5.28,6.08,6.88", "--models", "modal-1,full", "--speeds", "100:200:100",
+            "--out", str(out), "--quiet"]
+    assert cli.cli(argv) == 0
+    df = load(out)
+    bad = df[df.bar_length == 6.08]
+    assert len(df) == 3 * 2 * 2
+    assert bad[bad.model == "full"].error.str.contains("LinAlgError: singular matrix").all()
+    assert bad[bad.model == "full"].body_bending_hz.isna().all()
+    assert bad[bad.model == "modal-1"].comfort_rel_error.isna().all()  # no full value to compare with
+    assert df[df.bar_length != 6.08].error.isna().all()  # the sweep went on
+    assert not df[df.bar_length == 6.88].comfort_index.isna().any()
+
+
+def test_resume_computes_only_missing(tmp_path, monkeypatch):
+    out = tmp_path / "out"
+    assert cli.cli(_args(out)) == 0
+    parts = sorted((out / "parts").glob("*.parquet"))
+    assert len(parts) == 3
+    full = load(out)
+    parts[1].unlink()
+    calls = []
+    real = engine.run
+
+    def counting(tasks, evaluate, store, **kw):
+        c = real(tasks, lambda t: calls.append(t.key) or evaluate(t), store, **kw)
+        calls.append(c)
+        return c
+
+    monkeypatch.setattr(engine, "run", counting)
+    assert cli.cli(_args(out)) == 0
+    counts = calls[-1]
+    assert len(calls) - 1 == 1 and counts["computed"] == 1 and counts["done_before"] == 2
+    again = load(out).sort_values("bar_length").reset_index(drop=True)
+    pd.testing.assert_frame_equal(again.drop(columns="seconds"),
+                                  full.sort_values("bar_length").reset_index(drop=True).drop(columns="seconds"))
+
+
+def test_table_on_disk(tmp_path):
+    out = tmp_path / "out"
+    assert cli.cli(_args(out, "--csv")) == 0
+    df = pd.read_parquet(out / "results.parquet")
+    assert list(df.columns) == ["bar_length", *COLUMNS]
+    assert df.point_key.str.fullmatch(r"[0-9a-f]{16}").all() and (df.model == "modal-1").all()
+    c = pd.read_csv(out / "results.csv")
+    assert np.allclose(c.comfort_index, df.comfort_index, rtol=1e-12)
+    assert not list(out.glob("**/*.tmp"))
+
+
+def test_other_sweep_refused(capsys, tmp_path):
+    out = tmp_path / "out"
+    assert cli.cli(_args(out)) == 0
+    before = sorted(p.name for p in (out / "parts").iterdir())
+    _refused(capsys, ["--param", "bar_length=5.28,6.08", "--models", "modal-1", "--speeds", "100", "--out", str(out)],
+             "holds the results of another sweep", "spec")
+    _refused(capsys, _args(out)[:4] + ["--models", "full"] + _args(out)[6:], "another sweep", "models")
+    assert sorted(p.name for p in (out / "parts").iterdir()) == before
+
+
+def test_store_refuses_foreign_folder(tmp_path):
+    (tmp_path / "x.txt").write_text("mine")
+    with pytest.raises(ValueError, match="other files and no sweep.json"):
+        Store.open(tmp_path, {"parameters": ["K"]})
