@@ -187,12 +187,13 @@ def _args(out, *extra):
             "--quiet", "--chunk", "1", *extra]
 
 
-def test_failed_point_is_rows_with_error(tmp_path, monkeypatch):
+@pytest.mark.parametrize("exc", [np.linalg.LinAlgError, RuntimeError])  # (LinAlgError is a ValueError)
+def test_failed_point_is_rows_with_error(tmp_path, monkeypatch, exc):
     real = models.build_linear
 
     def flaky(vehicle, *a, **k):
         if math.isclose(vehicle.bars.l, 6.08):
-            raise np.linalg.LinAlgError("singular matrix (test)")
+            raise exc("singular matrix (test)")
         return real(vehicle, *a, **k)
 
     monkeypatch.setattr(models, "build_linear", flaky)
@@ -203,7 +204,7 @@ def test_failed_point_is_rows_with_error(tmp_path, monkeypatch):
     df = load(out)
     bad = df[df.bar_length == 6.08]
     assert len(df) == 3 * 2 * 2
-    assert bad[bad.model == "full"].error.str.contains("LinAlgError: singular matrix").all()
+    assert bad[bad.model == "full"].error.str.contains(f"{exc.__name__}: singular matrix").all()
     assert bad[bad.model == "full"].body_bending_hz.isna().all()
     assert bad[bad.model == "modal-1"].comfort_rel_error.isna().all()  # no full value to compare with
     assert df[df.bar_length != 6.08].error.isna().all()  # the sweep went on
