@@ -260,3 +260,17 @@ def test_store_refuses_foreign_folder(tmp_path):
     (tmp_path / "x.txt").write_text("mine")
     with pytest.raises(ValueError, match="other files and no sweep.json"):
         Store.open(tmp_path, {"parameters": ["K"]})
+
+
+def test_bar_bending_is_the_bar_designs_closed_form():
+    """bar_bending_hz = (β1/l)² √(EI/ρ)/2π of one bar (typed here), the same for every model;
+    bar_mode_hz is each model's own lowest bar mode."""
+    import math
+
+    tasks = make_tasks([{"bar_length": 6.88, "kz": 1e9, "K": 5.0}], default_vehicle_text(), "ore-b176-low",
+                       ("modal-1", "enriched"), (100.0,))
+    rows = evaluate(tasks[0])
+    EI = 210e9 * math.pi * 0.17**4 / 64
+    want = (4.730040744862704 / 6.88) ** 2 * math.sqrt(EI / 178.18) / (2 * math.pi)
+    assert all(abs(r["bar_bending_hz"] / want - 1) < 1e-12 for r in rows)
+    assert all(r["bar_mode_hz"] is not None for r in rows)

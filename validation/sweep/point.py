@@ -27,10 +27,10 @@ between 120 and 250 Hz for the paper's bars."""
 FULL_TIME_RECORD_S = 5.0
 """full-time: record [s] after FULL_TIME_DISCARD_S of start-up, at models.DEFAULT_STEP."""
 FULL_TIME_DISCARD_S = 5.0
-_BAR_BENDING = re.compile(r"^bars bending \d+$")
+_BAR_MODE = re.compile(r"^bars ")
 
 COLUMNS = {  # name -> unit (after the parameters' own columns)
-    "point_key": "", "model": "", "speed_kmh": "km/h", "body_bending_hz": "Hz", "bar_bending_hz": "Hz",
+    "point_key": "", "model": "", "speed_kmh": "km/h", "body_bending_hz": "Hz", "bar_bending_hz": "Hz", "bar_mode_hz": "Hz",
     "rms_acceleration": "m/s2", "comfort_index": "-", "bar_mass_kg": "kg", "body_bending_rel_error": "-",
     "comfort_rel_error": "-", "seconds": "s", "error": "",
 }
@@ -110,7 +110,7 @@ def _linear_model(name: str, vehicle):
 
 
 def _modes(model) -> tuple[float | None, float | None]:
-    """(body bending 1, lowest 'bars bending k') undamped frequencies [Hz], None where absent."""
+    """(body bending 1, the lowest mode held by the bars) undamped frequencies [Hz], None where absent."""
     from carriage.modes import undamped_modes
 
     m = undamped_modes(model, below_hz=MODES_BELOW_HZ)
@@ -118,13 +118,13 @@ def _modes(model) -> tuple[float | None, float | None]:
     for f, lab in zip(m.frequency_hz, m.labels):
         if body is None and lab == "carriage body bending 1":
             body = float(f)
-        if bar is None and _BAR_BENDING.match(lab):
+        if bar is None and _BAR_MODE.match(lab):
             bar = float(f)
     return body, bar
 
 
 def _model_values(name: str, vehicle, spectrum, speeds) -> list[dict]:
-    """Per speed: body_bending_hz, bar_bending_hz, rms_acceleration, comfort_index (error None)."""
+    """Per speed: body_bending_hz, bar_mode_hz, rms_acceleration, comfort_index (error None)."""
     from carriage.ride import spectral_ride
 
     lin = _linear_model("full" if name == "full-time" else name, vehicle)
@@ -135,7 +135,7 @@ def _model_values(name: str, vehicle, spectrum, speeds) -> list[dict]:
         from validation.timedomain import run_case
 
         for v in speeds:
-            row = {"body_bending_hz": body, "bar_bending_hz": bar, "error": None}
+            row = {"body_bending_hz": body, "bar_mode_hz": bar, "error": None}
             try:
                 r = run_case(vehicle, v, record_s=FULL_TIME_RECORD_S, discard_s=FULL_TIME_DISCARD_S,
                              step=DEFAULT_STEP, points=["body-centre"], lin=lin, track=spectrum)
@@ -147,7 +147,7 @@ def _model_values(name: str, vehicle, spectrum, speeds) -> list[dict]:
         return out
     r = spectral_ride(lin, "body-centre", np.asarray(speeds, float), track=spectrum)
     for i in range(len(speeds)):
-        out.append({"body_bending_hz": body, "bar_bending_hz": bar, "error": None,
+        out.append({"body_bending_hz": body, "bar_mode_hz": bar, "error": None,
                     "rms_acceleration": float(r.rms_acceleration[i, 0]),
                     "comfort_index": float(r.comfort_index[i, 0])})
     return out
@@ -167,12 +167,16 @@ def evaluate(task: Task) -> list[dict]:
     """The rows of one point: one per (model, speed) in the order of ``task.models``, ``task.speeds``."""
     t0 = time.perf_counter()
     per_model: dict[str, list[dict]] = {}
-    bar_mass = None
+    bar_mass = bar_bending = None
     try:
         vehicle = build_vehicle(task.vehicle_text, task.params, task.vehicle_source)
         spectrum = _spectrum(task)
         if vehicle.bars is not None and vehicle.variant.value != "none":
-            bar_mass = 2.0 * vehicle.bars.m
+            b = vehicle.bars
+            bar_mass = 2.0 * b.m
+            # one bar's first bending, free-free or clamped–clamped between its supports (the same
+            # root of cos βl cosh βl = 1): the bar design's own frequency of the design rule
+            bar_bending = float(vehicle.bar_modes(1).frequencies(b.rho, b.EI)[0] / (2 * np.pi))
         fail = None
     except FAILURES as e:
         fail = _message(e)
@@ -185,7 +189,7 @@ def evaluate(task: Task) -> list[dict]:
                 msg = _message(e)
         else:
             msg = fail
-        per_model[name] = [{"body_bending_hz": None, "bar_bending_hz": None, "rms_acceleration": None,
+        per_model[name] = [{"body_bending_hz": None, "bar_mode_hz": None, "rms_acceleration": None,
                             "comfort_index": None, "error": msg} for _ in task.speeds]
     full = per_model.get("full")
     seconds = time.perf_counter() - t0
@@ -197,7 +201,8 @@ def evaluate(task: Task) -> list[dict]:
             rows.append({
                 **{k: float(x) for k, x in task.params.items()},
                 "point_key": task.key, "model": name, "speed_kmh": float(v),
-                "body_bending_hz": r["body_bending_hz"], "bar_bending_hz": r["bar_bending_hz"],
+                "body_bending_hz": r["body_bending_hz"], "bar_bending_hz": bar_bending,
+                "bar_mode_hz": r["bar_mode_hz"],
                 "rms_acceleration": r["rms_acceleration"], "comfort_index": r["comfort_index"],
                 "bar_mass_kg": bar_mass,
                 "body_bending_rel_error": None if ref is None else _rel(r["body_bending_hz"], ref["body_bending_hz"]),
