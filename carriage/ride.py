@@ -27,18 +27,25 @@ from .frf import _CHUNK_BYTES, track_phases, wheelset_response
 from .limits import MAX_SPEED_KMH, MAX_SPEEDS
 from .linear import LinearModel
 from .track import _band, track_psd_time, track_spectrum
-from .validate import array, integer, positive
+from .validate import array, integer, number, positive
 
 MAX_GRID = 2_000_000  # frequency points of one sweep
 
 
 # --- frequency grid ----------------------------------------------------------------------------
-def damped_peaks(model: LinearModel, band_hz) -> list[tuple[float, float]]:
+def damped_peaks(model: LinearModel, band_hz, *, shared_eig: bool = False) -> list[tuple[float, float]]:
     """(frequency [Hz], damping ratio) of the resonant modes (ζ < 0.5) within a factor 2 of
     the band; ValueError if one of them is undamped or unstable (ζ ≤ 1e-9), since its
-    response to a random track is unbounded."""
+    response to a random track is unbounded.
+
+    shared_eig: take the eigenvalues from :meth:`LinearModel.eig` (the one eigen-decomposition
+    the modal FRF and damped modes use) instead of a separate ``eigvals`` of the state matrix.
+    The two agree to round-off (~1e-13 relative in the ride values), but not bit for bit, so
+    the default keeps the separate call that the harness's gate values were computed with;
+    :data:`GRIDS` ["fast"] shares it.
+    """
     f_lo, f_hi = band_hz
-    lam = sla.eigvals(model.state_space().A)
+    lam = model.eig()[0] if shared_eig else sla.eigvals(model.state_space().A)
     lam = lam[lam.imag > 0]
     out = []
     for f, z in zip(np.abs(lam) / (2 * np.pi), -lam.real / np.abs(lam)):
@@ -53,12 +60,31 @@ def damped_peaks(model: LinearModel, band_hz) -> list[tuple[float, float]]:
     return out
 
 
+GRIDS = {
+    "default": dict(points_per_width=48, points_per_period=24, max_step_hz=0.02, shared_eig=False, paired=False),
+    "fast": dict(points_per_width=12, points_per_period=12, max_step_hz=0.04, shared_eig=True, paired=True),
+}
+"""Named integration grids of :func:`spectral_ride` (keyword arguments of :func:`frequency_grid`).
+"default": what the harness and its gate use. "fast": for design-space sweeps, half the points
+(the wheelbase filter's period at the lowest speed in 12 steps, not 24; a peak's half-power
+width in 6), laid out piecewise uniform (:func:`_paired_grid`), and the model's one
+eigen-decomposition shared. Measured on the paper's three variants and three other bar
+designs, reduced and full models, body centre, 10–250 km/h: comfort index and r.m.s.
+acceleration within 5e-7 of a 4× finer grid than the default (the default itself: 3e-6), so
+within 1e-5 of the default (benchmarks/bench_sweep_point.py prints the study;
+tests/test_ride_fast.py holds these). A lone ζ = 0.001 peak (6 points per half-power width)
+costs ~1e-5; half the points of the default, about half the time of a full-model point."""
+
+
 def frequency_grid(model: LinearModel, band_hz, speeds_kmh, *, points_per_width: int = 48,
-                   points_per_period: int = 24) -> np.ndarray:
+                   points_per_period: int = 24, max_step_hz: float = 0.02,
+                   shared_eig: bool = False, paired: bool = False) -> np.ndarray:
     """Integration grid [Hz] over the band that resolves every feature of the integrand.
 
     Base: uniform, ``points_per_period`` points per period V_min/Δs of the wheelbase filter
-    |Σ_j e^{iωs_j/V}|² at the lowest positive speed (Δs: axle spread), and at most 0.02 Hz.
+    |Σ_j e^{iωs_j/V}|² at the lowest positive speed (Δs: axle spread), and at most
+    ``max_step_hz`` [Hz]. ``shared_eig``: see :func:`damped_peaks`. ``paired``: the
+    piecewise-uniform layout of :func:`_paired_grid` instead of the graded one below.
     Peaks: around each damped mode near the band, ``points_per_width`` points per half-power
     width 2ζf at the peak, spacing growing as cosh until it meets the base spacing, which
     takes over. With Simpson's rule the mean square of a ζ = 0.01 oscillator comes out to
@@ -69,10 +95,15 @@ def frequency_grid(model: LinearModel, band_hz, speeds_kmh, *, points_per_width:
     f_lo, f_hi = band_hz
     v = array("speeds_kmh", speeds_kmh, "km/h", high=MAX_SPEED_KMH) / 3.6
     vpos = v[v > 0]
+    points_per_width = integer("points_per_width", points_per_width, 2, 10_000)
+    points_per_period = integer("points_per_period", points_per_period, 2, 10_000)
+    max_step_hz = positive("max_step_hz", max_step_hz, "Hz")
     spread = float(np.ptp(model.axle_offsets))
-    df = 0.02
+    df = max_step_hz
     if vpos.size and spread > 0:
         df = min(df, vpos.min() / spread / points_per_period)
+    if paired:
+        return _paired_grid(model, (f_lo, f_hi), df, 2.0 / points_per_width, shared_eig)
     n_base = math.ceil((f_hi - f_lo) / df) + 1  # float division: finite for any band (≤ MAX_FREQUENCY_HZ)
     if n_base > MAX_GRID:  # before allocating it
         raise ValueError(
@@ -82,7 +113,7 @@ def frequency_grid(model: LinearModel, band_hz, speeds_kmh, *, points_per_width:
     df = base[1] - base[0]
     keep = np.ones(base.size, dtype=bool)
     parts = []
-    for f, z in damped_peaks(model, (f_lo, f_hi)):
+    for f, z in damped_peaks(model, (f_lo, f_hi), shared_eig=shared_eig):
         # f + b sinh(s), b = ζf the half-width, uniform s with step ds: spacing b ds cosh(s),
         # width/ppw at the peak, growing smoothly until it meets the base spacing
         b, ds = z * f, 2.0 / points_per_width
@@ -103,6 +134,36 @@ def frequency_grid(model: LinearModel, band_hz, speeds_kmh, *, points_per_width:
             f"{vpos.min() * 3.6:g} km/h is too low for the band {band_hz} Hz"
         )
     return g
+
+
+def _paired_grid(model: LinearModel, band_hz, df: float, ds: float, shared_eig: bool) -> np.ndarray:
+    """Piecewise-uniform grid [Hz]: the band cut into pairs of base steps (≤ df [Hz]); a pair
+    near a peak is split into an even number of equal steps no larger than the graded grid's
+    local spacing ds·√(b² + (f − f_p)²) (b = ζ f_p). Simpson's rule pairs consecutive steps
+    from the first, so no pair of its straddles a change of step and it stays fourth-order
+    everywhere; the graded grid's smoothly growing steps make it third-order there, which on a
+    coarse base grid costs ~1e-4 at low speed (benchmarks/bench_sweep_point.py)."""
+    f_lo, f_hi = band_hz
+    n_pairs = max(1, math.ceil((f_hi - f_lo) / (2 * df)))
+    if 2 * n_pairs + 1 > MAX_GRID:
+        raise ValueError(f"the frequency grid needs {2 * n_pairs + 1:.3g} points (> {MAX_GRID}): the band "
+                         f"{band_hz} Hz is too wide for a step of {df:.3g} Hz")
+    step = (f_hi - f_lo) / (2 * n_pairs)
+    start = f_lo + 2 * step * np.arange(n_pairs)
+    halves = np.ones(n_pairs, dtype=np.int64)  # steps per pair / 2
+    for fp, z in damped_peaks(model, band_hz, shared_eig=shared_eig):
+        dist = np.maximum(0.0, np.abs(fp - (start + step)) - step)  # from the peak to the pair
+        h = ds * np.sqrt((z * fp) ** 2 + dist**2)
+        halves = np.maximum(halves, np.ceil(step / h).astype(np.int64))
+    m = 2 * halves
+    total = int(m.sum()) + 1
+    if total > MAX_GRID:
+        raise ValueError(f"the frequency grid needs {total} points (> {MAX_GRID}): a peak of {model.name} "
+                         f"is too narrow for the band {band_hz} Hz")
+    first = np.repeat(np.cumsum(m) - m, m)
+    k = np.arange(total - 1) - first
+    g = np.repeat(start, m) + np.repeat(2 * step / m, m) * k
+    return np.append(g, f_hi)
 
 
 # --- spectral ride values ----------------------------------------------------------------------
@@ -163,6 +224,7 @@ def spectral_ride(
     standard: str = "EN12299",
     n_freq: int | None = None,
     method: str = "auto",
+    grid: str = "default",
 ) -> RideValues:
     """Spectral r.m.s. acceleration and comfort index N = 6 aw for each speed and point.
 
@@ -171,7 +233,9 @@ def spectral_ride(
     (:func:`carriage.track.track_spectrum`; it must cover the wavenumbers 2π f/V of the band at
     every positive speed); standard: Wb set;
     n_freq: None for the adaptive grid of :func:`frequency_grid`, or the number of points of
-    a uniform grid over the band; method: of :func:`carriage.frf.wheelset_response`.
+    a uniform grid over the band; method: of :func:`carriage.frf.wheelset_response`;
+    grid: the adaptive grid's settings, a name of :data:`GRIDS` ("default"; "fast" for
+    sweeps: about 4× fewer points, within 1e-4 of the default).
     Simpson's rule in ω on the grid.
     """
     f_lo, f_hi = _band(band_hz)
@@ -182,11 +246,15 @@ def spectral_ride(
     rows, labels = model.output_rows(points)
     spectrum = track_spectrum(track)
     check_standard(standard)
+    if not isinstance(grid, str) or grid not in GRIDS:
+        raise ValueError(f"grid = {grid!r} must be one of {', '.join(GRIDS)}")
+    if n_freq is not None and grid != "default":
+        raise ValueError(f"grid = {grid!r} names an adaptive grid; it cannot be combined with n_freq = {n_freq!r}")
     v = v_kmh / 3.6
     if np.any(v > 0):  # the spectrum must cover the band at every speed, checked before any work
         spectrum.psd(np.array([2 * np.pi * f_lo / v.max(), 2 * np.pi * f_hi / v[v > 0].min()]))
     if n_freq is None:
-        f = frequency_grid(model, (f_lo, f_hi), v_kmh)
+        f = frequency_grid(model, (f_lo, f_hi), v_kmh, **GRIDS[grid])
     else:
         n = integer("n_freq", n_freq, 2, MAX_GRID)  # MAX_GRID: memory and time
         damped_peaks(model, (f_lo, f_hi))  # the undamped-mode check of the adaptive grid
