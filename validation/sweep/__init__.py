@@ -1,0 +1,1 @@
+"""Design-space sweep: maps and page (validation/sweep/maps.py, report.py)."""
