@@ -4,6 +4,7 @@
 - :mod:`.point`: :class:`~.point.Task` and :func:`~.point.evaluate` (one point's rows);
 - :mod:`.store`: the results folder (Parquet parts, sweep.json, results.parquet) and :func:`~.store.load`;
 - :mod:`.engine`: the serial engine ``run(tasks, evaluate, store, ...)``;
+- :mod:`.maps`: trust maps, design maps and the Pareto front as data; :mod:`.report`: sweep.html;
 - :mod:`.cli`: ``python -m validation.sweep``.
 """
 

@@ -24,6 +24,7 @@ from carriage.track import track_spectrum
 from carriage.validate import array
 
 from . import engine
+from .report import render
 from .point import check_models, evaluate, make_tasks
 from .spec import (SAMPLES, Spec, check_points, code_version, default_vehicle_text, load_points_csv, load_spec,
                    parse_param)
@@ -129,9 +130,11 @@ def main(argv=None) -> int:
                         progress=not args.quiet)
     df = store.finish(counts, csv=args.csv)
     failed_total = int(df.loc[df["error"].notna(), "point_key"].nunique()) if len(df) else 0
+    page = render(df, store.out, {"vehicle": args.vehicle or "vehicles/paper.toml", "track": args.track,
+                                  "models": args.models, "speeds [km/h]": args.speeds})
     print(f"{counts['total']} points ({len(df)} rows): {counts['computed']} computed, {counts['done_before']} "
           f"done before, {failed_total} failed; {counts['seconds']:.1f} s; results in "
-          f"{store.out / 'results.parquet'}")
+          f"{store.out / 'results.parquet'}, maps in {page}")
     return 0
 
 
