@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..study import Study
-from . import attribution, enriched, mesh, paper, ride, shapes, time_spectral, truncation
+from . import attribution, enriched, mesh, paper, ride, shapes, time_spectral, truncation, trust
 
 STUDIES: tuple[Study, ...] = (
     Study("modes", "Mode tables: reduced (paper-faithful) vs paper vs full model", paper.modes_study, True, scope="paper"),
@@ -30,6 +30,8 @@ STUDIES: tuple[Study, ...] = (
           enriched.enriched_study, False, cost=3),
     Study("enriched-cases", "Enriched basis against the full model on every case of the paper's studies",
           enriched.enriched_cases_study, True, cost=5),
+    Study("trust", "Where the reduced models can be trusted: a small design-space sweep of bar length and diameter",
+          trust.trust_study, True, cost=4, scope="bars"),
 ) + time_spectral.studies()
 
 
