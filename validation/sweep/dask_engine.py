@@ -136,10 +136,21 @@ def _open(workers, scheduler):
 
     if scheduler is None:
         n = workers or os.cpu_count() or 1
+        # The nanny takes these from the client's environment before the configuration, and
+        # sets them before it spawns a worker (and keeps them for the restarts of a worker).
         environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}) or {})
-        with dask.config.set({"distributed.nanny.pre-spawn-environ": {**environ, **BLAS_ENV}}):
-            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=logging.ERROR)
+        saved = {k: os.environ.get(k) for k in BLAS_ENV}
+        os.environ.update(BLAS_ENV)
+        try:
+            with dask.config.set({"distributed.nanny.pre-spawn-environ": {**environ, **BLAS_ENV}}):
+                cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                       dashboard_address=None, silence_logs=logging.ERROR)
+        finally:
+            for k, v in saved.items():
+                if v is None:
+                    os.environ.pop(k, None)
+                else:
+                    os.environ[k] = v
         try:
             client = Client(cluster, set_as_default=False)
         except BaseException:
@@ -199,7 +210,7 @@ def run_dask(tasks: Sequence[Any], evaluate: Callable[[Any], list[dict]], store,
     bar = tqdm(total=len(tasks), initial=counts["done_before"], unit="pt", file=sys.stderr,
                disable=not progress, desc="sweep", dynamic_ncols=True)
     bar.set_postfix(failed=0)
-    futures = as_completed()
+    futures = as_completed(loop=client.loop)
 
     def submit() -> None:
         if singles:
