@@ -2,11 +2,11 @@
 
 1. Speed-up: the same sweep of 40 points of moderate cost (the enriched reduced model with a
    bar length each, and its ride values at 12 speeds, ~0.2 s a point) on a local cluster of 1
-   and of 2 worker processes: sweep times (cluster already started) and their ratio (target
+   and of 2 worker processes: sweep times (cluster already started, best of 2) and their ratio (target
    ≥ 1.7× on two free cores); the cluster start-up (with each worker's imports) is printed apart.
 2. Overhead: 400 cheap points (the body bending frequency of the plain reduced model, ~4 ms)
    through the engine on a started 1-worker cluster against a plain loop in this process that
-   writes the same rows to the same kind of store (target ≤ 10 %).
+   writes the same rows to the same kind of store (best of 3 interleaved; target ≤ 10 %).
 
 Usage: python benchmarks/bench_sweep.py [--points N] [--cheap N]
 (one BLAS thread everywhere, set before numpy loads; on a machine whose cores are busy with
@@ -28,13 +28,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import json  # noqa: E402
 import tempfile  # noqa: E402
 import time  # noqa: E402
-from dataclasses import dataclass  # noqa: E402
+from typing import NamedTuple  # noqa: E402
 
 SPEEDS_KMH = tuple(float(s) for s in range(60, 281, 20))  # 12 speeds [km/h]
 
 
-@dataclass(frozen=True)
-class Point:
+class Point(NamedTuple):
     key: str
     bar_length: float  # [m]
 
@@ -95,15 +94,23 @@ def _cluster(n, evaluate, task):
     return cluster, time.perf_counter() - t
 
 
-def _engine(tasks, evaluate, n_workers, folder):
-    """(sweep time [s] on a started cluster, start-up [s], counts)."""
+def _engine(tasks, evaluate, n_workers, folder, repeat=1, serial=None):
+    """(best sweep time [s] on a started cluster, start-up [s], counts, best serial time [s]):
+    `repeat` sweeps into fresh folders, interleaved with the plain loop when `serial` is true
+    (the best of each is kept: on shared cores the noise is ±20 %)."""
     from validation.sweep.dask_engine import run_dask
 
     cluster, t_up = _cluster(n_workers, evaluate, Point("warm-up", 5.0))
+    best, best_serial = float("inf"), float("inf")
     try:
-        t = time.perf_counter()
-        counts = run_dask(tasks, evaluate, Store(folder), scheduler=cluster.scheduler_address, progress=False)
-        return time.perf_counter() - t, t_up, counts
+        for i in range(repeat):
+            if serial:
+                best_serial = min(best_serial, _serial(tasks, evaluate, Path(folder) / f"serial-{i}"))
+            t = time.perf_counter()
+            counts = run_dask(tasks, evaluate, Store(Path(folder) / f"engine-{i}"),
+                              scheduler=cluster.scheduler_address, progress=False)
+            best = min(best, time.perf_counter() - t)
+        return best, t_up, counts, best_serial
     finally:
         cluster.close()
 
@@ -127,8 +134,8 @@ def main(argv=None):
         tmp = Path(tmp)
         tasks = points(args.points)
         moderate(tasks[0])  # imports and caches of this process warm
-        t1, up1, c1 = _engine(tasks, moderate, 1, tmp / "w1")
-        t2, up2, c2 = _engine(tasks, moderate, 2, tmp / "w2")
+        t1, up1, c1, _ = _engine(tasks, moderate, 1, tmp / "w1", repeat=2)
+        t2, up2, c2, _ = _engine(tasks, moderate, 2, tmp / "w2", repeat=2)
         assert c1["computed"] == c2["computed"] == len(tasks) and c1["failed"] == c2["failed"] == 0
         print(f"1. speed-up, {len(tasks)} points of moderate cost ({t1 / len(tasks) * 1e3:.0f} ms a point):")
         print(f"   1 worker  {t1:7.2f} s   (start-up and imports {up1:.2f} s)")
@@ -137,8 +144,7 @@ def main(argv=None):
 
         cheap_tasks = points(args.cheap)
         cheap(cheap_tasks[0])
-        ts = _serial(cheap_tasks, cheap, tmp / "serial")
-        te, up, c = _engine(cheap_tasks, cheap, 1, tmp / "engine")
+        te, up, c, ts = _engine(cheap_tasks, cheap, 1, tmp / "cheap", repeat=3, serial=True)
         assert c["computed"] == len(cheap_tasks)
         print(f"2. overhead, {len(cheap_tasks)} cheap points ({ts / len(cheap_tasks) * 1e3:.1f} ms a point):")
         print(f"   plain loop        {ts:7.2f} s")
