@@ -184,7 +184,7 @@ def test_file_key_parameter_applies():
 # --- failures, resume, disk ---------------------------------------------------------------------
 def _args(out, *extra):
     return ["--param", "bar_length=5.28,6.08,6.88", "--models", "modal-1", "--speeds", "100", "--out", str(out),
-            "--quiet", "--chunk", "1", *extra]
+            "--quiet", "--chunk", "1", "--serial", *extra]
 
 
 @pytest.mark.parametrize("exc", [np.linalg.LinAlgError, RuntimeError])  # (LinAlgError is a ValueError)
@@ -199,7 +199,7 @@ def test_failed_point_is_rows_with_error(tmp_path, monkeypatch, exc):
     monkeypatch.setattr(models, "build_linear", flaky)
     out = tmp_path / "out"
     argv = ["--param", "bar_length=5.28,6.08,6.88", "--models", "modal-1,full", "--speeds", "100:200:100",
-            "--out", str(out), "--quiet"]
+            "--out", str(out), "--quiet", "--serial"]
     assert cli.cli(argv) == 0
     df = load(out)
     bad = df[df.bar_length == 6.08]
@@ -274,3 +274,18 @@ def test_bar_bending_is_the_bar_designs_closed_form():
     want = (4.730040744862704 / 6.88) ** 2 * math.sqrt(EI / 178.18) / (2 * math.pi)
     assert all(abs(r["bar_bending_hz"] / want - 1) < 1e-12 for r in rows)
     assert all(r["bar_mode_hz"] is not None for r in rows)
+
+
+@pytest.mark.slow
+def test_cli_on_a_local_cluster_equals_serial(tmp_path):
+    """The command's default engine (a Dask LocalCluster of 2 workers) stores the same rows as the
+    serial engine: every value equal, each point once."""
+    base = ["--param", "bar_length=5.28,6.88", "--param", "kz=1e8,1e9", "--models", "modal-1,enriched",
+            "--speeds", "100:200:100", "--quiet"]
+    assert cli.cli(base + ["--out", str(tmp_path / "serial"), "--serial"]) == 0
+    assert cli.cli(base + ["--out", str(tmp_path / "dask"), "--workers", "2"]) == 0
+    cols = ["point_key", "model", "speed_kmh", "body_bending_hz", "comfort_index", "rms_acceleration"]
+    a = pd.read_parquet(tmp_path / "serial" / "results.parquet")[cols].sort_values(cols[:3]).reset_index(drop=True)
+    b = pd.read_parquet(tmp_path / "dask" / "results.parquet")[cols].sort_values(cols[:3]).reset_index(drop=True)
+    pd.testing.assert_frame_equal(a, b)
+    assert len(b) == 4 * 2 * 2 and b.groupby(["point_key", "model", "speed_kmh"]).size().max() == 1

@@ -124,10 +124,12 @@ def free_port() -> int:
 def test_chunk_size_rule():
     # hand-typed from the documented rule: ceil(remaining / (4 workers)), at most 10 s of work
     assert chunk_size(100, 2, None) == 1  # no cost measured yet: single points
-    assert chunk_size(100, 2, 0.01) == 13  # ceil(100 / 8)
+    assert chunk_size(100, 2, 0.01) == 50  # ceil(100 / 8) = 13 raised to 0.5 s of work, a worker's share
+    assert chunk_size(100, 2, 0.1) == 13  # ceil(100 / 8): 13 points are more than 0.5 s
     assert chunk_size(100_000, 2, 0.01) == 1000  # 10 s / 0.01 s
     assert chunk_size(100_000, 2, 0.5) == 20  # 10 s / 0.5 s
-    assert chunk_size(3, 2, 0.01) == 1  # the tail: single points
+    assert chunk_size(3, 2, 0.01) == 2  # the tail: a worker's share (ceil(3 / 2))
+    assert chunk_size(3, 2, 1.0) == 1  # the tail of dear points: single points
     assert chunk_size(100, 2, 60.0) == 1  # a point dearer than 10 s still goes alone
 
 

@@ -4,7 +4,7 @@
         (--spec FILE | --param NAME=LO:HI[:N][:log] ... | --points CSV)
         [--sample grid|sobol|halton|lhs --n N --seed S]
         --models modal-1,enriched,full --speeds 50:250:50 --out DIR [--csv]
-        [--workers N] [--scheduler ADDRESS] [--chunk N]
+        [--workers N | --scheduler ADDRESS | --serial] [--chunk N]
 
 Every argument, and the vehicle of every point, is checked before any work (exit 2 naming what
 is wrong); a rerun computes only the points missing from DIR; Ctrl-C exits 130 with the part
@@ -14,6 +14,7 @@ files written so far intact.
 from __future__ import annotations
 
 import argparse
+import os
 import hashlib
 import sys
 from pathlib import Path
@@ -50,12 +51,16 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--speeds", default="50:250:50", metavar="START:STOP:STEP", help="km/h (default 50:250:50)")
     p.add_argument("--out", required=True, metavar="DIR", help="results folder (a rerun resumes it)")
     p.add_argument("--csv", action="store_true", help="also write DIR/results.csv")
-    p.add_argument("--workers", type=positive_int("--workers"), default=None,
-                   help="worker processes (distributed engine; the serial engine ignores it)")
-    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                   help="Dask scheduler address (distributed engine; the serial engine ignores it)")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--workers", type=positive_int("--workers"), default=None,
+                   help="worker processes of the Dask LocalCluster the sweep starts (default: the number of CPUs)")
+    g.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="run on an existing Dask cluster, e.g. tcp://host:8786 (a `dask scheduler` with "
+                        "`dask worker`s, dask-jobqueue, Kubernetes)")
+    g.add_argument("--serial", action="store_true", help="no Dask: evaluate the points one by one in this process")
     p.add_argument("--chunk", type=positive_int("--chunk"), default=None,
-                   help=f"points per part file (default {engine.DEFAULT_CHUNK})")
+                   help=f"points per part file (default: serial {engine.DEFAULT_CHUNK}; Dask: chosen from the "
+                        "points, the workers and the measured cost per point)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     return p
 
@@ -124,9 +129,12 @@ def prepare(args):
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
     tasks, store = prepare(args)
-    if args.workers is not None or args.scheduler is not None:
-        print("note: the serial engine ignores --workers and --scheduler", file=sys.stderr)
-    counts = engine.run(tasks, evaluate, store, workers=args.workers, scheduler=args.scheduler, chunk=args.chunk,
+    if args.serial:
+        workers = scheduler = None
+    else:  # Dask: a LocalCluster by default, or the cluster at --scheduler
+        scheduler = args.scheduler
+        workers = None if scheduler is not None else (args.workers or os.cpu_count() or 1)
+    counts = engine.run(tasks, evaluate, store, workers=workers, scheduler=scheduler, chunk=args.chunk,
                         progress=not args.quiet)
     df = store.finish(counts, csv=args.csv)
     failed_total = int(df.loc[df["error"].notna(), "point_key"].nunique()) if len(df) else 0

@@ -53,6 +53,8 @@ from typing import Any
 CONNECT_TIMEOUT_S = 5.0  # an unreachable scheduler is refused after this long [s]
 WORKERS_TIMEOUT_S = 30.0  # a reachable scheduler must have a worker within this long [s]
 MAX_CHUNK_S = 10.0  # a chunk holds at most this much estimated work [s]
+MIN_CHUNK_S = 0.5  # and, while every worker still gets its share, at least this much: a chunk costs
+# ~15 ms of scheduling and transfer (measured: 400 cheap points, one chunk vs 21), so ≤ 3 % of 0.5 s
 CHUNKS_PER_WORKER = 4  # at least this many chunks per worker (load balance)
 IN_FLIGHT_PER_WORKER = 2  # chunks submitted ahead per worker
 BLAS_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
@@ -62,12 +64,15 @@ _ADDRESS = re.compile(r"^(tcp|tls)://\S+:\d{1,5}$")
 
 
 def chunk_size(remaining: int, workers: int, seconds_per_point: float | None = None) -> int:
-    """Points in the next chunk: ``ceil(remaining / (4 workers))``, at most ``MAX_CHUNK_S`` of
-    work at ``seconds_per_point`` [s] (1 while no cost is measured yet), at least 1."""
-    size = math.ceil(remaining / (CHUNKS_PER_WORKER * max(1, workers)))
+    """Points in the next chunk: ``ceil(remaining / (4 workers))``, raised to ``MIN_CHUNK_S`` of work
+    at ``seconds_per_point`` [s] (but not beyond a worker's share ``ceil(remaining / workers)``),
+    at most ``MAX_CHUNK_S`` of work; 1 while no cost is measured yet; at least 1."""
+    w = max(1, workers)
+    size = math.ceil(remaining / (CHUNKS_PER_WORKER * w))
     if seconds_per_point is None:
         size = 1
     elif seconds_per_point > 0:
+        size = max(size, min(math.floor(MIN_CHUNK_S / seconds_per_point), math.ceil(remaining / w)))
         size = min(size, math.floor(MAX_CHUNK_S / seconds_per_point))
     return max(1, size)
 

@@ -20,11 +20,17 @@ def failed(rows: list[dict]) -> bool:
 
 
 def run(tasks, evaluate, store, *, workers=None, scheduler=None, chunk=None, progress=True) -> dict:
-    """Evaluate, in order, the tasks whose key ``store`` does not hold; write each chunk of
-    ``chunk`` tasks' rows as one part. Serial: ``workers`` and ``scheduler`` are accepted for the
-    distributed engine's signature and ignored here. A progress bar (tqdm, stderr) shows done /
+    """Evaluate the tasks whose key ``store`` does not hold; write each chunk's rows as one part.
+
+    With ``workers`` or ``scheduler``: on Dask (:func:`validation.sweep.dask_engine.run_dask`: a
+    LocalCluster of ``workers`` processes, or the cluster at ``scheduler``). Without: serially in
+    this process, in order, ``chunk`` tasks a part. A progress bar (tqdm, stderr) shows done /
     total, failed and the ETA. Returns {"total", "done_before", "computed", "failed", "seconds"}.
     On KeyboardInterrupt the points finished so far are written before it propagates."""
+    if workers is not None or scheduler is not None:
+        from .dask_engine import run_dask
+
+        return run_dask(tasks, evaluate, store, workers=workers, scheduler=scheduler, chunk=chunk, progress=progress)
     from tqdm import tqdm
 
     chunk = DEFAULT_CHUNK if chunk is None else int(chunk)

@@ -100,6 +100,10 @@ class Store:
         table = pa.Table.from_pydict(cols, schema=self.schema)
         return write_bytes(self.parts / f"{name}.parquet", _parquet_bytes(table))
 
+    def write(self, rows: list[dict], name: str | None = None) -> Path | None:
+        """The distributed engine's write: one part per chunk (named from its keys, as write_part)."""
+        return self.write_part(rows)
+
     def finish(self, counts: dict, *, csv: bool = False):
         """sweep.json with the counts; results.parquet of all rows (and results.csv), atomically."""
         df = load_parts(self.out, self.schema)

@@ -1,0 +1,209 @@
+"""``python -m validation.design --target N [--speeds ...] [bounds] [vehicle options]``: the
+lightest anti-bending bars meeting a comfort target and the design rule.
+
+The bars (solid steel section: the mass follows d², docs/model.md §8.2) are sized by their length
+l and diameter d (and, with --kz-bounds, the fastening's kz), minimising the mass of the pair
+2 ρ(d) l subject to (i) the comfort index N at the body centre ≤ the target at every given speed
+and (ii) the design rule "bar bending ≥ 2 × body bending with the bars" (docs/model.md §8.1;
+bar bending: the bar's own first bending (β1/l)² √(EI/ρ); body bending: the coupled model's).
+The search runs on the enriched reduced model (fast, within 0.5 % of the full model on the
+bending frequency and 1 % on N over the paper's cases): a coarse scan of the box for the
+lightest feasible design, then scipy.optimize's SLSQP from it in scaled variables. The full model
+then evaluates the optimum, and the command says whether it confirms both constraints.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import minimize
+
+import models
+import reduced
+from carriage.cli import add_track_argument, add_vehicle_arguments, run, track_from_args, vehicle_from_args
+from carriage.modes import undamped_modes
+from carriage.parameters import Variant, Vehicle
+from carriage.ride import spectral_ride
+from carriage.validate import array, number
+
+RULE = 2.0  # bar bending ≥ RULE × body bending with the bars
+SCAN = 7  # points per variable of the coarse scan
+AIM = 1e-4  # the optimiser aims this far (relative) inside the constraints
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """One design: bar length l [m], diameter d [m], kz [N/m]; mass of the pair [kg]; comfort
+    index at each speed; body bending with the bars and the bar's bending [Hz]."""
+
+    length_m: float
+    diameter_m: float
+    kz: float
+    mass_kg: float
+    comfort_index: tuple[float, ...]
+    body_bending_hz: float
+    bar_bending_hz: float
+
+    def comfort_margin(self, target: float) -> float:
+        return target - max(self.comfort_index)
+
+    @property
+    def rule_margin(self) -> float:
+        return self.bar_bending_hz / self.body_bending_hz - RULE
+
+    def feasible(self, target: float) -> bool:
+        return self.comfort_margin(target) >= 0 and self.rule_margin >= 0
+
+    def as_dict(self) -> dict:
+        return {"length_m": self.length_m, "diameter_m": self.diameter_m, "kz_N_m": self.kz, "mass_kg": self.mass_kg,
+                "comfort_index": list(self.comfort_index), "body_bending_hz": self.body_bending_hz,
+                "bar_bending_hz": self.bar_bending_hz, "rule_ratio": self.bar_bending_hz / self.body_bending_hz}
+
+
+def design_vehicle(base: Vehicle, length: float, diameter: float, kz: float | None = None) -> Vehicle:
+    """The base vehicle's new ABB model with bars of (l, d) and, if given, fastening kz."""
+    v = base.with_bar_length(length).with_bar_diameter(diameter)
+    if kz is not None:
+        v = v.with_fastening(kz=kz)
+    return v
+
+
+def evaluate(base: Vehicle, length, diameter, kz, speeds_kmh, track, full: bool = False) -> Evaluation:
+    """The design's mass, comfort indices, bending frequencies (enriched basis, or the full model)."""
+    v = design_vehicle(base, length, diameter, kz).like_for_like()
+    m = models.build_linear(v) if full else reduced.build(v, basis="enriched")
+    md = undamped_modes(m, below_hz=60.0)
+    body = float(md.frequency_hz[md.find("carriage body bending 1")])
+    b = v.bars
+    bar = float(v.bar_modes(1).frequencies(b.rho, b.EI)[0] / (2 * math.pi))
+    N = spectral_ride(m, "body-centre", speeds_kmh, track=track).comfort_index[:, 0]
+    return Evaluation(float(length), float(diameter), float(v.fastening.kz), 2.0 * b.m, tuple(float(x) for x in N),
+                      body, bar)
+
+
+def lightest_bars(base: Vehicle, target: float, speeds_kmh, *, length_bounds, diameter_bounds, kz_bounds=None,
+                  track="ore-b176-low") -> dict:
+    """The lightest feasible design on the enriched model, and the full model's verdict on it.
+
+    Returns {"enriched": Evaluation of the optimum, "full": the full model's Evaluation of it,
+    "confirmed": bool, "feasible_found": bool, "evaluations": count, "scan": [Evaluation…]}.
+    """
+    base = _check(base, target, speeds_kmh, length_bounds, diameter_bounds, kz_bounds)
+    speeds = np.asarray(speeds_kmh, dtype=float)
+    bounds = [tuple(length_bounds), tuple(diameter_bounds)] + ([tuple(np.log10(kz_bounds))] if kz_bounds else [])
+    lo, hi = np.array([b[0] for b in bounds]), np.array([b[1] for b in bounds])
+    cache: dict[tuple, Evaluation] = {}
+
+    def at(u):
+        x = lo + np.clip(u, 0.0, 1.0) * (hi - lo)
+        key = tuple(np.round(x, 12))
+        if key not in cache:
+            kz = 10.0 ** x[2] if kz_bounds else None
+            cache[key] = evaluate(base, x[0], x[1], kz, speeds, track)
+        return cache[key]
+
+    axes = [np.linspace(0.0, 1.0, SCAN)] * len(bounds)
+    scan = [(np.array(u), at(np.array(u))) for u in np.array(np.meshgrid(*axes)).reshape(len(bounds), -1).T]
+    feasible = [(u, e) for u, e in scan if e.feasible(target)]
+    if not feasible:
+        best = min(scan, key=lambda ue: -min(ue[1].comfort_margin(target), ue[1].rule_margin))
+        return {"enriched": best[1], "full": None, "confirmed": False, "feasible_found": False,
+                "evaluations": len(cache), "scan": [e for _, e in scan]}
+    u0, e0 = min(feasible, key=lambda ue: ue[1].mass_kg)
+    m0 = e0.mass_kg
+    # SLSQP meets its constraints to ~1e-6: aim 1e-4 inside them, so the optimum is feasible as stated
+    aim = target * (1.0 - AIM)
+    cons = [{"type": "ineq", "fun": lambda u: at(u).comfort_margin(aim) / target},
+            {"type": "ineq", "fun": lambda u: at(u).rule_margin / RULE - AIM}]
+    res = minimize(lambda u: at(u).mass_kg / m0, u0, method="SLSQP", bounds=[(0.0, 1.0)] * len(bounds),
+                   constraints=cons, options={"ftol": 1e-6, "eps": 1e-4, "maxiter": 60})
+    best = at(res.x)
+    if not (best.feasible(target) and best.mass_kg <= e0.mass_kg):  # SLSQP may stop outside: keep the scan's
+        best = e0
+    full = evaluate(base, best.length_m, best.diameter_m, best.kz if kz_bounds else None, speeds, track, full=True)
+    return {"enriched": best, "full": full, "confirmed": full.feasible(target), "feasible_found": True,
+            "evaluations": len(cache), "scan": [e for _, e in scan]}
+
+
+def _check(base, target, speeds, length_bounds, diameter_bounds, kz_bounds) -> Vehicle:
+    """Every argument before any model is built; the base as the new ABB model."""
+    number("--target (comfort index N)", target, "", high=10.0)
+    array("--speeds", speeds, "km/h", low=0.0, low_inclusive=False)
+    if base.bars is None:
+        raise ValueError("the vehicle has no bars to size: give a vehicle file with [bars]")
+    span = base.carriage.lc1 - base.carriage.lc2
+    for name, b, unit, lo_min, hi_max in (("--length-bounds", length_bounds, "m", 0.0, span),
+                                          ("--diameter-bounds", diameter_bounds, "m", 0.0, 1.0),
+                                          ("--kz-bounds", kz_bounds, "N/m", 0.0, math.inf)):
+        if b is None:
+            continue
+        lo, hi = (number(f"{name} low", b[0], unit, low=lo_min), number(f"{name} high", b[1], unit, low=lo_min))
+        if not lo < hi:
+            raise ValueError(f"{name} = {lo:g}:{hi:g} {unit} must be LO:HI with LO < HI")
+        if hi >= hi_max:
+            raise ValueError(f"{name} high = {hi:g} {unit} must be below {hi_max:g} {unit} (the supports stay between "
+                             "the secondary suspensions)" if name == "--length-bounds" else
+                             f"{name} high = {hi:g} {unit} must be below {hi_max:g} {unit}")
+    from dataclasses import replace
+
+    v = replace(base, variant=Variant.ABB, modal_values="integrated")  # the bars are resized
+    for l in length_bounds:  # the box's corners are valid designs (refused here, before any work, if not)
+        for d in diameter_bounds:
+            design_vehicle(v, l, d, None if kz_bounds is None else kz_bounds[1])
+    return v
+
+
+def _pair(text: str, name: str) -> tuple[float, float]:
+    try:
+        lo, hi = (float(x) for x in text.split(":"))
+    except ValueError:
+        raise ValueError(f"{name} = {text!r} must be LO:HI") from None
+    return lo, hi
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(prog="python -m validation.design", description=__doc__.split("\n\n")[0])
+    add_vehicle_arguments(p)
+    add_track_argument(p)
+    p.add_argument("--target", type=float, required=True, help="comfort index N to meet at every speed")
+    p.add_argument("--speeds", type=float, nargs="+", default=[250.0], metavar="KMH", help="speeds [km/h] (250)")
+    p.add_argument("--length-bounds", default="3:12", metavar="LO:HI", help="bar length [m] (3:12)")
+    p.add_argument("--diameter-bounds", default="0.10:0.25", metavar="LO:HI", help="bar diameter [m] (0.10:0.25)")
+    p.add_argument("--kz-bounds", default=None, metavar="LO:HI", help="also size the fastening kz [N/m]")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    args = p.parse_args(argv)
+    base = vehicle_from_args(args)
+    track = track_from_args(args)
+    kz = None if args.kz_bounds is None else _pair(args.kz_bounds, "--kz-bounds")
+    out = lightest_bars(base, args.target, args.speeds, length_bounds=_pair(args.length_bounds, "--length-bounds"),
+                        diameter_bounds=_pair(args.diameter_bounds, "--diameter-bounds"), kz_bounds=kz, track=track)
+    if args.json:
+        doc = {k: (v.as_dict() if isinstance(v, Evaluation) else v) for k, v in out.items() if k != "scan"}
+        json.dump(doc, sys.stdout, indent=1, allow_nan=False)
+        sys.stdout.write("\n")
+        return 0
+    e, f = out["enriched"], out["full"]
+    sp = ", ".join(f"{s:g}" for s in args.speeds)
+    if not out["feasible_found"]:
+        print(f"no design in the box meets N ≤ {args.target:g} at {sp} km/h and the design rule (enriched model; "
+              f"closest: l = {e.length_m:.3f} m, d = {e.diameter_m:.4f} m, N = {max(e.comfort_index):.4f}, "
+              f"bar/body bending {e.bar_bending_hz / e.body_bending_hz:.2f})")
+        return 0
+    for name, x in (("enriched model", e), ("full model", f)):
+        print(f"{name:15s}: l = {x.length_m:.3f} m, d = {x.diameter_m:.4f} m, kz = {x.kz:.3g} N/m, bars "
+              f"{x.mass_kg:.0f} kg; N = " + ", ".join(f"{n:.4f}" for n in x.comfort_index) + f" at {sp} km/h; "
+              f"bar bending {x.bar_bending_hz:.2f} Hz vs body bending {x.body_bending_hz:.3f} Hz "
+              f"(ratio {x.bar_bending_hz / x.body_bending_hz:.2f})")
+    verdict = "confirms" if out["confirmed"] else "does NOT confirm"
+    print(f"the full model {verdict} the design: N ≤ {args.target:g} and bar bending ≥ {RULE:g} × body bending "
+          f"({out['evaluations']} enriched-model evaluations)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(run(main))
