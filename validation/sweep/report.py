@@ -8,6 +8,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+from matplotlib.colors import BoundaryNorm
 
 from carriage.atomic import write_bytes, write_text
 from validation.figures import figure, png
@@ -38,7 +39,7 @@ def trust_figure(m: dict) -> bytes:
     x, y, e = (np.asarray(m[k], float) for k in ("x_values", "y_values", "abs_error"))
     bounds = [0.0, *maps.LEVELS, max(1.0, 2 * e.max())]
     sc = ax.scatter(x, y, c=np.clip(e, 0, bounds[-1]), cmap="viridis",
-                    norm=__import__("matplotlib.colors").colors.BoundaryNorm(bounds, 256), s=25, edgecolor="k", lw=0.3, label="sweep points")
+                    norm=BoundaryNorm(bounds, 256), s=25, edgecolor="k", lw=0.3, label="sweep points")
     fig.colorbar(sc, ax=ax, label=f"|relative error| of the {m['quantity']} [-]")  # colour = |error|
     if x.size >= 3 and np.ptp(x) > 0 and np.ptp(y) > 0:
         for lv, colour in zip(maps.LEVELS, ("tab:green", "tab:orange", "tab:red")):
