@@ -84,11 +84,12 @@ def points(n: int) -> list[Point]:
 def _cluster(n, evaluate, task):
     """A started local cluster of n single-threaded worker processes whose workers have each
     evaluated `task` once (imports done, as in the warmed plain loop), and its start-up [s]."""
-    from distributed import Client, LocalCluster
+    from distributed import Client
+
+    from validation.sweep.dask_engine import local_cluster
 
     t = time.perf_counter()
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                           silence_logs=40)
+    cluster = local_cluster(n)  # the engine's own: what a sweep's --workers n gets
     with Client(cluster, set_as_default=False) as client:
         client.run(evaluate, task)
     return cluster, time.perf_counter() - t

@@ -11,8 +11,10 @@ Cluster. ``scheduler=None`` starts a ``distributed.LocalCluster`` of ``workers``
 this project: start them from the project root or with it on ``PYTHONPATH``). An unreachable
 scheduler is a ValueError after ``CONNECT_TIMEOUT_S``. Worker processes of the local cluster
 get one BLAS thread (``BLAS_ENV`` is set before they spawn: the models are small, and threaded
-BLAS on shared cores slows them down); Dask's default configuration does the same for
-``dask worker`` processes.
+BLAS on shared cores slows them down) and no statistical profiler (it samples the task thread
+every 10 ms, taking the GIL from it); Dask's default configuration gives
+``dask worker`` processes one BLAS thread, and ``DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False``
+in their environment turns their profiler off.
 
 Chunks (the rule, when ``chunk`` is not given): a chunk of ``ceil(remaining / (4 workers))``
 points, so that there are at least ~4 chunks per worker and the last ones are small (the
@@ -134,28 +136,39 @@ def _check(tasks, workers, scheduler, chunk) -> list:
     return tasks
 
 
+def local_cluster(n: int):
+    """A LocalCluster of ``n`` single-threaded worker processes with one BLAS thread each and no
+    statistical profiler (see the module docstring)."""
+    import dask
+    from distributed import LocalCluster
+
+    # The nanny takes the BLAS variables from the client's environment before the configuration,
+    # and sets them before it spawns a worker (and keeps them for the restarts of a worker).
+    environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}) or {})
+    saved = {k: os.environ.get(k) for k in BLAS_ENV}
+    os.environ.update(BLAS_ENV)
+    try:
+        # no statistical profiler on the workers: sampling the task thread every 10 ms takes the
+        # GIL from it
+        with dask.config.set({"distributed.nanny.pre-spawn-environ": {**environ, **BLAS_ENV},
+                              "distributed.worker.profile.enabled": False}):
+            return LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                                silence_logs=logging.ERROR)
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
 def _open(workers, scheduler):
     """(client, cluster or None, number of worker threads)."""
-    import dask
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
     if scheduler is None:
         n = workers or os.cpu_count() or 1
-        # The nanny takes these from the client's environment before the configuration, and
-        # sets them before it spawns a worker (and keeps them for the restarts of a worker).
-        environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}) or {})
-        saved = {k: os.environ.get(k) for k in BLAS_ENV}
-        os.environ.update(BLAS_ENV)
-        try:
-            with dask.config.set({"distributed.nanny.pre-spawn-environ": {**environ, **BLAS_ENV}}):
-                cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                       dashboard_address=None, silence_logs=logging.ERROR)
-        finally:
-            for k, v in saved.items():
-                if v is None:
-                    os.environ.pop(k, None)
-                else:
-                    os.environ[k] = v
+        cluster = local_cluster(n)
         try:
             client = Client(cluster, set_as_default=False)
         except BaseException:
