@@ -8,26 +8,17 @@ Usage: python benchmarks/bench_enriched.py
 from __future__ import annotations
 
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from benchmarks.timing import best_of  # noqa: E402
 import reduced  # noqa: E402
 from carriage.frf import track_frf  # noqa: E402
 from validation.cases import Catalogue  # noqa: E402
 from reduced.convergence import reference  # noqa: E402
-
-
-def _best(fn, repeat=3):
-    best = np.inf
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t)
-    return best, out
 
 
 def main():
@@ -41,8 +32,8 @@ def main():
     }
     rows = []
     for name, make in makers.items():
-        tb, model = _best(make)
-        tf, _ = _best(lambda: track_frf(model, f, "body-centre", speed_kmh=200.0), repeat=1 if model.n > 50 else 3)
+        tb, model = best_of(make)
+        tf, _ = best_of(lambda: track_frf(model, f, "body-centre", speed_kmh=200.0), repeat=1 if model.n > 50 else 3)
         rows.append((name, model.n, tb, tf))
     base = rows[0]
     print(f"{'model':28s} {'DOF':>4s} {'build [s]':>10s} {'x modal':>8s} {'FRF [s]':>9s} {'x modal':>8s}")

@@ -11,19 +11,18 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import time
 
 import numpy as np
 from scipy import integrate
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
+from benchmarks.timing import best_of  # noqa: E402
 from carriage.comfort import wb_magnitude  # noqa: E402
-from carriage.frf import track_frf  # noqa: E402
-from validation.cases import Catalogue  # noqa: E402
-from carriage.frf import choose_method  # noqa: E402
+from carriage.frf import choose_method, track_frf  # noqa: E402
 from carriage.ride import spectral_ride  # noqa: E402
 from carriage.track import track_psd  # noqa: E402
+from validation.cases import Catalogue  # noqa: E402
 from validation.ride import parse_range  # noqa: E402
 
 
@@ -41,15 +40,6 @@ def per_speed(model, point, speeds_kmh, f, method):
         a[i] = np.sqrt(integrate.simpson(ga, x=w))
         n[i] = 6 * np.sqrt(integrate.simpson(ga * wb2, x=w))
     return a, n
-
-
-def best_of(fn, repeat):
-    times, out = [], None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
 
 
 def main(argv=None) -> int:

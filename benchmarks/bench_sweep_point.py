@@ -16,12 +16,12 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import time
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
+from benchmarks.timing import best_of  # noqa: E402
 import models  # noqa: E402
 import reduced  # noqa: E402
 from carriage import ride as ride_module  # noqa: E402
@@ -55,15 +55,6 @@ def ride_on(model, settings):
 def rel(a, b) -> float:
     return float(max(np.max(np.abs(a.comfort_index / b.comfort_index - 1)),
                      np.max(np.abs(a.rms_acceleration / b.rms_acceleration - 1))))
-
-
-def best_of(fn, repeat):
-    times, out = [], None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
 
 
 def timing(repeat: int) -> None:

@@ -18,7 +18,7 @@ import argparse
 import json
 import math
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.optimize import minimize
@@ -149,8 +149,6 @@ def _check(base, target, speeds, length_bounds, diameter_bounds, kz_bounds) -> V
             raise ValueError(f"{name} high = {hi:g} {unit} must be below {hi_max:g} {unit} (the supports stay between "
                              "the secondary suspensions)" if name == "--length-bounds" else
                              f"{name} high = {hi:g} {unit} must be below {hi_max:g} {unit}")
-    from dataclasses import replace
-
     v = replace(base, variant=Variant.ABB, modal_values="integrated")  # the bars are resized
     for l in length_bounds:  # the box's corners are valid designs (refused here, before any work, if not)
         for d in diameter_bounds:
