@@ -133,9 +133,16 @@ class TabulatedSpectrum:
         lines starting with # are skipped."""
         path = Path(path)
         try:
-            lines = path.read_text(encoding="utf-8").splitlines()
+            text = path.read_text(encoding="utf-8")
         except OSError as e:
             raise ValueError(f"track file {str(path)!r} cannot be read: {e.strerror}") from None
+        return cls.from_text(text, str(path))
+
+    @classmethod
+    def from_text(cls, text: str, name: str) -> "TabulatedSpectrum":
+        """The same from the CSV's text; ``name`` names it in messages (a file's path)."""
+        lines = text.splitlines()
+        path = name
         rows, first = [], True
         for i, line in enumerate(lines, 1):
             t = line.strip()
@@ -154,7 +161,7 @@ class TabulatedSpectrum:
         if not rows:
             raise ValueError(f"{path}: no rows of wavenumber [rad/m], PSD [m²/(rad/m)]")
         a = np.array(rows)
-        return cls(str(path), a[:, 0], a[:, 1])
+        return cls(name, a[:, 0], a[:, 1])
 
 
 SPECTRA = {"ore-b176-low": OREB176("low"), "ore-b176-high": OREB176("high")}

@@ -9,9 +9,7 @@ fails (ValueError, RuntimeError, numpy LinAlgError) gives rows carrying its mess
 from __future__ import annotations
 
 import math
-import os
 import re
-import tempfile
 import time
 from dataclasses import dataclass
 
@@ -86,12 +84,7 @@ def _spectrum(task: Task):
 
     if not task.track_csv:
         return track_spectrum(task.track)
-    with tempfile.TemporaryDirectory() as d:
-        path = os.path.join(d, "track.csv")
-        with open(path, "w", encoding="utf-8") as f:
-            f.write(task.track)
-        s = TabulatedSpectrum.from_csv(path)
-    return TabulatedSpectrum("track CSV", s.wavenumber, s.values)
+    return TabulatedSpectrum.from_text(task.track, "track CSV")
 
 
 def _linear_model(name: str, vehicle):
