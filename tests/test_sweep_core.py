@@ -135,6 +135,29 @@ def test_point_keys_stable_and_sensitive():
     assert k not in keys and len(keys) == len(changed)
 
 
+def test_code_version_covers_what_computes_a_point(tmp_path):
+    """An edit of the models or of the point's evaluation changes every key; an edit of the report
+    does not (a resumed sweep never mixes rows of two versions of the code that computed them)."""
+    import shutil
+    from pathlib import Path
+
+    from validation.sweep.spec import MODEL_SOURCES, code_version, source_hash
+
+    root = Path(__file__).resolve().parents[1]
+    for pkg in ("carriage", "reduced", "models", "validation"):
+        shutil.copytree(root / pkg, tmp_path / pkg, ignore=shutil.ignore_patterns("__pycache__"))
+    assert source_hash(tmp_path) == code_version()
+    for edited in ("validation/sweep/point.py", "validation/timedomain.py", "models/builder.py",
+                   "carriage/ride.py", "validation/sweep/report.py"):
+        f = tmp_path / edited
+        before = f.read_bytes()
+        f.write_bytes(before + b"\n# edited\n")
+        changed = source_hash(tmp_path) != code_version()
+        f.write_bytes(before)
+        assert changed == (edited != "validation/sweep/report.py"), edited
+    assert "validation/sweep/point.py" in MODEL_SOURCES
+
+
 # --- values against the library, computed independently ----------------------------------------
 def _direct(l):
     """The paper's design point built through carriage.parameters (not the vehicle file), its models,
@@ -171,6 +194,39 @@ def test_paper_design_points_equal_library(tmp_path):
         assert df[(df.bar_length == l) & (df.model == "full")].body_bending_rel_error.isna().all()
     # the paper's vehicle at 5.28 m: like-for-like full model body bending 1 near 10 Hz (models/__init__)
     assert 9.5 < df[(df.bar_length == 5.28) & (df.model == "full")].body_bending_hz.iloc[0] < 10.5
+
+
+def test_frf_norm_error_by_an_independent_route():
+    """frf_norm_rel_error against per-speed, per-frequency direct solves (not the sweep's modal
+    superposition with vectorised axle phases), with the norm written out here: the harness's FRF
+    measure, body-centre displacement on 2951 points over 0.5–30 Hz (docs/model.md §7.5). The two
+    routes' FRFs differ by round-off: 3e-12–2e-11 in norm for the reduced models, 8e-9–1.1e-8 for
+    the full model (its 274 state-space eigenvectors), so the errors can differ by ~1.1e-8 (measured
+    1.1e-8); the tolerance 5e-8 is far below what an acceleration FRF, another point, band or
+    reference, or a missing axle phase changes (1e-4 and more)."""
+    from carriage.frf import track_frf
+
+    speeds = (0.0, 100.0, 250.0)
+    l = 6.88
+    task = make_tasks([{"bar_length": l, "kz": 1e9, "K": 5.0}], default_vehicle_text(), "ore-b176-low",
+                      ("modal-1", "enriched", "full"), speeds)[0]
+    df = pd.DataFrame(evaluate(task))
+    v = paper_vehicle(kz=1e9, K=5.0).like_for_like().with_bar_length(l)
+    built = {"modal-1": reduced.build(v, 1, 1), "enriched": reduced.build(v, basis="enriched"),
+             "full": models.build_linear(v)}
+    f = np.linspace(0.5, 30.0, 2951)
+    for speed in speeds[1:]:
+        h = {k: track_frf(m, f, "body-centre", speed_kmh=speed, method="direct")["body-centre"]
+             for k, m in built.items()}
+        for name in ("modal-1", "enriched"):
+            expected = math.sqrt(np.sum(np.abs(h[name] - h["full"]) ** 2) / np.sum(np.abs(h["full"]) ** 2))
+            got = df[(df.model == name) & (df.speed_kmh == speed)].frf_norm_rel_error.item()
+            assert abs(got - expected) < 5e-8, (name, speed, got, expected)
+    assert df[df.model == "full"].frf_norm_rel_error.isna().all()
+    assert df[df.speed_kmh == 0.0].frf_norm_rel_error.isna().all()  # no track FRF at rest
+    # what the numbers say: the one-mode model misses the bars' coupling; the enriched basis does not
+    e = df[df.speed_kmh == 250.0].set_index("model").frf_norm_rel_error
+    assert e["enriched"] < 0.02 < e["modal-1"]
 
 
 def test_file_key_parameter_applies():

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from reduced.convergence import FRF_BAND_HZ, FRF_POINTS
+
 from .spec import build_vehicle, point_key
 
 MODEL_NAMES = ("modal-1", "modal-N", "enriched", "full", "full-time")
@@ -22,15 +24,21 @@ FAILURES = (ValueError, RuntimeError, np.linalg.LinAlgError, ArithmeticError)
 MODES_BELOW_HZ = 1000.0
 """Modes are computed (and labelled) below this frequency [Hz]; the bars' first bending lies
 between 120 and 250 Hz for the paper's bars."""
-FULL_TIME_RECORD_S = 5.0
-"""full-time: record [s] after FULL_TIME_DISCARD_S of start-up, at models.DEFAULT_STEP."""
-FULL_TIME_DISCARD_S = 5.0
+FULL_TIME_RECORD_S = 10.0
+"""full-time: record [s] (one period of the track realisation: its harmonics are 1/10 s apart),
+after FULL_TIME_DISCARD_S of start-up, at models.DEFAULT_STEP. Measured on the paper's vehicle
+(6.88 m bars): the record's comfort index is 0.095 % (120 km/h) and 0.026 % (200 km/h) from the
+spectral value, the harmonic sum's quadrature; with a 5 s record 0.42 % at 120 km/h."""
+FULL_TIME_DISCARD_S = 15.0
+"""The start-up left out [s]: the fade-in transient decays with the modes' time constants (bars'
+bounce 2.8 s); measured at 120 km/h, its share of the record's r.m.s. is 3e-5 after 15 s,
+0.9 % after 5 s."""
 _BAR_MODE = re.compile(r"^bars ")
 
 COLUMNS = {  # name -> unit (after the parameters' own columns)
     "point_key": "", "model": "", "speed_kmh": "km/h", "body_bending_hz": "Hz", "bar_bending_hz": "Hz", "bar_mode_hz": "Hz",
     "rms_acceleration": "m/s2", "comfort_index": "-", "bar_mass_kg": "kg", "body_bending_rel_error": "-",
-    "comfort_rel_error": "-", "seconds": "s", "error": "",
+    "comfort_rel_error": "-", "frf_norm_rel_error": "-", "seconds": "s", "error": "",
 }
 STRING_COLUMNS = ("point_key", "model", "error")
 
@@ -116,8 +124,26 @@ def _modes(model) -> tuple[float | None, float | None]:
     return body, bar
 
 
-def _model_values(name: str, vehicle, spectrum, speeds) -> list[dict]:
-    """Per speed: body_bending_hz, bar_mode_hz, rms_acceleration, comfort_index (error None)."""
+def _body_frf(lin, speeds) -> np.ndarray:
+    """(nv, FRF_POINTS) body-centre displacement FRF [m/m] to the track at each speed [km/h], on
+    the harness's FRF grid (reduced.convergence.frf_error: FRF_POINTS uniform over FRF_BAND_HZ);
+    NaN rows at V = 0. Modal superposition on the model's one eigen-decomposition: the wheelset
+    responses once, the axles' phases per speed."""
+    from carriage.frf import track_phases, wheelset_response
+
+    f = np.linspace(*FRF_BAND_HZ, FRF_POINTS)
+    w = 2 * np.pi * f
+    rows, _ = lin.output_rows("body-centre")
+    H = wheelset_response(lin, w, rows, method="modal")[:, 0, :]  # (nf, 4)
+    v = np.asarray(speeds, float)
+    out = np.einsum("fj,vfj->vf", H, track_phases(lin, w, v))
+    out[v <= 0] = np.nan
+    return out
+
+
+def _model_values(name: str, vehicle, spectrum, speeds) -> tuple[list[dict], np.ndarray | None]:
+    """Per speed: body_bending_hz, bar_mode_hz, rms_acceleration, comfort_index (error None);
+    and the body-centre FRF (:func:`_body_frf`; None for full-time)."""
     from carriage.ride import spectral_ride
 
     lin = _linear_model("full" if name == "full-time" else name, vehicle)
@@ -137,17 +163,26 @@ def _model_values(name: str, vehicle, spectrum, speeds) -> list[dict]:
             except FAILURES as e:
                 row.update(rms_acceleration=None, comfort_index=None, error=_message(e))
             out.append(row)
-        return out
+        return out, None
     r = spectral_ride(lin, "body-centre", np.asarray(speeds, float), track=spectrum)
     for i in range(len(speeds)):
         out.append({"body_bending_hz": body, "bar_mode_hz": bar, "error": None,
                     "rms_acceleration": float(r.rms_acceleration[i, 0]),
                     "comfort_index": float(r.comfort_index[i, 0])})
-    return out
+    return out, _body_frf(lin, speeds)
 
 
 def _message(e: BaseException) -> str:
     return f"{type(e).__name__}: {e}"
+
+
+def _frf_rel(h, ref) -> list:
+    """Per speed ‖h − ref‖₂ / ‖ref‖₂ (None at V = 0)."""
+    out = []
+    for a, b in zip(h, ref):
+        e = float(np.linalg.norm(a - b) / np.linalg.norm(b))
+        out.append(e if math.isfinite(e) else None)
+    return out
 
 
 def _rel(a, b):
@@ -160,6 +195,7 @@ def evaluate(task: Task) -> list[dict]:
     """The rows of one point: one per (model, speed) in the order of ``task.models``, ``task.speeds``."""
     t0 = time.perf_counter()
     per_model: dict[str, list[dict]] = {}
+    frf: dict[str, np.ndarray | None] = {}
     bar_mass = bar_bending = None
     try:
         vehicle = build_vehicle(task.vehicle_text, task.params, task.vehicle_source)
@@ -176,7 +212,7 @@ def evaluate(task: Task) -> list[dict]:
     for name in task.models:
         if fail is None:
             try:
-                per_model[name] = _model_values(name, vehicle, spectrum, task.speeds)
+                per_model[name], frf[name] = _model_values(name, vehicle, spectrum, task.speeds)
                 continue
             except FAILURES as e:
                 msg = _message(e)
@@ -188,6 +224,9 @@ def evaluate(task: Task) -> list[dict]:
     seconds = time.perf_counter() - t0
     rows = []
     for name in task.models:
+        h, h_full = frf.get(name), frf.get("full")
+        frf_err = (_frf_rel(h, h_full) if name != "full" and h is not None and h_full is not None
+                   else [None] * len(task.speeds))
         for i, v in enumerate(task.speeds):
             r = per_model[name][i]
             ref = full[i] if full is not None and name != "full" else None
@@ -200,6 +239,7 @@ def evaluate(task: Task) -> list[dict]:
                 "bar_mass_kg": bar_mass,
                 "body_bending_rel_error": None if ref is None else _rel(r["body_bending_hz"], ref["body_bending_hz"]),
                 "comfort_rel_error": None if ref is None else _rel(r["comfort_index"], ref["comfort_index"]),
+                "frf_norm_rel_error": frf_err[i],
                 "seconds": seconds, "error": r["error"],
             })
     return rows

@@ -387,19 +387,30 @@ def _canonical(obj) -> str:
     return json.dumps(enc(obj), sort_keys=True, separators=(",", ":"), ensure_ascii=False)
 
 
-@cache
-def code_version() -> str:
-    """sha256 (16 hex) of the .py sources of carriage/, reduced/ and models/ (paths and contents),
-    computed once per process: a change of the model code changes every point key."""
-    root = Path(__file__).resolve().parents[2]
+MODEL_SOURCES = ("carriage", "reduced", "models", "validation/sweep/point.py", "validation/sweep/spec.py",
+                 "validation/timedomain.py")
+"""What computes a point's rows (folders: their .py files), relative to the project root."""
+
+
+def source_hash(root) -> str:
+    """sha256 (16 hex) of the paths and contents of the :data:`MODEL_SOURCES` under ``root``."""
+    root = Path(root)
     h = hashlib.sha256()
-    for pkg in ("carriage", "reduced", "models"):
-        for f in sorted((root / pkg).rglob("*.py")):
-            h.update(str(f.relative_to(root)).encode())
+    for entry in MODEL_SOURCES:
+        path = root / entry
+        for f in sorted(path.rglob("*.py")) if path.is_dir() else [path]:
+            h.update(str(f.relative_to(root).as_posix()).encode())
             h.update(b"\0")
             h.update(f.read_bytes())
             h.update(b"\0")
     return h.hexdigest()[:16]
+
+
+@cache
+def code_version() -> str:
+    """:func:`source_hash` of this project, computed once per process: a change of the code that
+    computes a point (the models, the point's evaluation, the time-domain run) changes every key."""
+    return source_hash(Path(__file__).resolve().parents[2])
 
 
 CODE_VERSION = code_version()
@@ -415,4 +426,4 @@ def point_key(params: dict, vehicle_text: str, track: str, models, speeds, versi
 
 
 __all__ = ["Param", "Spec", "SPECIAL", "SAMPLES", "parse_param", "load_spec", "load_points_csv", "build_vehicle",
-           "check_points", "point_key", "code_version", "parameter_names", "check_name", "CODE_VERSION"]
+           "check_points", "point_key", "code_version", "source_hash", "MODEL_SOURCES", "parameter_names", "check_name", "CODE_VERSION"]
