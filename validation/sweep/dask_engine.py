@@ -11,10 +11,11 @@ Cluster. ``scheduler=None`` starts a ``distributed.LocalCluster`` of ``workers``
 this project: start them from the project root or with it on ``PYTHONPATH``). An unreachable
 scheduler is a ValueError after ``CONNECT_TIMEOUT_S``. Worker processes of the local cluster
 get one BLAS thread (``BLAS_ENV`` is set before they spawn: the models are small, and threaded
-BLAS on shared cores slows them down) and no statistical profiler (it samples the task thread
-every 10 ms, taking the GIL from it); Dask's default configuration gives
-``dask worker`` processes one BLAS thread, and ``DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False``
-in their environment turns their profiler off.
+BLAS on shared cores slows them down) and :data:`QUIET_CONFIG`: no statistical profiler (it
+samples the task thread every 10 ms, taking the GIL from it) and fewer periodic checks. Dask's
+default configuration gives ``dask worker`` processes one BLAS thread; the same settings reach
+them through their environment (docs/sweep.md: ``DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False``
+and the like).
 
 Chunks (the rule, when ``chunk`` is not given): a chunk of ``ceil(remaining / (4 workers))``
 points, so that there are at least ~4 chunks per worker and the last ones are small (the
@@ -136,9 +137,20 @@ def _check(tasks, workers, scheduler, chunk) -> list:
     return tasks
 
 
+QUIET_CONFIG = {
+    "distributed.worker.profile.enabled": False,  # samples the task thread every 10 ms
+    "distributed.admin.tick.interval": "1s",  # event-loop responsiveness check (default 20 ms)
+    "distributed.admin.system-monitor.interval": "5s",  # CPU/memory/network statistics (default 0.5 s)
+    "distributed.worker.memory.monitor-interval": "1s",  # memory limits (default 0.1 s)
+}
+"""The local cluster's settings that wake its event loops less often. Each wake of a worker's event
+loop takes the GIL from the thread computing a point: with Dask's defaults a worker's loop woke
+188 times a second during a sweep of 4 ms points, 81 times with these (cProfile of the loop)."""
+
+
 def local_cluster(n: int):
-    """A LocalCluster of ``n`` single-threaded worker processes with one BLAS thread each and no
-    statistical profiler (see the module docstring)."""
+    """A LocalCluster of ``n`` single-threaded worker processes with one BLAS thread each and the
+    :data:`QUIET_CONFIG` (see the module docstring)."""
     import dask
     from distributed import LocalCluster
 
@@ -148,10 +160,7 @@ def local_cluster(n: int):
     saved = {k: os.environ.get(k) for k in BLAS_ENV}
     os.environ.update(BLAS_ENV)
     try:
-        # no statistical profiler on the workers: sampling the task thread every 10 ms takes the
-        # GIL from it
-        with dask.config.set({"distributed.nanny.pre-spawn-environ": {**environ, **BLAS_ENV},
-                              "distributed.worker.profile.enabled": False}):
+        with dask.config.set({"distributed.nanny.pre-spawn-environ": {**environ, **BLAS_ENV}, **QUIET_CONFIG}):
             return LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
                                 silence_logs=logging.ERROR)
     finally:
