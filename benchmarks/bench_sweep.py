@@ -1,7 +1,7 @@
 """The distributed sweep engine: speed-up with workers, and its overhead on cheap points.
 
-1. Speed-up: the same sweep of 40 points of moderate cost (the enriched reduced model with a
-   bar length each, and its ride values at 12 speeds, ~0.2 s a point) on a local cluster of 1
+1. Speed-up: the same sweep of 100 points of moderate cost (the enriched reduced model with a
+   bar length each, and its ride values at 12 speeds, ~0.1 s a point) on a local cluster of 1
    and of 2 worker processes: sweep times (cluster already started, best of 2) and their ratio (target
    ≥ 1.7× on two free cores); the cluster start-up (with each worker's imports) is printed apart.
 2. Overhead: 1000 cheap points (the body bending frequency of the plain reduced model, ~4 ms;
@@ -17,7 +17,7 @@
    the first points' round trips, the last chunk's), printed in ms so that it can be scaled to
    another sweep size.
 
-Usage: python benchmarks/bench_sweep.py [--points N] [--cheap N] [--pairs N] [--skip-speedup]
+Usage: python benchmarks/bench_sweep.py [--points N] [--cheap N] [--pairs N] [--part 1|2]
 (one BLAS thread everywhere, set before numpy loads; on a machine whose cores are busy with
 other work the ratios are lower.)
 """
@@ -196,15 +196,17 @@ def speedup(n: int) -> None:
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--points", type=int, default=40, help="points of moderate cost (speed-up)")
+    ap.add_argument("--points", type=int, default=100, help="points of moderate cost (speed-up)")
     ap.add_argument("--cheap", type=int, default=1000, help="cheap points (overhead)")
     ap.add_argument("--pairs", type=int, default=9, help="interleaved engine / plain-loop pairs (overhead)")
-    ap.add_argument("--skip-speedup", action="store_true", help="only the overhead")
+    ap.add_argument("--part", type=int, choices=(1, 2), help="only part 1 (speed-up) or 2 (overhead)")
     args = ap.parse_args(argv)
     import numpy as np
 
-    if not args.skip_speedup:
+    if args.part != 2:
         speedup(args.points)
+    if args.part == 1:
+        return
     with tempfile.TemporaryDirectory() as tmp:
         r = overhead(args.cheap, args.pairs, Path(tmp))
         ew, ein, pw, pin = (np.array(c) for c in zip(*r["pairs"]))

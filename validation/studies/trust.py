@@ -50,20 +50,22 @@ def trust_study(ctx: Context) -> Result:
     rows_out, worst = [], {}
     for model in MODELS[:-1]:
         sub = ok[ok["model"] == model]
-        e_f, e_n = sub["body_bending_rel_error"].abs(), sub["comfort_rel_error"].abs()
-        worst[model] = {"body_bending": float(e_f.max()), "comfort": float(e_n.max())}
-        rows_out.append([model, len(sub["point_key"].unique()), round(100 * float(e_f.max()), 3),
-                         round(100 * float((e_f <= 0.005).mean()), 1), round(100 * float(e_n.max()), 3),
-                         round(100 * float((e_n <= 0.005).mean()), 1)])
+        e_f, e_h, e_n = (sub[c].abs() for c in ("body_bending_rel_error", "frf_norm_rel_error", "comfort_rel_error"))
+        worst[model] = {"body_bending": float(e_f.max()), "frf_norm": float(e_h.max()), "comfort": float(e_n.max())}
+        rows_out.append([model, len(sub["point_key"].unique()),
+                         *(v for e in (e_f, e_h, e_n) for v in (round(100 * float(e.max()), 3),
+                                                               round(100 * float((e <= 0.005).mean()), 1)))])
     res.tables.append(Table(
         f"Reduced models against the full model over {len(tasks)} bar designs, {', '.join(f'{s:g}' for s in SPEEDS_KMH)} "
         "km/h", ["model", "points", "worst body bending 1 error [%]", "within 0.5 % [% of rows]",
+                 "worst FRF norm error [%]", "within 0.5 % [% of rows]",
                  "worst comfort index error [%]", "within 0.5 % [% of rows]"], rows_out,
         note="Bar length and diameter around the vehicle's own bars (solid section: the mass follows d); the "
              "fastening is the vehicle's. python -m validation.sweep runs bigger sweeps."))
     res.data = {"points": grid(ctx), "models": list(MODELS), "speeds_kmh": list(SPEEDS_KMH), "worst": worst}
     for model, w in worst.items():
         res.findings.append(f"Over {len(tasks)} bar designs, {model}: body bending 1 within "
-                            f"{100 * w['body_bending']:.2f} %, comfort index within {100 * w['comfort']:.2f} % "
+                            f"{100 * w['body_bending']:.2f} %, FRF norm within {100 * w['frf_norm']:.2f} %, "
+                            f"comfort index within {100 * w['comfort']:.2f} % "
                             "of the full model.")
     return res

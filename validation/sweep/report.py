@@ -20,6 +20,11 @@ STYLE = ("body{font-family:sans-serif;max-width:1100px;margin:auto}figure{margin
          "img{max-width:100%}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:2px 6px}")
 
 
+def _legend_below(ax) -> None:
+    """The legend under the axes: over a scatter of sweep points it would hide some."""
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.18), ncol=4, fontsize="small", frameon=False)
+
+
 def _label(p: str) -> str:
     name, unit = maps.PARAMETERS.get(p, (p, "-"))
     return f"{name} [{unit}]"
@@ -47,7 +52,7 @@ def trust_figure(m: dict) -> bytes:
     ax.set_xlabel(_label(m["x"]))
     ax.set_ylabel(_label(m["y"]))
     ax.set_title(f"{m['model']} vs full model: {m['quantity']}, worst over speeds")
-    ax.legend(loc="best", fontsize="small")
+    _legend_below(ax)
     return png(fig)
 
 
@@ -62,12 +67,12 @@ def design_figure(d: dict) -> bytes:
             cs = ax.tricontourf(x, y, z, levels=12, cmap="viridis")
             fig.colorbar(cs, ax=ax, label=label)
         ax.scatter(x, y, c="k", s=6, label="sweep points")
-        _lines(ax, d["rule_boundary"], colors="w", linewidths=2.0, linestyles="--",
+        _lines(ax, d["rule_boundary"], colors="tab:red", linewidths=2.0, linestyles="--",
                label=f"bar bending = {d['rule_ratio']:g} × body bending")
         ax.set_xlabel(_label(d["x"]))
         ax.set_ylabel(_label(d["y"]))
         ax.set_title(f"full model: {label.split(' [')[0]}")
-        ax.legend(loc="best", fontsize="small")
+        _legend_below(ax)
     return png(fig)
 
 
