@@ -31,14 +31,14 @@ from carriage.ride import GRIDS, spectral_ride  # noqa: E402
 
 SPEEDS = np.linspace(10.0, 250.0, 25)
 POINT = "body-centre"
-REFERENCE = dict(points_per_width=192, points_per_period=96, max_step_hz=0.005, shared_eig=True, paired=False)
-CHECK = dict(points_per_width=384, points_per_period=192, max_step_hz=0.0025, shared_eig=True, paired=False)
+REFERENCE = dict(points_per_width=192, points_per_period=96, max_step_hz=0.005, paired=False)
+CHECK = dict(points_per_width=384, points_per_period=192, max_step_hz=0.0025, paired=False)
 CANDIDATES = {
     "default": GRIDS["default"],
-    "graded 24/12": dict(points_per_width=24, points_per_period=12, max_step_hz=0.04, shared_eig=True, paired=False),
-    "graded 12/6": dict(points_per_width=12, points_per_period=6, max_step_hz=0.08, shared_eig=True, paired=False),
-    "paired 24/12": dict(points_per_width=24, points_per_period=12, max_step_hz=0.04, shared_eig=True, paired=True),
-    "paired 16/8": dict(points_per_width=16, points_per_period=8, max_step_hz=0.06, shared_eig=True, paired=True),
+    "graded 24/12": dict(points_per_width=24, points_per_period=12, max_step_hz=0.04, paired=False),
+    "graded 12/6": dict(points_per_width=12, points_per_period=6, max_step_hz=0.08, paired=False),
+    "paired 24/12": dict(points_per_width=24, points_per_period=12, max_step_hz=0.04, paired=True),
+    "paired 16/8": dict(points_per_width=16, points_per_period=8, max_step_hz=0.06, paired=True),
     "fast": GRIDS["fast"],
 }
 

@@ -33,19 +33,14 @@ MAX_GRID = 2_000_000  # frequency points of one sweep
 
 
 # --- frequency grid ----------------------------------------------------------------------------
-def damped_peaks(model: LinearModel, band_hz, *, shared_eig: bool = False) -> list[tuple[float, float]]:
+def damped_peaks(model: LinearModel, band_hz) -> list[tuple[float, float]]:
     """(frequency [Hz], damping ratio) of the resonant modes (ζ < 0.5) within a factor 2 of
     the band; ValueError if one of them is undamped or unstable (ζ ≤ 1e-9), since its
-    response to a random track is unbounded.
-
-    shared_eig: take the eigenvalues from :meth:`LinearModel.eig` (the one eigen-decomposition
-    the modal FRF and damped modes use) instead of a separate ``eigvals`` of the state matrix.
-    The two agree to round-off (~1e-13 relative in the ride values), but not bit for bit, so
-    the default keeps the separate call that the harness's gate values were computed with;
-    :data:`GRIDS` ["fast"] shares it.
+    response to a random track is unbounded. The eigenvalues are :meth:`LinearModel.eig`'s:
+    the model's one eigen-decomposition, shared with the modal FRF and the damped modes.
     """
     f_lo, f_hi = band_hz
-    lam = model.eig()[0] if shared_eig else sla.eigvals(model.state_space().A)
+    lam = model.eig()[0]
     lam = lam[lam.imag > 0]
     out = []
     for f, z in zip(np.abs(lam) / (2 * np.pi), -lam.real / np.abs(lam)):
@@ -61,14 +56,13 @@ def damped_peaks(model: LinearModel, band_hz, *, shared_eig: bool = False) -> li
 
 
 GRIDS = {
-    "default": dict(points_per_width=48, points_per_period=24, max_step_hz=0.02, shared_eig=False, paired=False),
-    "fast": dict(points_per_width=12, points_per_period=12, max_step_hz=0.04, shared_eig=True, paired=True),
+    "default": dict(points_per_width=48, points_per_period=24, max_step_hz=0.02, paired=False),
+    "fast": dict(points_per_width=12, points_per_period=12, max_step_hz=0.04, paired=True),
 }
 """Named integration grids of :func:`spectral_ride` (keyword arguments of :func:`frequency_grid`).
 "default": what the harness and its gate use. "fast": for design-space sweeps, half the points
 (the wheelbase filter's period at the lowest speed in 12 steps, not 24; a peak's half-power
-width in 6), laid out piecewise uniform (:func:`_paired_grid`), and the model's one
-eigen-decomposition shared. Measured on the paper's three variants and three other bar
+width in 6), laid out piecewise uniform (:func:`_paired_grid`). Measured on the paper's three variants and three other bar
 designs, reduced and full models, body centre, 10–250 km/h: comfort index and r.m.s.
 acceleration within 5e-7 of a 4× finer grid than the default (the default itself: 3e-6), so
 within 1e-5 of the default (benchmarks/bench_sweep_point.py prints the study;
@@ -78,12 +72,12 @@ costs ~1e-5; half the points of the default, about half the time of a full-model
 
 def frequency_grid(model: LinearModel, band_hz, speeds_kmh, *, points_per_width: int = 48,
                    points_per_period: int = 24, max_step_hz: float = 0.02,
-                   shared_eig: bool = False, paired: bool = False) -> np.ndarray:
+                   paired: bool = False) -> np.ndarray:
     """Integration grid [Hz] over the band that resolves every feature of the integrand.
 
     Base: uniform, ``points_per_period`` points per period V_min/Δs of the wheelbase filter
     |Σ_j e^{iωs_j/V}|² at the lowest positive speed (Δs: axle spread), and at most
-    ``max_step_hz`` [Hz]. ``shared_eig``: see :func:`damped_peaks`. ``paired``: the
+    ``max_step_hz`` [Hz]. ``paired``: the
     piecewise-uniform layout of :func:`_paired_grid` instead of the graded one below.
     Peaks: around each damped mode near the band, ``points_per_width`` points per half-power
     width 2ζf at the peak, spacing growing as cosh until it meets the base spacing, which
@@ -103,7 +97,7 @@ def frequency_grid(model: LinearModel, band_hz, speeds_kmh, *, points_per_width:
     if vpos.size and spread > 0:
         df = min(df, vpos.min() / spread / points_per_period)
     if paired:
-        return _paired_grid(model, (f_lo, f_hi), df, 2.0 / points_per_width, shared_eig)
+        return _paired_grid(model, (f_lo, f_hi), df, 2.0 / points_per_width)
     n_base = math.ceil((f_hi - f_lo) / df) + 1  # float division: finite for any band (≤ MAX_FREQUENCY_HZ)
     if n_base > MAX_GRID:  # before allocating it
         raise ValueError(
@@ -113,7 +107,7 @@ def frequency_grid(model: LinearModel, band_hz, speeds_kmh, *, points_per_width:
     df = base[1] - base[0]
     keep = np.ones(base.size, dtype=bool)
     parts = []
-    for f, z in damped_peaks(model, (f_lo, f_hi), shared_eig=shared_eig):
+    for f, z in damped_peaks(model, (f_lo, f_hi)):
         # f + b sinh(s), b = ζf the half-width, uniform s with step ds: spacing b ds cosh(s),
         # width/ppw at the peak, growing smoothly until it meets the base spacing
         b, ds = z * f, 2.0 / points_per_width
@@ -136,7 +130,7 @@ def frequency_grid(model: LinearModel, band_hz, speeds_kmh, *, points_per_width:
     return g
 
 
-def _paired_grid(model: LinearModel, band_hz, df: float, ds: float, shared_eig: bool) -> np.ndarray:
+def _paired_grid(model: LinearModel, band_hz, df: float, ds: float) -> np.ndarray:
     """Piecewise-uniform grid [Hz]: the band cut into pairs of base steps (≤ df [Hz]); a pair
     near a peak is split into an even number of equal steps no larger than the graded grid's
     local spacing ds·√(b² + (f − f_p)²) (b = ζ f_p). Simpson's rule pairs consecutive steps
@@ -151,7 +145,7 @@ def _paired_grid(model: LinearModel, band_hz, df: float, ds: float, shared_eig: 
     step = (f_hi - f_lo) / (2 * n_pairs)
     start = f_lo + 2 * step * np.arange(n_pairs)
     halves = np.ones(n_pairs, dtype=np.int64)  # steps per pair / 2
-    for fp, z in damped_peaks(model, band_hz, shared_eig=shared_eig):
+    for fp, z in damped_peaks(model, band_hz):
         dist = np.maximum(0.0, np.abs(fp - (start + step)) - step)  # from the peak to the pair
         h = ds * np.sqrt((z * fp) ** 2 + dist**2)
         halves = np.maximum(halves, np.ceil(step / h).astype(np.int64))

@@ -68,23 +68,34 @@ def test_fast_grid_is_piecewise_uniform_in_pairs(paper_reduced):
     """Simpson pairs steps 0-1, 2-3, …: with the paired layout both steps of every pair are
     equal (the property that keeps it fourth-order), and the grid spans the band."""
     g = frequency_grid(paper_reduced, (0.5, 100.0), SPEEDS, points_per_width=12, points_per_period=12,
-                       max_step_hz=0.04, shared_eig=True, paired=True)
+                       max_step_hz=0.04, paired=True)
     h = np.diff(g)
     assert g[0] == 0.5 and g[-1] == 100.0 and h.size % 2 == 0 and np.all(h > 0)
     np.testing.assert_allclose(h[0::2], h[1::2], rtol=1e-9)
     assert h.max() <= (10 / 3.6) / np.ptp(paper_reduced.axle_offsets) / 12 * (1 + 1e-12)
 
 
-def test_default_unchanged_by_the_option():
-    """The default grid (and so every gate value) is what it was: its own eigvals call, which
-    on the full model differs from LinearModel.eig()'s eigenvalues in the last bits."""
+def test_grid_peaks_are_the_state_matrix_eigenvalues():
+    """damped_peaks takes the model's one eigen-decomposition (LinearModel.eig): its peaks are the
+    eigenvalues of the state matrix, computed here by scipy's eigvals alone, to round-off."""
     import models
+    import scipy.linalg as sla
 
-    m = models.build_linear(paper_vehicle("abb").like_for_like())
-    old = frequency_grid(m, (0.5, 100.0), SPEEDS, points_per_width=48, points_per_period=24,
-                         max_step_hz=0.02, shared_eig=False, paired=False)
-    assert np.array_equal(frequency_grid(m, (0.5, 100.0), SPEEDS), old)
-    assert np.array_equal(spectral_ride(m, "body-centre", SPEEDS).freq_hz, old)
+    from carriage.ride import damped_peaks
+
+    for variant in ("abb", "none"):
+        m = models.build_linear(paper_vehicle(variant).like_for_like())
+        lam = sla.eigvals(m.state_space().A)
+        lam = lam[(lam.imag > 0)]
+        f, z = np.abs(lam) / (2 * np.pi), -lam.real / np.abs(lam)
+        keep = (0.25 < f) & (f < 200.0) & (z < 0.5)
+        expected = sorted(zip(f[keep], z[keep]))
+        got = sorted(damped_peaks(m, (0.5, 100.0)))
+        assert len(got) == len(expected) > 10
+        # eig and eigvals round differently: the state matrix reaches |λ| = 6.8e5 rad/s (the
+        # axial modes), and its lowest modes are the most sensitive; measured up to 4.1e-9 in
+        # frequency and damping ratio (the bounce, 1.15 Hz), 1.3e-12 in the ride values
+        np.testing.assert_allclose(np.array(got), np.array(expected), rtol=2e-8, atol=0)
 
 
 def test_bad_grid_refused():

@@ -229,6 +229,29 @@ def test_frf_norm_error_by_an_independent_route():
     assert e["enriched"] < 0.02 < e["modal-1"]
 
 
+def test_one_state_space_decomposition_per_model_and_point(monkeypatch):
+    """A point's modes, FRF and ride values of a model share one eigen-decomposition of its state
+    matrix (LinearModel.eig): counted over every eig / eigvals of scipy and numpy."""
+    import scipy.linalg
+
+    calls = []
+
+    def counting(name, real):
+        def wrapper(a, *args, **kw):
+            calls.append((name, np.shape(a)))
+            return real(a, *args, **kw)
+        return wrapper
+
+    for mod, name in ((scipy.linalg, "eig"), (scipy.linalg, "eigvals"), (np.linalg, "eig"), (np.linalg, "eigvals")):
+        monkeypatch.setattr(mod, name, counting(f"{mod.__name__}.{name}", getattr(mod, name)))
+    task = make_tasks([{"bar_length": 6.88, "kz": 1e9, "K": 5.0}], default_vehicle_text(), "ore-b176-low",
+                      ("full",), (100.0, 200.0))[0]
+    rows = evaluate(task)
+    assert all(r["error"] is None for r in rows)
+    n = models.build_linear(build_vehicle(default_vehicle_text(), task.params)).n
+    assert calls == [("scipy.linalg.eig", (2 * n, 2 * n))], calls
+
+
 def test_file_key_parameter_applies():
     text = default_vehicle_text()
     v = build_vehicle(text, {"body.bending_stiffness": 2 * 3.158e9, "secondary.vertical_stiffness_per_bogie": 2.4e6})
