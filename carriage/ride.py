@@ -18,7 +18,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sla
 from scipy import integrate, signal
 
 from .atomic import write_csv
@@ -62,11 +61,11 @@ GRIDS = {
 """Named integration grids of :func:`spectral_ride` (keyword arguments of :func:`frequency_grid`).
 "default": what the harness and its gate use. "fast": for design-space sweeps, half the points
 (the wheelbase filter's period at the lowest speed in 12 steps, not 24; a peak's half-power
-width in 6), laid out piecewise uniform (:func:`_paired_grid`). Measured on the paper's three variants and three other bar
-designs, reduced and full models, body centre, 10–250 km/h: comfort index and r.m.s.
-acceleration within 5e-7 of a 4× finer grid than the default (the default itself: 3e-6), so
-within 1e-5 of the default (benchmarks/bench_sweep_point.py prints the study;
-tests/test_ride_fast.py holds these). A lone ζ = 0.001 peak (6 points per half-power width)
+width in 6), laid out piecewise uniform (:func:`_paired_grid`). Measured on the paper's three
+variants and three other bar designs, reduced and full models, body centre, 10–250 km/h:
+comfort index and r.m.s. acceleration within 5e-7 of a 4× finer grid than the default (the
+default itself: 3e-6), so within 1e-5 of the default (benchmarks/bench_sweep_point.py prints the
+study; tests/test_ride_fast.py holds these). A lone ζ = 0.001 peak (6 points per half-power width)
 costs ~1e-5; half the points of the default, about half the time of a full-model point."""
 
 
