@@ -36,7 +36,7 @@ ROOT = Path(__file__).resolve().parents[1]
 class Point:
     key: str
     bar_length: float  # [m]
-    fail: str = ""  # "row": evaluate returns an error row; "raise": evaluate raises
+    fail: str = ""  # "row": evaluate returns an error row; "raise": evaluate raises; "kill": kills its process
     sleep: float = 0.0  # extra cost [s]
     log: str = ""  # file to which each evaluation appends "key pid"
 
@@ -48,6 +48,9 @@ def evaluate(p: Point) -> list[dict]:
             f.write(f"{p.key} {os.getpid()}\n")
     if p.fail == "raise":
         raise ValueError(f"synthetic exception at {p.key}")
+    if p.fail == "kill":  # after p.sleep: time for the scheduler to queue the next chunk behind it
+        time.sleep(p.sleep)
+        os.kill(os.getpid(), signal.SIGKILL)
     if p.fail == "row":
         return [{"point_key": p.key, "error": "synthetic failure"}]
     if p.sleep:
@@ -290,6 +293,33 @@ def test_worker_killed_mid_sweep_loses_and_duplicates_nothing(tmp_path, allowed_
                                                           drop=("blas",))
     assert counts["computed"] == 40 and counts["failed"] == 0
     assert trap.key in store.done_keys()
+
+
+@pytest.mark.slow
+def test_a_point_that_kills_its_worker_is_the_only_failure(tmp_path):
+    """One point kills every worker that evaluates it. Dask (allowed-failures 0) gives up on the
+    chunk it is in and on any chunk queued behind it on the same worker; one worker, single-point
+    chunks and two in flight a worker make that certain. Each suspect is retried alone: only the
+    killer is recorded as failed, every other point equals the plain loop's, none is lost or
+    stored twice."""
+    from distributed import LocalCluster
+
+    tasks = points(12)
+    tasks[5] = Point("killer", 5.0, fail="kill", sleep=0.5)
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
+        cluster = LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None)
+    try:
+        store = PartStore(tmp_path / "parts")
+        counts = run_dask(tasks, evaluate, store, scheduler=cluster.scheduler_address, chunk=1, progress=False)
+    finally:
+        cluster.close()
+    keys_once(store, tasks)
+    rows = store.rows()
+    bad = [r for r in rows if r.get("error")]
+    assert [r["point_key"] for r in bad] == ["killer"] and "died evaluating this point alone" in bad[0]["error"]
+    assert as_set([r for r in rows if not r.get("error")], drop=("blas",)) == as_set(
+        serial([t for t in tasks if t.fail != "kill"]), drop=("blas",))
+    assert counts["computed"] == 12 and counts["failed"] == 1
 
 
 def replace_log(t: Point) -> Point:

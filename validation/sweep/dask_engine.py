@@ -27,9 +27,11 @@ soon as it completes (``as_completed``): an interruption loses at most the chunk
 
 Resilience. A worker that dies (killed, out of memory) loses its chunk; Dask reschedules it on
 another worker (``distributed.scheduler.allowed-failures`` times). When Dask gives up on a
-chunk (``KilledWorker``), the engine retries its points one per chunk, so that a point that
-kills its worker is isolated: it is recorded as failed (an "error" row) and the others are
-computed. Dask's task ``retries`` are not used: an exception in ``evaluate`` becomes that
+chunk (``KilledWorker``), its points become suspects: Dask blames every chunk that was on the
+dying worker, including one only queued there, so a suspect is retried alone, one point with
+nothing else of the sweep in flight. A suspect that completes is written as usual; one whose
+worker dies again while it is alone is the point that kills workers, and is recorded as failed
+(an "error" row). The others are computed. Dask's task ``retries`` are not used: an exception in ``evaluate`` becomes that
 point's error row on the worker, and any other failure of a chunk (e.g. ``evaluate`` not
 importable on the workers) would fail every chunk the same way, so it stops the sweep with a
 RuntimeError and nothing of that chunk is written (it stays to do). A point is written at most
@@ -229,8 +231,8 @@ def run_dask(tasks: Sequence[Any], evaluate: Callable[[Any], list[dict]], store,
     counts["workers"] = n_workers
     token = uuid.uuid4().hex[:8]
     pending = list(reversed(todo))  # popped from the end
-    singles: list = []  # points of chunks Dask gave up on, retried one per chunk
-    in_flight: dict = {}  # future -> (name, tasks)
+    suspects: list = []  # points of chunks Dask gave up on, each retried alone
+    in_flight: dict = {}  # future -> (name, tasks, retried alone)
     written: set[str] = set()
     cost = [0.0, 0]  # seconds, points measured on the workers
     serial = [0]
@@ -239,36 +241,36 @@ def run_dask(tasks: Sequence[Any], evaluate: Callable[[Any], list[dict]], store,
     bar.set_postfix(failed=0)
     futures = as_completed(loop=client.loop)
 
-    def submit() -> None:
-        if singles:
-            part = [singles.pop()]
-        else:
-            size = chunk or chunk_size(len(pending), n_workers, cost[0] / cost[1] if cost[1] else None)
-            part = [pending.pop() for _ in range(min(size, len(pending)))]
+    def submit(part: list, alone: bool) -> None:
         name = chunk_name([t.key for t in part])
         serial[0] += 1
         future = client.submit(evaluate_chunk, evaluate, part, key=f"sweep-{name}-{token}-{serial[0]}",
                                pure=False)
-        in_flight[future] = (name, part)
+        in_flight[future] = (name, part, alone)
         futures.add(future)
 
     def fill() -> None:
-        while (pending or singles) and len(in_flight) < IN_FLIGHT_PER_WORKER * n_workers:
-            submit()
+        if suspects:  # one at a time, once the sweep's other chunks are done
+            if not in_flight:
+                submit([suspects.pop()], alone=True)
+            return
+        while pending and len(in_flight) < IN_FLIGHT_PER_WORKER * n_workers:
+            size = chunk or chunk_size(len(pending), n_workers, cost[0] / cost[1] if cost[1] else None)
+            submit([pending.pop() for _ in range(min(size, len(pending)))], alone=False)
 
     try:
         fill()
         for future in futures:
-            name, part = in_flight.pop(future)
+            name, part, alone = in_flight.pop(future)
             try:
                 results = future.result()
             except KilledWorker as exc:
-                if len(part) > 1:
-                    singles.extend(reversed(part))
-                    results = []
-                else:
+                if alone:
                     results = [(part[0].key, [_error_row(part[0].key, f"the worker process died evaluating "
-                                                         f"this point ({exc})")], 0.0)]
+                                                         f"this point alone ({exc})")], 0.0)]
+                else:
+                    suspects.extend(reversed(part))
+                    results = []
             except Exception as exc:
                 raise RuntimeError(f"sweep chunk {name} failed on the cluster ({type(exc).__name__}: "
                                    f"{exc}); nothing of it was written") from exc
