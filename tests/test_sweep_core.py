@@ -201,7 +201,7 @@ def test_frf_norm_error_by_an_independent_route():
     superposition with vectorised axle phases), with the norm written out here: the harness's FRF
     measure, body-centre displacement on 2951 points over 0.5–30 Hz (docs/model.md §7.5). The two
     routes' FRFs differ by round-off: 3e-12–2e-11 in norm for the reduced models, 8e-9–1.1e-8 for
-    the full model (its 274 state-space eigenvectors), so the errors can differ by ~1.1e-8 (measured
+    the full model (its 278 state-space eigenvectors), so the errors can differ by ~1.1e-8 (measured
     1.1e-8); the tolerance 5e-8 is far below what an acceleration FRF, another point, band or
     reference, or a missing axle phase changes (1e-4 and more)."""
     from carriage.frf import track_frf
