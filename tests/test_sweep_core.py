@@ -130,6 +130,7 @@ def test_point_keys_stable_and_sensitive():
         {"models": ("modal-1",)},
         {"speeds": (100.0, 250.0)},
         {"version": "v2"},
+        {"grid": "fast"},
     ]
     keys = {point_key(**{**base, **c}) for c in changed}
     assert k not in keys and len(keys) == len(changed)
@@ -250,6 +251,27 @@ def test_one_state_space_decomposition_per_model_and_point(monkeypatch):
     assert all(r["error"] is None for r in rows)
     n = models.build_linear(build_vehicle(default_vehicle_text(), task.params)).n
     assert calls == [("scipy.linalg.eig", (2 * n, 2 * n))], calls
+
+
+def test_fast_grid_rows_within_its_stated_accuracy(tmp_path, capsys):
+    """--grid fast: the rows of the same points within 1e-5 of the default grid's (GRIDS' stated
+    accuracy; measured 1.9e-6 here), bending frequencies identical, other keys; a bad name and a
+    folder of the other grid refused."""
+    pts = [{"bar_length": l, "kz": 1e9, "K": 5.0} for l in (5.28, 8.48)]
+    args = (pts, default_vehicle_text(), "ore-b176-low", ("modal-1", "full"), (100.0, 250.0))
+    default = pd.DataFrame([r for t in make_tasks(*args) for r in evaluate(t)])
+    fast_tasks = make_tasks(*args, grid="fast")
+    fast = pd.DataFrame([r for t in fast_tasks for r in evaluate(t)])
+    assert not set(default.point_key) & set(fast.point_key)
+    assert np.array_equal(default.body_bending_hz, fast.body_bending_hz)
+    for col in ("comfort_index", "rms_acceleration"):
+        np.testing.assert_allclose(fast[col], default[col], rtol=1e-5, atol=0)
+        assert not np.array_equal(fast[col], default[col])  # another grid indeed
+    with pytest.raises(ValueError, match="--grid = 'coarse' must be one of default, fast"):
+        make_tasks(*args, grid="coarse")
+    out = tmp_path / "out"
+    assert cli.cli(_args(out)) == 0
+    _refused(capsys, _args(out, "--grid", "fast"), "another sweep", "grid")
 
 
 def test_file_key_parameter_applies():

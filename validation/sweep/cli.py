@@ -3,7 +3,7 @@
     python -m validation.sweep [--vehicle FILE] [--track NAME|FILE]
         (--spec FILE | --param NAME=LO:HI[:N][:log] ... | --points CSV)
         [--sample grid|sobol|halton|lhs --n N --seed S]
-        --models modal-1,enriched,full --speeds 50:250:50 --out DIR [--csv]
+        --models modal-1,enriched,full --speeds 50:250:50 [--grid default|fast] --out DIR [--csv]
         [--workers N | --scheduler ADDRESS | --serial] [--chunk N]
 
 Every argument, and the vehicle of every point, is checked before any work (exit 2 naming what
@@ -21,6 +21,7 @@ from pathlib import Path
 
 from carriage.cli import add_track_argument, positive_int, run
 from carriage.limits import MAX_SPEED_KMH
+from carriage.ride import GRIDS
 from carriage.track import track_spectrum
 from carriage.validate import array
 
@@ -49,6 +50,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--models", default="modal-1,enriched,full",
                    help="comma-separated: modal-1, modal-N, enriched, full, full-time (default modal-1,enriched,full)")
     p.add_argument("--speeds", default="50:250:50", metavar="START:STOP:STEP", help="km/h (default 50:250:50)")
+    p.add_argument("--grid", default="default", choices=tuple(GRIDS),
+                   help="spectral ride's integration grid: default (the harness's) or fast (half the points, "
+                        "within 1e-5 of it; carriage.ride.GRIDS)")
     p.add_argument("--out", required=True, metavar="DIR", help="results folder (a rerun resumes it)")
     p.add_argument("--csv", action="store_true", help="also write DIR/results.csv")
     g = p.add_mutually_exclusive_group()
@@ -114,12 +118,14 @@ def prepare(args):
     spec = _spec(args)
     points = spec.points()
     check_points(points, vehicle_text, source)
-    tasks = make_tasks(points, vehicle_text, track, models, speeds, track_csv=track_csv, vehicle_source=source)
+    tasks = make_tasks(points, vehicle_text, track, models, speeds, track_csv=track_csv, vehicle_source=source,
+                       grid=args.grid)
     manifest = {
         "parameters": list(spec.names), "spec": spec.describe(),
         "vehicle_source": source, "vehicle_sha256": hashlib.sha256(vehicle_text.encode()).hexdigest(),
         "track": spectrum.name if not track_csv else "csv:" + hashlib.sha256(track.encode()).hexdigest(),
-        "models": list(models), "speeds_kmh": [float(s) for s in speeds], "code_version": code_version(),
+        "models": list(models), "speeds_kmh": [float(s) for s in speeds], "grid": args.grid,
+        "code_version": code_version(),
         "points": len(tasks),
     }
     store = Store.open(args.out, manifest)

@@ -66,8 +66,8 @@ def check_models(text) -> tuple[str, ...]:
 @dataclass(frozen=True)
 class Task:
     """One point to evaluate: its key, parameter values, the vehicle file's text (and its name for
-    messages), the track (a spectrum's name, or a CSV file's text with ``track_csv``), the models
-    and the speeds [km/h]."""
+    messages), the track (a spectrum's name, or a CSV file's text with ``track_csv``), the models,
+    the speeds [km/h] and the spectral ride's grid."""
 
     key: str
     params: dict
@@ -77,14 +77,20 @@ class Task:
     speeds: tuple[float, ...]
     track_csv: bool = False
     vehicle_source: str = "vehicle file"
+    grid: str = "default"
 
 
 def make_tasks(points, vehicle_text, track, models, speeds, *, track_csv=False,
-               vehicle_source="vehicle file") -> list[Task]:
-    """A :class:`Task` per point (dict name -> value), keyed by :func:`point_key`."""
+               vehicle_source="vehicle file", grid="default") -> list[Task]:
+    """A :class:`Task` per point (dict name -> value), keyed by :func:`point_key`; ``grid``: the
+    spectral ride's integration grid (carriage.ride.GRIDS)."""
+    from carriage.ride import GRIDS
+
+    if grid not in GRIDS:
+        raise ValueError(f"--grid = {grid!r} must be one of {', '.join(GRIDS)}")
     models, speeds = tuple(models), tuple(float(s) for s in speeds)
-    return [Task(point_key(p, vehicle_text, track, models, speeds), dict(p), vehicle_text, track, models,
-                 speeds, track_csv, vehicle_source) for p in points]
+    return [Task(point_key(p, vehicle_text, track, models, speeds, grid=grid), dict(p), vehicle_text, track,
+                 models, speeds, track_csv, vehicle_source, grid) for p in points]
 
 
 def _spectrum(task: Task):
@@ -141,7 +147,7 @@ def _body_frf(lin, speeds) -> np.ndarray:
     return out
 
 
-def _model_values(name: str, vehicle, spectrum, speeds) -> tuple[list[dict], np.ndarray | None]:
+def _model_values(name: str, vehicle, spectrum, speeds, grid: str = "default") -> tuple[list[dict], np.ndarray | None]:
     """Per speed: body_bending_hz, bar_mode_hz, rms_acceleration, comfort_index (error None);
     and the body-centre FRF (:func:`_body_frf`; None for full-time)."""
     from carriage.ride import spectral_ride
@@ -164,7 +170,7 @@ def _model_values(name: str, vehicle, spectrum, speeds) -> tuple[list[dict], np.
                 row.update(rms_acceleration=None, comfort_index=None, error=_message(e))
             out.append(row)
         return out, None
-    r = spectral_ride(lin, "body-centre", np.asarray(speeds, float), track=spectrum)
+    r = spectral_ride(lin, "body-centre", np.asarray(speeds, float), track=spectrum, grid=grid)
     for i in range(len(speeds)):
         out.append({"body_bending_hz": body, "bar_mode_hz": bar, "error": None,
                     "rms_acceleration": float(r.rms_acceleration[i, 0]),
@@ -212,7 +218,7 @@ def evaluate(task: Task) -> list[dict]:
     for name in task.models:
         if fail is None:
             try:
-                per_model[name], frf[name] = _model_values(name, vehicle, spectrum, task.speeds)
+                per_model[name], frf[name] = _model_values(name, vehicle, spectrum, task.speeds, task.grid)
                 continue
             except FAILURES as e:
                 msg = _message(e)

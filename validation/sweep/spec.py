@@ -416,12 +416,13 @@ def code_version() -> str:
 CODE_VERSION = code_version()
 
 
-def point_key(params: dict, vehicle_text: str, track: str, models, speeds, version: str | None = None) -> str:
+def point_key(params: dict, vehicle_text: str, track: str, models, speeds, version: str | None = None,
+              grid: str = "default") -> str:
     """sha256 (16 hex) of the canonical JSON of the point's parameters, the vehicle file's text, the
-    track (name or CSV text), the models and speeds [km/h], and the code version."""
+    track (name or CSV text), the models and speeds [km/h], the code version and the ride grid."""
     doc = {"params": {k: float(v) for k, v in params.items()}, "vehicle": vehicle_text, "track": track,
            "models": list(models), "speeds": [float(s) for s in speeds],
-           "code": code_version() if version is None else version}
+           "code": code_version() if version is None else version, "grid": grid}
     return hashlib.sha256(_canonical(doc).encode("utf-8")).hexdigest()[:16]
 
 

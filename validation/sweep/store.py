@@ -20,7 +20,7 @@ from carriage.atomic import write_bytes, write_json
 
 from .point import COLUMNS, STRING_COLUMNS
 
-IDENTITY = ("parameters", "spec", "vehicle_sha256", "track", "models", "speeds_kmh", "code_version")
+IDENTITY = ("parameters", "spec", "vehicle_sha256", "track", "models", "speeds_kmh", "grid", "code_version")
 """sweep.json entries that must agree for a rerun into the same folder."""
 
 
