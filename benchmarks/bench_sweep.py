@@ -172,13 +172,6 @@ def overhead(n: int, pairs: int, folder: Path) -> dict:
     return {"pairs": out, "start_up_s": t_up}
 
 
-def _quartiles(x):
-    import numpy as np
-
-    q1, q2, q3 = np.percentile(x, [25, 50, 75])
-    return q1, q2, q3
-
-
 def speedup(n: int) -> None:
     """Part 1: the same sweep on 1 and on 2 workers."""
     with tempfile.TemporaryDirectory() as tmp:
@@ -211,7 +204,7 @@ def main(argv=None):
         r = overhead(args.cheap, args.pairs, Path(tmp))
         ew, ein, pw, pin = (np.array(c) for c in zip(*r["pairs"]))
         total = ew / pw - 1
-        q1, q2, q3 = _quartiles(total)
+        q1, q2, q3 = np.percentile(total, [25, 50, 75])
         print(f"2. overhead, {args.cheap} cheap points ({np.median(pin) / args.cheap * 1e3:.1f} ms a point in a clean "
               f"process), {args.pairs} interleaved pairs:")
         print(f"   plain loop (clean process)  median {np.median(pw):6.3f} s   (range {pw.min():.3f}–{pw.max():.3f})")

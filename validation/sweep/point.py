@@ -147,9 +147,10 @@ def _body_frf(lin, speeds) -> np.ndarray:
     return out
 
 
-def _model_values(name: str, vehicle, spectrum, speeds, grid: str = "default") -> tuple[list[dict], np.ndarray | None]:
+def _model_values(name: str, vehicle, spectrum, speeds, grid: str = "default",
+                  frf: bool = True) -> tuple[list[dict], np.ndarray | None]:
     """Per speed: body_bending_hz, bar_mode_hz, rms_acceleration, comfort_index (error None);
-    and the body-centre FRF (:func:`_body_frf`; None for full-time)."""
+    and, with ``frf``, the body-centre FRF (:func:`_body_frf`; None for full-time or without)."""
     from carriage.ride import spectral_ride
 
     lin = _linear_model("full" if name == "full-time" else name, vehicle)
@@ -175,7 +176,7 @@ def _model_values(name: str, vehicle, spectrum, speeds, grid: str = "default") -
         out.append({"body_bending_hz": body, "bar_mode_hz": bar, "error": None,
                     "rms_acceleration": float(r.rms_acceleration[i, 0]),
                     "comfort_index": float(r.comfort_index[i, 0])})
-    return out, _body_frf(lin, speeds)
+    return out, _body_frf(lin, speeds) if frf else None
 
 
 def _message(e: BaseException) -> str:
@@ -202,6 +203,8 @@ def evaluate(task: Task) -> list[dict]:
     t0 = time.perf_counter()
     per_model: dict[str, list[dict]] = {}
     frf: dict[str, np.ndarray | None] = {}
+    # the FRF serves only a reduced model's comparison with full
+    need_frf = "full" in task.models and any(m not in ("full", "full-time") for m in task.models)
     bar_mass = bar_bending = None
     try:
         vehicle = build_vehicle(task.vehicle_text, task.params, task.vehicle_source)
@@ -218,7 +221,8 @@ def evaluate(task: Task) -> list[dict]:
     for name in task.models:
         if fail is None:
             try:
-                per_model[name], frf[name] = _model_values(name, vehicle, spectrum, task.speeds, task.grid)
+                per_model[name], frf[name] = _model_values(name, vehicle, spectrum, task.speeds, task.grid,
+                                                           frf=need_frf)
                 continue
             except FAILURES as e:
                 msg = _message(e)
