@@ -17,8 +17,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from benchmarks.timing import best_of  # noqa: E402
 import reduced  # noqa: E402
 from carriage.frf import track_frf  # noqa: E402
-from validation.cases import Catalogue  # noqa: E402
-from reduced.convergence import reference  # noqa: E402
+from validation.catalogue import Catalogue  # noqa: E402
+from validation.registry import FE, build  # noqa: E402
 
 
 def main():
@@ -28,7 +28,7 @@ def main():
     makers = {
         "modal (paper, 1+1 modes)": lambda: reduced.build(v),
         "enriched (default)": lambda: reduced.build(v, basis="enriched"),
-        "FE reference": lambda: (reference.cache_clear(), reference(v))[1],
+        "FE reference": lambda: build(FE, v),
     }
     rows = []
     for name, make in makers.items():

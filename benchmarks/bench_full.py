@@ -47,7 +47,7 @@ import models  # noqa: E402
 import reduced  # noqa: E402
 from carriage.frf import as_omega, track_frf, wheelset_response  # noqa: E402
 from carriage.modes import damped_modes  # noqa: E402
-from validation.cases import Catalogue  # noqa: E402
+from validation.catalogue import Catalogue  # noqa: E402
 
 CAT = Catalogue.from_files(ARGS.vehicle if ARGS is not None else None)
 

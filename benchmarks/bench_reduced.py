@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import reduced  # noqa: E402
 from carriage.frf import track_phases, wheelset_response  # noqa: E402
-from validation.cases import Catalogue  # noqa: E402
+from validation.catalogue import Catalogue  # noqa: E402
 
 from carriage.linear import POINTS  # noqa: E402
 

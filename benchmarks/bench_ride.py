@@ -22,7 +22,7 @@ from carriage.comfort import wb_magnitude  # noqa: E402
 from carriage.frf import choose_method, track_frf  # noqa: E402
 from carriage.ride import spectral_ride  # noqa: E402
 from carriage.track import track_psd  # noqa: E402
-from validation.cases import Catalogue  # noqa: E402
+from validation.catalogue import Catalogue  # noqa: E402
 from validation.ride import parse_range  # noqa: E402
 
 

@@ -14,7 +14,7 @@ import tempfile
 from pathlib import Path
 
 
-def _umask() -> int:
+def umask() -> int:
     """The process's current umask (read without changing it where /proc tells it)."""
     try:
         with open("/proc/self/status", encoding="ascii") as f:
@@ -34,7 +34,7 @@ def write_bytes(path, data: bytes) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
-        os.chmod(tmp, 0o666 & ~_umask())
+        os.chmod(tmp, 0o666 & ~umask())
         with os.fdopen(fd, "wb") as f:
             f.write(data)
             f.flush()
@@ -53,9 +53,14 @@ def write_text(path, text: str) -> Path:
     return write_bytes(path, text.encode("utf-8"))
 
 
+def json_bytes(obj) -> bytes:
+    """Strict JSON (NaN/inf rejected), indented, UTF-8, with a final newline."""
+    return (json.dumps(obj, indent=1, allow_nan=False) + "\n").encode("utf-8")
+
+
 def write_json(path, obj) -> Path:
     """JSON with NaN/inf rejected (results.json must be strict JSON)."""
-    return write_text(path, json.dumps(obj, indent=1, allow_nan=False) + "\n")
+    return write_bytes(path, json_bytes(obj))
 
 
 def write_csv(path, header, rows) -> Path:

@@ -20,7 +20,8 @@ RowMap = Callable[..., np.ndarray]
 """``rows(x, order=0)``: positions x (m,) [m] to output rows (m, n): row @ q is the vertical
 displacement [m] (order 0), the slope [rad] (1) or the curvature [1/m] (2) of the beam at x.
 A model states in :attr:`LinearModel.row_order` the highest order its maps take; a map of
-order 0 only is called as ``rows(x)``."""
+order 0 only is called as ``rows(x)``. Builders give picklable objects (data with a
+``__call__``), not closures, so that a model can be pickled."""
 
 ROW_QUANTITIES = ("displacement", "slope", "curvature")  # by derivative order
 
@@ -144,6 +145,14 @@ class LinearModel:
         if self.row_order not in (0, 1, 2):
             raise ValueError(f"row_order = {self.row_order!r} must be 0, 1 or 2")
 
+    def __getstate__(self):
+        """Pickled without the computed state space and eigen-decomposition (recomputed, to the
+        same bits, on first use): every field is data, so a model can be cached or shipped."""
+        return {**self.__dict__, "_cache": {}}
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+
     @property
     def n(self) -> int:
         return self.M.shape[0]
@@ -207,24 +216,35 @@ class LinearModel:
         rows = self.body_rows if where == "body" else self.bar_rows
         return rows(np.array([x]))[0], label
 
-    # --- state space ----------------------------------------------------------------------
+    # --- computed once per model --------------------------------------------------------------
+    def memo(self, key, compute: Callable[[], object]):
+        """``compute()`` the first time ``key`` is asked for, the same object afterwards: what
+        depends only on the model (its state space, eigen-solutions, modes) is computed once."""
+        if key not in self._cache:
+            self._cache[key] = compute()
+        return self._cache[key]
+
     def state_space(self) -> "StateSpace":
         """ẋ = A x + B u with x = [q, q̇] (2n) and u = [z, ż] (8): the wheelset displacements [m]
         and velocities [m/s]. Computed once per model; every time and frequency analysis uses it."""
-        if "ss" not in self._cache:
+        def compute():
             n = self.n
             MiK, MiC = np.linalg.solve(self.M, self.K), np.linalg.solve(self.M, self.C)
             A = np.block([[np.zeros((n, n)), np.eye(n)], [-MiK, -MiC]])
             B = np.vstack([np.zeros((n, 8)), np.linalg.solve(self.M, np.hstack([self.R, self.P]))])
-            self._cache["ss"] = StateSpace(A, B, n)
-        return self._cache["ss"]
+            return StateSpace(A, B, n)
+
+        return self.memo("ss", compute)
 
     def eig(self) -> tuple[np.ndarray, np.ndarray]:
         """Eigenvalues λ (2n,) [rad/s] and eigenvectors (2n, 2n) of the state matrix A, computed
         once per model and shared by damped modes, the modal FRF and the ride grid."""
-        if "eig" not in self._cache:
-            self._cache["eig"] = sla.eig(self.state_space().A)
-        return self._cache["eig"]
+        return self.memo("eig", lambda: sla.eig(self.state_space().A))
+
+    def eigh(self) -> tuple[np.ndarray, np.ndarray]:
+        """ω² (n,) [rad²/s²] ascending and the mass-normalised eigenvectors (n, n) of K φ = ω² M φ,
+        computed once per model (the undamped modes)."""
+        return self.memo("eigh", lambda: sla.eigh(self.K, self.M))
 
     def undamped(self) -> "LinearModel":
         """The same model without damping: C = 0 and P = 0 (the track's velocity input is

@@ -12,7 +12,6 @@ from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
-import scipy.linalg as sla
 
 from .beam import FreeFreeModes
 from .linear import LinearModel
@@ -60,15 +59,20 @@ class Modes:
 
 def undamped_modes(model: LinearModel, below_hz: float | None = None) -> Modes:
     """Solutions of K φ = ω² M φ, sorted by frequency; only those below ``below_hz`` [Hz]
-    when given (labelling the hundreds of high modes of a fine mesh costs seconds)."""
+    when given (labelling the hundreds of high modes of a fine mesh costs seconds). Computed
+    once per model and ``below_hz`` (:meth:`LinearModel.memo`)."""
     if below_hz is not None:
         below_hz = positive("below_hz", below_hz, "Hz")
-    w2, phi = sla.eigh(model.K, model.M)
-    freq = np.sqrt(np.clip(w2, 0.0, None)) / (2 * np.pi)
-    if below_hz is not None:
-        k = int(np.searchsorted(freq, below_hz))
-        freq, phi = freq[:k], phi[:, :k]
-    return _finish(model, freq, np.zeros_like(freq), phi)
+
+    def compute():
+        w2, phi = model.eigh()
+        freq = np.sqrt(np.clip(w2, 0.0, None)) / (2 * np.pi)
+        if below_hz is not None:
+            k = int(np.searchsorted(freq, below_hz))
+            freq, phi = freq[:k], phi[:, :k]
+        return _finish(model, freq, np.zeros_like(freq), phi)
+
+    return model.memo(("undamped modes", below_hz), compute)
 
 
 def damped_modes(model: LinearModel) -> Modes:

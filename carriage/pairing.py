@@ -64,6 +64,28 @@ class Pair:
         return self.freq_a / self.freq_b - 1.0
 
 
+def assign_modes(model_a: LinearModel, modes_a: Modes, model_b: LinearModel, modes_b: Modes, *, below_hz: float,
+                 margin: float = 1.5) -> list[Pair]:
+    """The assignment of modes of A to the modes of B below ``below_hz`` that maximises the total
+    MAC (Hungarian method), candidates of A below margin·below_hz, whatever the MAC of each pair
+    (:func:`pair_modes` keeps the pairs that are the same physical mode). Labels are B's; sorted
+    by B's frequency."""
+    if not below_hz > 0:
+        raise ValueError(f"below_hz = {below_hz!r} must be > 0 Hz")
+    bars = model_a.has_bars and model_b.has_bars
+    ia = np.flatnonzero(modes_a.frequency_hz < margin * below_hz)
+    ib = np.flatnonzero(modes_b.frequency_hz < below_hz)
+    if ia.size == 0 or ib.size == 0:
+        return []
+    A = observation_rows(model_a, bars) @ modes_a.shapes[:, ia]
+    B = observation_rows(model_b, bars) @ modes_b.shapes[:, ib]
+    mac = mac_matrix(A, B)
+    r, c = linear_sum_assignment(-mac)
+    pairs = [Pair(int(ia[a]), int(ib[b]), float(mac[a, b]), modes_b.labels[ib[b]],
+                  float(modes_a.frequency_hz[ia[a]]), float(modes_b.frequency_hz[ib[b]])) for a, b in zip(r, c)]
+    return sorted(pairs, key=lambda p: p.freq_b)
+
+
 def pair_modes(
     model_a: LinearModel,
     modes_a: Modes,
@@ -77,29 +99,13 @@ def pair_modes(
     """Pair the modes of B below ``below_hz`` with modes of A, by MAC.
 
     Candidates of A lie below margin·below_hz; the assignment maximises total MAC
-    (Hungarian method), and a pair is kept only with MAC ≥ ``min_mac``. Labels are B's.
-    Returned sorted by B's frequency.
+    (Hungarian method, :func:`assign_modes`), and a pair is kept only with MAC ≥ ``min_mac``.
+    Labels are B's. Returned sorted by B's frequency.
     """
     if not 0.0 < min_mac <= 1.0:
         raise ValueError(f"min_mac = {min_mac!r} must be in (0, 1]")
-    if not below_hz > 0:
-        raise ValueError(f"below_hz = {below_hz!r} must be > 0 Hz")
-    bars = model_a.has_bars and model_b.has_bars
-    ia = np.flatnonzero(modes_a.frequency_hz < margin * below_hz)
-    ib = np.flatnonzero(modes_b.frequency_hz < below_hz)
-    if ia.size == 0 or ib.size == 0:
-        return []
-    A = observation_rows(model_a, bars) @ modes_a.shapes[:, ia]
-    B = observation_rows(model_b, bars) @ modes_b.shapes[:, ib]
-    mac = mac_matrix(A, B)
-    r, c = linear_sum_assignment(-mac)
-    pairs = [
-        Pair(int(ia[a]), int(ib[b]), float(mac[a, b]), modes_b.labels[ib[b]],
-             float(modes_a.frequency_hz[ia[a]]), float(modes_b.frequency_hz[ib[b]]))
-        for a, b in zip(r, c)
-        if mac[a, b] >= min_mac
-    ]
-    return sorted(pairs, key=lambda p: p.freq_b)
+    return [p for p in assign_modes(model_a, modes_a, model_b, modes_b, below_hz=below_hz, margin=margin)
+            if p.mac >= min_mac]
 
 
 def unpaired(pairs: list[Pair], modes_b: Modes, below_hz: float) -> list[int]:

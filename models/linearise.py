@@ -17,7 +17,7 @@ from carriage.parameters import Variant, Vehicle
 
 from .builder import FullSystem, axle_offsets, build_system
 from .console import quiet_stdout
-from .shape import vertical_rows
+from .shape import HermiteRows
 
 # Static solve with gravity: the weights are O(1e5) N; the residual's round-off floor is
 # set by the body's axial force EA·(|r'| − 1) with EA = 1e13 N, about 0.4 N. An absolute
@@ -111,17 +111,8 @@ def linearise(fs: FullSystem) -> LinearModel:
         return out
 
     n = free.size
-    body_local = local(fs.body_q)
-
-    def body_rows(xc, order=0):  # displacement, slope, curvature (LinearModel.beam_rows)
-        return vertical_rows(fs.body_x, body_local, n, xc, name="body position xc", order=order)
-
-    bar_rows = None
-    if fs.bar_q is not None:
-        bar_local = local(fs.bar_q)
-
-        def bar_rows(x, order=0):
-            return vertical_rows(fs.bar_x, bar_local, n, x, name="bar position x", order=order)
+    body_rows = HermiteRows(fs.body_x.copy(), local(fs.body_q), n, "body position xc")
+    bar_rows = None if fs.bar_q is None else HermiteRows(fs.bar_x.copy(), local(fs.bar_q), n, "bar position x")
 
     components = {"body": remap(fs.body_q), "bogie1": remap(fs.bogie_q[0]), "bogie2": remap(fs.bogie_q[1])}
     if fs.bar_q is not None:

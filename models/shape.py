@@ -10,6 +10,8 @@ the arc length is x): the curvature is linear within an element and jumps at the
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 
@@ -50,3 +52,19 @@ def vertical_rows(nodes_x: np.ndarray, node_q: np.ndarray, n_total: int, x, *, n
     for k, (node_off, coord) in enumerate(((0, 1), (0, 3), (1, 1), (1, 3))):
         np.add.at(rows, (m, node_q[e + node_off, coord]), S[:, k])
     return rows
+
+
+@dataclass(frozen=True, eq=False)
+class HermiteRows:
+    """A beam's output rows (:data:`carriage.linear.RowMap`) of the ANCF mesh at ``nodes_x`` [m]:
+    :func:`vertical_rows` over the model's ``n`` coordinates, ``node_q`` the indices of each
+    node's [x, y, x', y'] (``name``: the position's name in messages). Data, not a closure: a
+    model holding it pickles."""
+
+    nodes_x: np.ndarray
+    node_q: np.ndarray
+    n: int
+    name: str = "position"
+
+    def __call__(self, x, order: int = 0) -> np.ndarray:
+        return vertical_rows(self.nodes_x, self.node_q, self.n, x, name=self.name, order=order)

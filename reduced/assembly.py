@@ -8,6 +8,8 @@ bending mode each, the paper's q = [zc, θc, Tc, z, θ, T, zb1, zb2, θb1, θb2]
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from carriage.limits import basis_eigenvalue, basis_inverse_mass, check_fastening
@@ -15,6 +17,23 @@ from carriage.linear import LinearModel
 from carriage.parameters import Variant, Vehicle
 
 from .basis import Basis
+
+
+@dataclass(frozen=True, eq=False)
+class BasisRows:
+    """A beam's output rows (:data:`carriage.linear.RowMap`) over the model's ``n`` coordinates,
+    the basis's coordinates placed from ``start``: displacement [m], slope [rad] or curvature
+    [1/m] at x [m] (order 0, 1, 2). Data, not a closure: a model holding it pickles."""
+
+    basis: Basis
+    start: int
+    n: int
+
+    def __call__(self, x, order: int = 0) -> np.ndarray:
+        values = (self.basis.shape, self.basis.slope, self.basis.curvature)[order](x)
+        out = np.zeros((values.shape[0], self.n))
+        out[:, self.start : self.start + values.shape[1]] = values
+        return out
 
 
 class _Springs:
@@ -147,24 +166,14 @@ def assemble(vehicle: Vehicle, body: Basis, bars: Basis | None = None) -> Linear
         bogie_rows[i, 0, izb[i]] = 1.0
         bogie_rows[i, 1, ith[i]] = 1.0
 
-    def body_rows(xc, order=0):  # displacement, slope, curvature (LinearModel.beam_rows)
-        out = np.zeros((np.size(xc), n))
-        out[:, ib] = (body.shape, body.slope, body.curvature)[order](xc)
-        return out
-
-    def bar_rows(x, order=0):
-        out = np.zeros((np.size(x), n))
-        out[:, ir] = (bars.shape, bars.slope, bars.curvature)[order](x)
-        return out
-
     # axles relative to the body centre, which the body coordinates refer to
     shift = c.centre - 0.5 * c.lc
     return LinearModel(
         M=M, C=C, K=K, P=s.P, R=s.R,
         dof_labels=labels,
         axle_offsets=np.array(c.axle_offsets) + shift,
-        body_rows=body_rows,
-        bar_rows=bar_rows if with_bars else None,
+        body_rows=BasisRows(body, 0, n),
+        bar_rows=BasisRows(bars, nb, n) if with_bars else None,
         components=components,
         bogie_rows=bogie_rows,
         geometry=v.geometry,

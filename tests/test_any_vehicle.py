@@ -22,7 +22,9 @@ from carriage.pairing import pair_modes
 from carriage.parameters import Carriage, Vehicle
 from carriage.vehicle_file import VEHICLES, load_vehicle, with_variant
 from models.studies import free_free_body
-from reduced.convergence import errors
+from validation.convergence import error_case, errors
+from validation.evaluation import evaluate
+from validation.registry import ENRICHED
 
 BETA = (4.730040744862704, 7.853204624095838, 10.995607838001671)  # roots of cos x cosh x = 1
 # Both routes converged: the full model's 24 cubic elements give h⁴ errors (free-free body
@@ -66,9 +68,9 @@ def test_regional_with_bars_enriched_within_its_gates(regional, variant):
     """Measured: spring 0.027 % / 0.20 % / 0.28 %, abb 0.30 % / 0.088 % / 0.085 % (modes, FRF,
     comfort) against the gates 0.5 / 2 / 1 %."""
     v = with_variant(regional, variant).like_for_like()
-    e = errors(reduced.build(v, basis="enriched"), models.build_linear(v), min_mac=0.8)
-    assert e["unpaired"] == 0
-    assert e["frequency"] <= 0.005 and e["frf"] <= 0.02 and e["comfort"] <= 0.01, e
+    e = errors(evaluate(error_case(v, (ENRICHED,), min_mac=0.8)), "enriched")
+    assert e.unpaired == 0
+    assert e.frequency <= 0.005 and e.frf <= 0.02 and e.comfort <= 0.01, e
 
 
 @st.composite

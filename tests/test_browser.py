@@ -26,8 +26,9 @@ pytestmark = pytest.mark.slow  # a harness run and a browser: ~20 s
 ROOT = Path(__file__).resolve().parents[1]
 CHROMEDRIVER = "/usr/bin/chromedriver"
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
-# studies with the headline table (attribution, ride, enriched-cases) and the shapes figure
-STUDIES = ["modes", "shapes", "attribution", "ride", "enriched-cases"]
+# the headline study (the answer) and studies with figures, tables and the summary's sources
+STUDIES = ["headline", "modes", "shapes", "attribution", "ride", "enriched-cases"]
+SECTIONS = STUDIES[1:]  # the headline is the answer, not a section
 
 if not (CHROMIUM and os.path.exists(CHROMEDRIVER)):
     pytest.skip("Chromium and chromedriver are not installed (apt-get install chromium chromium-driver; "
@@ -111,8 +112,8 @@ def test_report_renders_in_the_browser(browser, report_dir):
     page = report_dir / "report.html"
     text = page.read_text(encoding="utf-8")
     n_img, n_links = _counts(text)
-    assert n_img >= 4 and n_links >= len(STUDIES) + 2  # headline, attribution, ride, shapes …; the contents
-    for sid in ("answer", "gate", "contents", "findings", *STUDIES, "all-checks"):
+    assert n_img >= 4 and n_links >= len(SECTIONS) + 2  # headline, attribution, ride, shapes …; the contents
+    for sid in ("answer", "gate", "contents", "findings", *SECTIONS, "all-checks"):
         assert f"id='{sid}'" in text
     _assert_clean(inspect(browser, page), n_img, n_links)
 
@@ -129,8 +130,8 @@ def test_report_leads_with_the_answer(report_dir):
     cells = re.findall(r"<td>(.*?)</td>", row)
     assert cells[0] == "14.096 (+36.81 %)" and cells[2] == "10.303"
     doc = json.loads((report_dir / "results.json").read_text())
-    enr = next(r for r in doc["headline"]["enriched"] if r["variant"] == "ABBs–spring")
-    assert cells[1].startswith(f"{enr['body_bending_hz']:.3f} (")
+    enr = next(r for r in doc["headline"]["table"] if r["variant"] == "ABBs–spring")
+    assert cells[1].startswith(f"{enr['body_bending_hz']['enriched']:.3f} (")
     assert doc["headline_figure"] == "figures/headline.png" and (report_dir / "figures" / "headline.png").is_file()
 
 

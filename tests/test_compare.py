@@ -23,6 +23,7 @@ from carriage.cli import run
 from carriage.modes import damped_modes, undamped_modes
 from carriage.parameters import paper_vehicle
 from carriage.shapes import mode_shape, support_curvature
+from validation import output
 from validation.compare import cli
 
 BENDING = "carriage body bending 1"
@@ -163,9 +164,10 @@ def test_bad_out_exits_2(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(cli, "compute", lambda *a, **k: pytest.fail("compute ran on bad input"))
     f = tmp_path / "file"
     f.write_text("x")
-    for out, word in ((f, "not a folder"), (tmp_path / "missing" / "o", "does not exist")):
+    for out, word in ((f, "not a folder"), ("/proc/x", "cannot write into")):
         assert run(cli.main, ["--out", str(out)]) == 2
-        assert word in capsys.readouterr().err
+        err = capsys.readouterr().err
+        assert word in err and "Traceback" not in err
 
 
 FILES = {"figures/a.png": b"\x89PNG a", "compare.json": b"{}\n", "compare.html": b"<html></html>\n"}
@@ -174,9 +176,9 @@ FILES = {"figures/a.png": b"\x89PNG a", "compare.json": b"{}\n", "compare.html":
 def test_write_new_folder_appears_whole(tmp_path):
     out = tmp_path / "o"
     cli.write(out, FILES)
-    assert {str(p.relative_to(out)) for p in out.rglob("*") if p.is_file()} == set(FILES)
-    assert [p.name for p in tmp_path.iterdir()] == ["o"]
-    assert oct(out.stat().st_mode & 0o777) == oct(0o777 & ~atomic._umask())
+    assert {str(p.relative_to(out)) for p in out.rglob("*") if p.is_file()} == set(FILES) | {output.MARKER}
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".o.lock", "o"]
+    assert oct(out.stat().st_mode & 0o777) == oct(0o777 & ~atomic.umask())
 
 
 def test_write_failing_midway_leaves_nothing(tmp_path, monkeypatch):
@@ -192,18 +194,40 @@ def test_write_failing_midway_leaves_nothing(tmp_path, monkeypatch):
     monkeypatch.setattr(atomic, "write_bytes", flaky)
     with pytest.raises(OSError, match="disk full"):
         cli.write(tmp_path / "o", FILES)
-    assert list(tmp_path.iterdir()) == []  # neither the folder nor its temporary twin
+    assert [p.name for p in tmp_path.iterdir()] == [".o.lock"]  # neither the folder nor its temporary twin
 
 
-def test_write_into_existing_folder_replaces_and_drops_stale_figures(tmp_path):
+def test_an_earlier_output_is_replaced_whole(tmp_path):
+    """compare's own earlier output (its marker lists its files) is replaced, figures of the
+    earlier run that this one does not write included: they were compare's."""
     out = tmp_path / "o"
-    (out / "figures").mkdir(parents=True)
-    (out / "figures" / "stale.png").write_bytes(b"old")
-    (out / "notes.txt").write_text("mine")
+    cli.write(out, {**FILES, "figures/old.png": b"\x89PNG old"})
     cli.write(out, FILES)
-    assert not (out / "figures" / "stale.png").exists()
-    assert (out / "notes.txt").read_text() == "mine"  # not this program's: left alone
+    assert not (out / "figures" / "old.png").exists()
     assert (out / "compare.html").read_bytes() == FILES["compare.html"]
+
+
+@pytest.mark.parametrize("foreign", ["notes.txt", "figures/mine.png", "figures/trust_map.png"])
+def test_a_folder_with_files_compare_did_not_write_is_refused_untouched(tmp_path, foreign):
+    """A user's figures, a finished sweep's trust maps, notes: refused, named, never deleted —
+    whether the folder holds an earlier compare output or nothing of compare's at all."""
+    for earlier in (False, True):
+        out = tmp_path / f"o{earlier}"
+        if earlier:
+            cli.write(out, FILES)
+        (out / foreign).parent.mkdir(parents=True, exist_ok=True)
+        (out / foreign).write_bytes(b"mine")
+        before = sorted((p.relative_to(out), p.read_bytes()) for p in out.rglob("*") if p.is_file())
+        with pytest.raises(ValueError, match=re.escape(foreign)):
+            cli.write(out, FILES)
+        assert sorted((p.relative_to(out), p.read_bytes()) for p in out.rglob("*") if p.is_file()) == before
+
+
+def test_another_commands_output_is_refused(tmp_path):
+    out = tmp_path / "o"
+    output.replace(out, {"report.html": b"x"}, "run_all")
+    with pytest.raises(ValueError, match="output of 'run_all'"):
+        cli.write(out, FILES)
 
 
 def test_stdout_to_stderr_moves_file_descriptor_1(capfd):

@@ -14,11 +14,20 @@ import reduced
 from carriage.beam import FreeFreeModes, free_free_roots
 from carriage.modes import undamped_modes
 from carriage.parameters import Variant, paper_vehicle
-from reduced import convergence as cv
 from reduced.enriched import RawShapes, body_loads, clamped_modes, enriched_bases, static_shape
 from reduced.febeam import FEBasis, assemble, mesh
+from validation.checks import load_thresholds
+from validation.convergence import error_case, errors
+from validation.evaluation import evaluate
+from validation.registry import ENRICHED, FE, ModelSpec, build, modal
 
 L, RHO, EI = 26.4, 34000 / 26.4, 3.158e9
+GATE = load_thresholds()["enriched"]  # the accuracy targets of docs/model.md §7.5
+
+
+def _errors(v, spec, comfort=False, reference=FE):
+    """The model ``spec`` of vehicle ``v`` against the truncation-free FE basis (or ``reference``)."""
+    return errors(evaluate(error_case(v, (spec,), reference=reference, comfort=comfort)), spec.name)
 
 
 def _fe_static(kind, a, nodes):
@@ -177,37 +186,35 @@ SUBSET = [
 
 @pytest.mark.parametrize("name,v,budget", SUBSET, ids=[s[0] for s in SUBSET])
 def test_enriched_meets_accuracy_targets(name, v, budget):
-    ref = cv.reference(v)
-    m = reduced.build(v, basis="enriched")
-    assert m.n <= budget
-    e = cv.errors(m, ref, comfort=name in ("ABBs-spring", "ABB kz=1e10 K=inf"))
-    assert e["unpaired"] == 0
-    assert e["frequency"] <= cv.TOLERANCE["frequency"], e["modes"]
-    assert e["frf"] <= cv.TOLERANCE["frf"]
-    if not math.isnan(e["comfort"]):
-        assert e["comfort"] <= cv.TOLERANCE["comfort"]
+    assert build(ENRICHED, v).n <= budget
+    e = _errors(v, ENRICHED, comfort=name in ("ABBs-spring", "ABB kz=1e10 K=inf"))
+    assert e.unpaired == 0
+    assert e.frequency <= GATE["frequency_rel"], e.pairs
+    assert e.frf <= GATE["frf_rel"]
+    if not math.isnan(e.comfort):
+        assert e.comfort <= GATE["comfort_rel"]
 
 
 def test_plain_modal_basis_fails_on_body_bending():
     # the paper's model with the ABB spring: free-free modes put the bending mode ≥ 30 % high
     v = paper_vehicle(Variant.SPRING).like_for_like()
-    e = cv.errors(reduced.build(v), cv.reference(v), comfort=False)
-    assert e["frequency"] > 0.3 and e["frf"] > 0.1
+    e = _errors(v, modal(1))
+    assert e.frequency > 0.3 and e.frf > 0.1
 
 
 def test_reference_mesh_converged():
+    """The FE basis's default 0.5 m elements against 0.25 m: modes and FRF converged to 1e-4."""
     v = paper_vehicle(Variant.ABB, kz=1e10).like_for_like()
-    coarse, fine = cv.reference(v), cv.reference(v, 0.25)
-    assert max(m.error for m in cv.mode_errors(coarse, fine)) < 1e-4
-    assert cv.frf_error(coarse, fine) < 1e-4
+    e = _errors(v, FE, reference=FE.with_options(max_element=0.25))
+    assert e.unpaired == 0 and e.frequency < 1e-4
+    assert e.frf < 1e-4
 
 
 def test_without_abbs_enriched_no_worse_than_plain():
     v = paper_vehicle(Variant.NONE).like_for_like()
-    ref = cv.reference(v)
-    plain, enr = cv.errors(reduced.build(v), ref, False), cv.errors(reduced.build(v, basis="enriched"), ref, False)
-    assert plain["unpaired"] == 1  # the paper's model has no second bending mode (22.5 Hz)
-    assert enr["frf"] <= plain["frf"] and enr["unpaired"] == 0
+    plain, enr = _errors(v, modal(1)), _errors(v, ENRICHED)
+    assert plain.unpaired == 1  # the paper's model has no second bending mode (22.5 Hz)
+    assert enr.frf <= plain.frf and enr.unpaired == 0
 
 
 def test_asymmetric_vehicle():
@@ -215,9 +222,8 @@ def test_asymmetric_vehicle():
     v = paper_vehicle(Variant.ABB, kz=1e9, K=2).like_for_like()
     v = replace(v, carriage=replace(v.carriage, lc1=21.9, lc2=4.1),
                 bars=replace(v.bars, l1=17.0, l2=11.2, length=None))
-    ref = cv.reference(v)
-    e = cv.errors(reduced.build(v, basis="enriched"), ref, comfort=False)
-    assert e["unpaired"] == 0 and e["frequency"] <= cv.TOLERANCE["frequency"] and e["frf"] <= cv.TOLERANCE["frf"]
+    e = _errors(v, ENRICHED)
+    assert e.unpaired == 0 and e.frequency <= GATE["frequency_rel"] and e.frf <= GATE["frf_rel"]
 
 
 def test_cli_runs_with_enriched_basis():
@@ -228,7 +234,8 @@ def test_cli_runs_with_enriched_basis():
     lines = out.strip().splitlines()
     assert len(lines) == 1 + 9
     printed = {" ".join(ln.split()[3:]): float(ln.split()[1]) for ln in lines[1:]}
-    ref = undamped_modes(cv.reference(paper_vehicle(Variant.SPRING)), below_hz=30.0)
+    fe_own_choices = ModelSpec("fe", modal_values=None, jc=None)  # the CLI's: table values, Jc as printed
+    ref = undamped_modes(build(fe_own_choices, paper_vehicle(Variant.SPRING)), below_hz=30.0)
     assert len(ref) == 8 and set(ref.labels) <= set(printed)
     err = {lab: printed[lab] / f - 1 for f, lab in zip(ref.frequency_hz, ref.labels)}
     # truncation of the 9-DOF basis, its table mmc, kmc (1e-4) and 4 printed decimals:

@@ -14,25 +14,18 @@ import numpy as np
 import pytest
 
 from carriage.ride import RideValues
-from reduced import convergence
 from validation.checks import load_thresholds
+from validation.evaluation import Case, ModePair, ModelResult, compare
+from validation.registry import PAPER, build
 from validation.studies import truncation
-from validation.study import Context
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 # --- the code under test, called in one place --------------------------------------------------
 def _truncation_checks(conv):
-    return truncation._checks(Context(quick=False, thresholds=load_thresholds()), conv)
-
-
-def _ride_errors(rv, rref):
-    return truncation.ride_errors(rv, rref)
-
-
-def _comfort_error(model, ref, speeds_kmh):
-    return convergence.comfort_error(model, ref, speeds_kmh)
+    th = load_thresholds()
+    return truncation.checks(truncation.TruncationData((conv,), th["converged"]["body_modes"]), th)
 
 
 # --- Richardson agreement (N = 20/40/80 against 40/80/160) -------------------------------------
@@ -46,15 +39,15 @@ def _f(n):
 
 
 def _conv(check_hz):
-    """The structure convergence() returns, for one mode paired at N = 20, 40, 80 (and the
-    gate's converged N); check_hz: the N = 160 frequencies by label."""
+    """A truncation series for one mode paired at N = 20, 40, 80 (and the gate's converged N);
+    check_hz: the N = 160 frequencies by label."""
     nmax = load_thresholds()["converged"]["body_modes"]
-    entries = [{"modes": n, "n_dof": 7 + n,
-                "pairs": [{"label": LABEL, "ref_hz": REF_HZ, "hz": _f(n), "rel": _f(n) / REF_HZ - 1.0, "mac": 0.99}],
-                "frf": {"body-centre": {"rel_norm": 0.1}}, "unpaired": []}
-               for n in sorted({20, 40, 80, nmax})]
-    return {"vehicle": "synthetic", "variant": "spring", "reference": "full model", "full_missing": "",
-            "ride_missing": "", "points": ["body-centre"], "entries": entries, "check_hz": check_hz}
+    frf = {"body-centre": truncation.FrfMetrics(0.0, 1.0, 0.1, REF_HZ, REF_HZ)}
+    ride = truncation.RideErrors((0.0,), (0.0,), (0.0,))
+    entries = tuple(truncation.Entry(n, 7 + n, (ModePair(LABEL, REF_HZ, _f(n), 0.99, 0, 0),), frf, ride)
+                    for n in sorted({20, 40, 80, nmax}))
+    return truncation.Convergence("synthetic", "spring", "full model", ("body-centre",), ("body-centre",), entries,
+                                  check_hz)
 
 
 def _agreement(checks):
@@ -108,34 +101,30 @@ def _values(rms, comfort):
                       ("body-centre", "bogie1", "bogie2"), (0.5, 100.0), "low", "EN12299", np.array([0.5, 100.0]))
 
 
-def test_truncation_ride_errors_take_the_worst_speed():
+def _comparison(ride, ref_ride):
+    """validation.evaluation.compare of two results with the given ride values (the model itself
+    is the reference's, so every mode pairs exactly)."""
+    from carriage.modes import undamped_modes
+    from carriage.parameters import paper_vehicle
+
+    v = paper_vehicle("none")
+    m = build(PAPER, v)
+    md = undamped_modes(m, below_hz=45.0)
+    case = Case(v, (), reference=None, speeds_kmh=SPEEDS, ride_points=("body-centre", "bogie1", "bogie2"))
+    return compare(case, ModelResult(PAPER, m, md, None, ride, None), ModelResult(PAPER, m, md, None, ref_ride, None))
+
+
+def test_comfort_and_rms_errors_per_speed_and_the_worst_over_the_speeds():
     ref_rms, ref_n = np.array([0.1, 0.2, 0.3]) * np.ones((4, 1)), np.array([0.4, 0.6, 0.8]) * np.ones((4, 1))
-    e = _ride_errors(_values(ref_rms * (1 + REL_RMS), ref_n * (1 + REL_N)), _values(ref_rms, ref_n))
-    np.testing.assert_allclose(e["rms_max_rel"], [0.05, 0.04, 0.06], rtol=1e-12)
-    np.testing.assert_allclose(e["comfort_max_rel"], [0.07, 0.03, 0.05], rtol=1e-12)
-    np.testing.assert_allclose(e["comfort_rel_by_speed"], REL_N[:, 0], rtol=1e-12, atol=1e-15)
-
-
-@pytest.fixture
-def fresh_reference_cache():
-    convergence._ref_comfort.cache_clear()
-    yield
-    convergence._ref_comfort.cache_clear()
-
-
-def test_convergence_comfort_error_takes_the_worst_speed(monkeypatch, fresh_reference_cache):
-    speeds = np.array([10.0, 20.0, 30.0, 40.0, 50.0])
-    ref_n = np.array([0.1, 0.2, 0.3, 0.4, 0.5])
-    rel = np.array([0.01, -0.02, -0.08, 0.03, 0.02])  # worst in the middle, negative
-    model, ref = object(), object()
-    values = {model: ref_n * (1 + rel), ref: ref_n}
-
-    def comfort_index(m, speeds_kmh, point="body-centre", track=None):
-        np.testing.assert_array_equal(speeds_kmh, speeds)
-        return values[m]
-
-    monkeypatch.setattr(convergence, "comfort_index", comfort_index)
-    assert _comfort_error(model, ref, speeds) == pytest.approx(0.08, rel=1e-12)
+    c = _comparison(_values(ref_rms * (1 + REL_RMS), ref_n * (1 + REL_N)), _values(ref_rms, ref_n))
+    assert np.all(np.isnan(c.comfort_error[0])) and np.all(np.isnan(c.rms_error[0]))  # V = 0: undefined
+    np.testing.assert_allclose(c.comfort_error[1:], REL_N, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(c.rms_error[1:], REL_RMS, rtol=1e-12, atol=1e-15)
+    assert c.worst_comfort_error(0) == pytest.approx(0.07, rel=1e-12)
+    e = truncation.ride_errors(c)
+    np.testing.assert_allclose(e.rms_max_rel, [0.05, 0.04, 0.06], rtol=1e-12)
+    np.testing.assert_allclose(e.comfort_max_rel, [0.07, 0.03, 0.05], rtol=1e-12)
+    np.testing.assert_allclose(e.comfort_rel_by_speed[1:], REL_N[:, 0], rtol=1e-12, atol=1e-15)
 
 
 # --- file mode of atomic writes ----------------------------------------------------------------

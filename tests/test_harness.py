@@ -15,12 +15,12 @@ from carriage.beam import FreeFreeModes
 from carriage.modes import undamped_modes
 from carriage.parameters import Variant, paper_vehicle
 from carriage import atomic
-from validation import cases
+from validation.evaluation import metric_grid
 from validation.checks import THRESHOLDS, at_least, at_most, failed, format_table, load_thresholds, missing
 from carriage.pairing import mac_matrix, observation_rows, pair_modes, unpaired
 from validation.studies.common import peak, richardson
-from validation.studies.paper import bending_slope_at_supports
-from validation.studies.truncation import _checks, frf_metrics
+from validation.studies.support_rotation import bending_slope_at_supports
+from validation.studies.truncation import frf_metrics
 from validation.study import Context
 
 
@@ -151,7 +151,7 @@ def _sdof(f, fn, zeta=0.02):
 
 
 def test_frf_metrics_measure_a_known_shift():
-    f = cases.metric_grid()
+    f = metric_grid()
     ref = _sdof(f, 10.0)
     m = frf_metrics(f, 1.1 * _sdof(f, 10.3), ref)
     # the parabolic refinement locates each peak to well below the 0.01 Hz grid step
@@ -162,7 +162,7 @@ def test_frf_metrics_measure_a_known_shift():
 
 def test_peak_ignores_a_higher_but_different_resonance():
     """The model's peak is sought near the reference's, not wherever the model is largest."""
-    f = cases.metric_grid()
+    f = metric_grid()
     ref = _sdof(f, 10.0)
     model = _sdof(f, 10.2) + 5 * _sdof(f, 25.0, 0.005)
     # the 25 Hz mode's tail moves the 10.2 Hz peak a little; what matters is which peak is found
@@ -182,9 +182,10 @@ def test_support_slope_of_the_one_mode_model_is_the_free_free_slope():
     """With one bending mode the body deflection is rigid + Tc·Y1, and the measure removes
     bounce and pitch exactly: it must return Y1'(l1) of the free-free mode."""
     v = paper_vehicle(Variant.ABB)
-    m = cases.paper(v)
-    i = cases.modes(m).find("carriage body bending 1")
+    m = reduced.build(v)
+    md = undamped_modes(m)
+    i = md.find("carriage body bending 1")
     ff = FreeFreeModes(v.carriage.lc, 1)
-    s = bending_slope_at_supports(m, i, v.bars.l1, v.bars.l2)
+    s = bending_slope_at_supports(m, md, i, v.bars.l1, v.bars.l2)
     # central difference with h = 1e-4 lc: O(h²) error, ~1e-8 relative
     assert s == pytest.approx(float(ff.slope([v.bars.l1])[0, 0]), rel=1e-6)

@@ -13,8 +13,10 @@ import pytest
 import reduced
 from carriage.linear import LinearModel
 from carriage.parameters import paper_vehicle
-from validation import cases
+from validation.catalogue import RIDE_POINTS
 from validation.checks import load_thresholds
+from validation.evaluation import HEADLINE_SPEEDS_KMH, Case, Comparison, model_result
+from validation.registry import FULL, PAPER, build, modal
 from validation.studies import ride as ride_study
 from validation.study import Context
 
@@ -24,18 +26,18 @@ def _paper_model(variant: str) -> LinearModel:
     return reduced.build(paper_vehicle(variant), 1, 1)
 
 
-def _harness_ride(model, speeds_kmh, points=cases.RIDE_POINTS):
-    return cases.ride(model, speeds_kmh, points)
+def _harness_ride(model, speeds_kmh, points=RIDE_POINTS):
+    """The ride values every study, command and sweep reports (validation.evaluation)."""
+    case = Case(paper_vehicle(), (), reference=None, speeds_kmh=tuple(speeds_kmh), ride_points=tuple(points))
+    return model_result(case, PAPER, model).ride
 
 
-def _ride_study(thresholds=None):
-    return ride_study.ride_reference(Context(quick=True, thresholds=thresholds or load_thresholds()))
+def _ride_study():
+    return ride_study.compute_reference(Context(quick=True, thresholds=load_thresholds()))
 
 
-def _ride_gate(vehicle, speeds_kmh, n_converged, full):
-    """The ride study's gate checks alone (its headline runs them on real models)."""
-    return ride_study._none_checks(Context(quick=True, thresholds=load_thresholds()), vehicle,
-                                   np.asarray(speeds_kmh), n_converged, full)
+def _gate(data, thresholds=None):
+    return ride_study.checks(data, thresholds or load_thresholds())
 
 
 # --- the independent route ---------------------------------------------------------------------
@@ -140,7 +142,7 @@ def test_harness_ride_values_by_an_independent_route(variant):
     m = _paper_model(variant)
     np.testing.assert_allclose(m.axle_offsets, AXLES, rtol=0, atol=1e-12)
     rv = _harness_ride(m, SPEEDS)
-    assert rv.points == cases.RIDE_POINTS
+    assert rv.points == RIDE_POINTS
     rms, comfort = _independent_ride(m, _body_rows(m), SPEEDS)
     np.testing.assert_allclose(rv.rms_acceleration, rms, rtol=RTOL)
     np.testing.assert_allclose(rv.comfort_index, comfort, rtol=RTOL)
@@ -178,25 +180,22 @@ def test_ride_study_stores_independent_values(study):
         m = _paper_model(variant)
         rms, comfort = _independent_ride(m, _body_rows(m), SPEEDS)
         mine[name] = {s: (rms[k], comfort[k]) for k, s in enumerate(SPEEDS)}
-    heads = {r["variant"]: r for r in study.data["comfort_difference"]}
+    heads = {r.variant: r for r in study.comfort}
     for name, by_speed in mine.items():
         r = heads[name]
-        assert r["speeds_kmh"] == [178.0, 250.0]
-        np.testing.assert_allclose(r["paper"], [by_speed[s][1][0] for s in r["speeds_kmh"]], rtol=RTOL)
+        assert r.speeds_kmh == (178.0, 250.0)
+        np.testing.assert_allclose(r.paper, [by_speed[s][1][0] for s in r.speeds_kmh], rtol=RTOL)
     seen = set()
-    for c in (c for c in study.data["curves"] if c["vehicle"] in mine):
-        by_speed, p = mine[c["vehicle"]], cases.RIDE_POINTS.index(c["point"])
-        sp = c["speed_kmh"]
-        assert sp == [0.0, 50.0, 100.0, 150.0, 200.0, 250.0]
-        assert c["reduced_rms"][0] == 0.0 and c["reduced_comfort"][0] == 0.0  # no track input at rest
-        np.testing.assert_allclose(c["reduced_rms"][1:], [by_speed[s][0][p] for s in sp[1:]], rtol=RTOL)
-        np.testing.assert_allclose(c["reduced_comfort"][1:], [by_speed[s][1][p] for s in sp[1:]], rtol=RTOL)
-        seen.add((c["vehicle"], c["point"]))
-    assert seen == {(v, p) for v in mine for p in cases.RIDE_POINTS}
-
-
-def _gate(study):
-    return [c for c in study.checks if c.name.startswith("ride without ABBs")]
+    fig9 = study.figures[0]
+    sp = list(fig9.speeds_kmh)
+    assert sp == [0.0, 50.0, 100.0, 150.0, 200.0, 250.0]
+    for c in (c for panel in fig9.panels for c in panel.curves if c.vehicle in mine):
+        by_speed, p = mine[c.vehicle], RIDE_POINTS.index(c.point)
+        assert c.reduced_rms[0] == 0.0 and c.reduced_comfort[0] == 0.0  # no track input at rest
+        np.testing.assert_allclose(c.reduced_rms[1:], [by_speed[s][0][p] for s in sp[1:]], rtol=RTOL)
+        np.testing.assert_allclose(c.reduced_comfort[1:], [by_speed[s][1][p] for s in sp[1:]], rtol=RTOL)
+        seen.add((c.vehicle, c.point))
+    assert seen == {(v, p) for v in mine for p in RIDE_POINTS}
 
 
 @pytest.mark.slow
@@ -205,10 +204,10 @@ def test_ride_gate_without_abbs(study):
     250 km/h and the three body points, against the limit in thresholds.toml."""
     gate = _gate(study)
     assert len(gate) == 2 and all(c.kind == "max" for c in gate)
-    v, sp = paper_vehicle("none"), np.array(ride_study.HEADLINE_SPEEDS)
+    v, sp = paper_vehicle("none"), HEADLINE_SPEEDS_KMH
     nconv = load_thresholds()["converged"]["body_modes"]
-    rc = _harness_ride(cases.reduced(v, nconv), sp)
-    rf = _harness_ride(cases.full(v), sp)
+    rc = _harness_ride(build(modal(nconv), v), sp)
+    rf = _harness_ride(build(FULL, v), sp)
     lim = load_thresholds()["ride"]["none_converged_vs_full_rel"]
     for c, (q, what) in zip(gate, (("rms_acceleration", "r.m.s. acceleration"), ("comfort_index", "comfort index"))):
         assert what in c.name
@@ -222,30 +221,20 @@ def test_ride_gate_fails_above_its_limit(study):
     """The same data against a limit below the measured difference (~4e-6) must fail."""
     th = load_thresholds()
     th["ride"] = {"none_converged_vs_full_rel": 1e-9}
-    res = ride_study.Result("ride", "Ride values")
-    ride_study.headline(Context(quick=True, thresholds=th), res)
-    gate = _gate(res)
+    gate = _gate(study, th)
     assert len(gate) == 2 and not any(c.passed for c in gate)
     assert [c.value for c in gate] == [c.value for c in _gate(study)]
 
 
-def test_ride_gate_takes_the_worst_speed_and_point(monkeypatch):
-    """Synthetic ride values, the largest |converged/full − 1| at the middle speed and point
-    (and of opposite sign): the check's value is exactly that entry."""
-    sp = np.array([100.0, 178.0, 250.0])
-    full_rms = np.full((3, 3), 0.2)
-    full_n = np.full((3, 3), 0.5)
+def test_ride_gate_takes_the_worst_speed_and_point():
+    """Synthetic errors, the largest |converged/full − 1| at the middle speed and point (and of
+    opposite sign): the check's value is exactly that entry, and where it is."""
+    sp = (100.0, 178.0, 250.0)
     rel_rms = np.array([[1e-4, -2e-4, 3e-4], [2e-4, -9e-4, 1e-4], [-3e-4, 1e-4, 4e-4]])  # worst -9e-4
     rel_n = np.array([[-1e-4, 2e-4, 1e-4], [3e-4, 7e-4, -2e-4], [2e-4, -1e-4, 3e-4]])  # worst 7e-4
-
-    class Values:
-        def __init__(self, rms, n):
-            self.rms_acceleration, self.comfort_index = rms, n
-
-    fake = {"full": Values(full_rms, full_n), "converged": Values(full_rms * (1 + rel_rms), full_n * (1 + rel_n))}
-    monkeypatch.setattr(cases, "reduced", lambda v, n: "converged")
-    monkeypatch.setattr(cases, "ride", lambda model, speeds: fake[model])
-    rms, comfort = _ride_gate(paper_vehicle("none"), sp, 80, "full")
+    c = Comparison((), None, None, np.zeros((0, 1)), np.zeros((0, 1)), rel_n, rel_rms)
+    data = ride_study.RideData((), (), ride_study.agreements(c, sp), 80)
+    rms, comfort = _gate(data)
     assert rms.value == pytest.approx(9e-4, rel=1e-9) and "bogie1, 178 km/h" in rms.detail
     assert comfort.value == pytest.approx(7e-4, rel=1e-9) and "bogie1, 178 km/h" in comfort.detail
     assert rms.passed and comfort.passed  # both below the 0.3 % limit

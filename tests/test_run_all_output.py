@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 import validation.run_all as ra
+from validation import output
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -22,10 +23,9 @@ def _snapshot(folder: Path) -> dict:
 
 
 def _fake_output(out: Path):
-    (out / "figures").mkdir(parents=True)
-    (out / "results.json").write_text('{"old": true}\n')
-    (out / "report.html").write_text("<p>old</p>\n")
-    (out / "figures" / "old.png").write_bytes(b"\x89PNG old")
+    """An earlier run_all output (its marker lists its files)."""
+    output.replace(out, {"results.json": b'{"old": true}\n', "report.html": b"<p>old</p>\n",
+                         "figures/old.png": b"\x89PNG old"}, "run_all")
 
 
 @pytest.mark.parametrize("out, word", [("", "empty string"), ("/etc/passwd/x", "is not a folder"), ("/", "root")])
@@ -41,6 +41,30 @@ def test_a_folder_with_other_files_is_not_replaced(tmp_path, capsys, monkeypatch
     (tmp_path / "notes.txt").write_text("mine")
     assert ra.cli(["--only", "modes", "--out", str(tmp_path)]) == 2
     assert "notes.txt" in capsys.readouterr().err and (tmp_path / "notes.txt").read_text() == "mine"
+
+
+@pytest.mark.parametrize("earlier", [False, True], ids=["figures only", "an earlier output"])
+def test_a_users_figures_are_never_replaced(tmp_path, capsys, monkeypatch, earlier):
+    """A folder holding only figures/ with the user's own files (or an earlier run_all output
+    into whose figures/ the user put one) is refused before any study, the files untouched."""
+    monkeypatch.setattr(ra, "run_study", lambda *a: pytest.fail("a study ran"))
+    out = tmp_path / "out"
+    if earlier:
+        _fake_output(out)
+    (out / "figures").mkdir(parents=True, exist_ok=True)
+    (out / "figures" / "my_plot.png").write_bytes(b"mine")
+    before = _snapshot(out)
+    assert ra.cli(["--only", "modes", "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "figures/my_plot.png" in err and "Traceback" not in err
+    assert _snapshot(out) == before
+
+
+def test_an_unwritable_place_is_refused_before_any_study(capsys, monkeypatch):
+    monkeypatch.setattr(ra, "run_study", lambda *a: pytest.fail("a study ran"))
+    assert ra.cli(["--only", "modes", "--out", "/proc/x"]) == 2
+    err = capsys.readouterr().err
+    assert "cannot write into '/proc'" in err and "Traceback" not in err
 
 
 def test_a_second_run_into_the_same_folder_refuses(tmp_path, capsys, monkeypatch):
@@ -70,16 +94,18 @@ def test_output_is_swapped_in_whole(tmp_path, monkeypatch):
     def broken(*a, **k):
         raise KeyboardInterrupt  # as a Ctrl-C between results.json and report.html
 
-    real = ra.report_html
-    monkeypatch.setattr(ra, "report_html", broken)
+    import validation.report as report
+
+    real = report.report_html
+    monkeypatch.setattr(report, "report_html", broken)
     with pytest.raises(KeyboardInterrupt):
         ra.main(["--only", "fig8", "--out", str(out), "--jobs", "1"])
     assert _snapshot(out) == before
     assert sorted(p.name for p in tmp_path.iterdir()) == [".out.lock", "out"]
-    monkeypatch.setattr(ra, "report_html", real)
+    monkeypatch.setattr(report, "report_html", real)
     assert ra.main(["--only", "fig8", "--out", str(out), "--jobs", "1"]) == 0
     after = _snapshot(out)
-    assert set(after) == {"results.json", "report.html"} and b'"old"' not in after["results.json"]
+    assert set(after) == {"results.json", "report.html", output.MARKER} and b'"old"' not in after["results.json"]
     assert sorted(p.name for p in tmp_path.iterdir()) == [".out.lock", "out"]
 
 

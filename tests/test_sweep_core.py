@@ -10,6 +10,7 @@ import pytest
 import models
 import reduced
 from carriage.modes import undamped_modes
+from carriage.pairing import pair_modes
 from carriage.parameters import paper_vehicle
 from carriage.ride import spectral_ride
 from validation.sweep import cli, engine, load
@@ -162,12 +163,17 @@ def test_code_version_covers_what_computes_a_point(tmp_path):
 # --- values against the library, computed independently ----------------------------------------
 def _direct(l):
     """The paper's design point built through carriage.parameters (not the vehicle file), its models,
-    modes and ride values by direct calls."""
+    modes and ride values by direct calls: body bending 1 is the full model's mode of that label
+    and, in the reduced model, its MAC partner (carriage.pairing, MAC ≥ 0.8 below 30 Hz)."""
     v = paper_vehicle(kz=1e9, K=5.0).like_for_like().with_bar_length(l)
+    ms = {"modal-1": reduced.build(v, 1, 1), "full": models.build_linear(v)}
+    md = {k: undamped_modes(m, below_hz=1000.0) for k, m in ms.items()}
+    j = md["full"].find("carriage body bending 1")
+    pair = next(p for p in pair_modes(ms["modal-1"], md["modal-1"], ms["full"], md["full"], below_hz=30.0,
+                                      min_mac=0.8) if p.j == j)
     out = {}
-    for name, m in (("modal-1", reduced.build(v, 1, 1)), ("full", models.build_linear(v))):
-        md = undamped_modes(m, below_hz=1000.0)
-        body = md.frequency_hz[md.find("carriage body bending 1")]
+    for name, m in ms.items():
+        body = md["full"].frequency_hz[j] if name == "full" else pair.freq_a
         r = spectral_ride(m, "body-centre", [100.0, 200.0], track="ore-b176-low")
         out[name] = (body, r.rms_acceleration[:, 0], r.comfort_index[:, 0])
     return out

@@ -4,12 +4,12 @@ lightest anti-bending bars meeting a comfort target and the design rule.
 The bars (solid steel section: the mass follows d², docs/model.md §8.2) are sized by their length
 l and diameter d (and, with --kz-bounds, the fastening's kz), minimising the mass of the pair
 2 ρ(d) l subject to (i) the comfort index N at the body centre ≤ the target at every given speed
-and (ii) the design rule "bar bending ≥ 2 × body bending with the bars" (docs/model.md §8.1;
-bar bending: the bar's own first bending (β1/l)² √(EI/ρ); body bending: the coupled model's).
-The search runs on the enriched reduced model (fast, within 0.5 % of the full model on the
-bending frequency and 1 % on N over the paper's cases): a coarse scan of the box for the
-lightest feasible design, then scipy.optimize's SLSQP from it in scaled variables. The full model
-then evaluates the optimum, and the command says whether it confirms both constraints.
+and (ii) the design rule "bar bending ≥ 2 × body bending with the bars" (carriage.design_rule).
+Each design is one case evaluation (validation.evaluation) of the enriched reduced model: a
+coarse scan of the box, then scipy.optimize's SLSQP in scaled variables from the lightest
+feasible scan point (with --kz-bounds, from the lightest of each kz of the scan); the answer is
+the lightest feasible design evaluated, scan included. The full model then evaluates it, and the
+command says whether it confirms both constraints, with the enriched model's errors against it.
 """
 
 from __future__ import annotations
@@ -23,15 +23,15 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.optimize import minimize
 
-import models
-import reduced
+from carriage import design_rule
 from carriage.cli import add_track_argument, add_vehicle_arguments, run, track_from_args, vehicle_from_args
-from carriage.modes import undamped_modes
 from carriage.parameters import Variant, Vehicle
-from carriage.ride import spectral_ride
+from carriage.track import OREB176
 from carriage.validate import array, number
 
-RULE = 2.0  # bar bending ≥ RULE × body bending with the bars
+from .evaluation import FRF_SPEED_KMH, Case, CaseResult, evaluate as evaluate_case
+from .registry import ENRICHED, FULL, ModelCache
+
 SCAN = 7  # points per variable of the coarse scan
 AIM = 1e-4  # the optimiser aims this far (relative) inside the constraints
 
@@ -54,7 +54,7 @@ class Evaluation:
 
     @property
     def rule_margin(self) -> float:
-        return self.bar_bending_hz / self.body_bending_hz - RULE
+        return design_rule.margin(self.bar_bending_hz, self.body_bending_hz)
 
     def feasible(self, target: float) -> bool:
         return self.comfort_margin(target) >= 0 and self.rule_margin >= 0
@@ -73,17 +73,51 @@ def design_vehicle(base: Vehicle, length: float, diameter: float, kz: float | No
     return v
 
 
-def evaluate(base: Vehicle, length, diameter, kz, speeds_kmh, track, full: bool = False) -> Evaluation:
+def design_case(base: Vehicle, length, diameter, kz, speeds_kmh, track=OREB176("low"), full: bool = False) -> Case:
+    """The case of one design: the enriched basis, against the full model with ``full`` (then
+    also the FRF error at the paper's speed)."""
+    return Case(design_vehicle(base, length, diameter, kz), (ENRICHED,), reference=FULL if full else None,
+                track=track, speeds_kmh=tuple(float(s) for s in speeds_kmh),
+                frf_speeds_kmh=(FRF_SPEED_KMH,) if full else ())
+
+
+def evaluation(r: CaseResult, name: str) -> Evaluation:
+    """The :class:`Evaluation` of model ``name`` of a design's case result (ValueError when the
+    model has no body bending 1)."""
+    v = r.case.vehicle
+    body = r.body_bending_hz(name)
+    if body is None:
+        raise ValueError(f"design l = {v.bars.l:g} m, d = {v.bars.d:g} m: {name} has no body bending 1")
+    return Evaluation(float(v.bars.l), float(v.bars.d), float(v.fastening.kz), 2.0 * v.bars.m,
+                      tuple(float(x) for x in r.results[name].ride.comfort_index[:, 0]), body,
+                      design_rule.bar_bending_hz(v))
+
+
+def evaluate(base: Vehicle, length, diameter, kz, speeds_kmh, track=OREB176("low"), full: bool = False,
+             models: ModelCache | None = None) -> Evaluation:
     """The design's mass, comfort indices, bending frequencies (enriched basis, or the full model)."""
-    v = design_vehicle(base, length, diameter, kz).like_for_like()
-    m = models.build_linear(v) if full else reduced.build(v, basis="enriched")
-    md = undamped_modes(m, below_hz=60.0)
-    body = float(md.frequency_hz[md.find("carriage body bending 1")])
-    b = v.bars
-    bar = float(v.bar_modes(1).frequencies(b.rho, b.EI)[0] / (2 * math.pi))
-    N = spectral_ride(m, "body-centre", speeds_kmh, track=track).comfort_index[:, 0]
-    return Evaluation(float(length), float(diameter), float(v.fastening.kz), 2.0 * b.m, tuple(float(x) for x in N),
-                      body, bar)
+    r = evaluate_case(design_case(base, length, diameter, kz, speeds_kmh, track, full), models)
+    return evaluation(r, "full" if full else "enriched")
+
+
+def confirm(base: Vehicle, e: Evaluation, speeds_kmh, track, kz_bounded: bool) -> tuple[Evaluation, dict]:
+    """The full model's evaluation of design ``e`` and the enriched model's errors against it."""
+    r = evaluate_case(design_case(base, e.length_m, e.diameter_m, e.kz if kz_bounded else None, speeds_kmh, track,
+                                  full=True))
+    c = r.comparisons["enriched"]
+    errors = {"body_bending": c.body_bending_error, "comfort_index": c.comfort_error[:, 0].tolist(),
+              "frf_norm": float(c.frf_error[0, 0]), "frf_speed_kmh": FRF_SPEED_KMH}
+    return evaluation(r, "full"), errors
+
+
+def _optimise(at, starts, bounds, target, m0):
+    """SLSQP from each start u (scaled [0, 1] variables); every design it evaluates goes through ``at``."""
+    aim = target * (1.0 - AIM)  # SLSQP meets its constraints to ~1e-6: aim 1e-4 inside them
+    cons = [{"type": "ineq", "fun": lambda u: at(u).comfort_margin(aim) / target},
+            {"type": "ineq", "fun": lambda u: at(u).rule_margin / design_rule.RATIO - AIM}]
+    for u0 in starts:
+        minimize(lambda u: at(u).mass_kg / m0, u0, method="SLSQP", bounds=[(0.0, 1.0)] * len(bounds),
+                 constraints=cons, options={"ftol": 1e-6, "eps": 1e-4, "maxiter": 60})
 
 
 def lightest_bars(base: Vehicle, target: float, speeds_kmh, *, length_bounds, diameter_bounds, kz_bounds=None,
@@ -91,9 +125,13 @@ def lightest_bars(base: Vehicle, target: float, speeds_kmh, *, length_bounds, di
     """The lightest feasible design on the enriched model, and the full model's verdict on it.
 
     Returns {"enriched": Evaluation of the optimum, "full": the full model's Evaluation of it,
-    "confirmed": bool, "feasible_found": bool, "evaluations": count, "scan": [Evaluation…]}.
+    "errors": the enriched model's errors against the full model there, "confirmed": bool,
+    "feasible_found": bool, "evaluations": count, "scan": [Evaluation…]}.
     """
+    from carriage.track import track_spectrum
+
     base = _check(base, target, speeds_kmh, length_bounds, diameter_bounds, kz_bounds)
+    track = track_spectrum(track)
     speeds = np.asarray(speeds_kmh, dtype=float)
     bounds = [tuple(length_bounds), tuple(diameter_bounds)] + ([tuple(np.log10(kz_bounds))] if kz_bounds else [])
     lo, hi = np.array([b[0] for b in bounds]), np.array([b[1] for b in bounds])
@@ -103,8 +141,7 @@ def lightest_bars(base: Vehicle, target: float, speeds_kmh, *, length_bounds, di
         x = lo + np.clip(u, 0.0, 1.0) * (hi - lo)
         key = tuple(np.round(x, 12))
         if key not in cache:
-            kz = 10.0 ** x[2] if kz_bounds else None
-            cache[key] = evaluate(base, x[0], x[1], kz, speeds, track)
+            cache[key] = evaluate(base, x[0], x[1], 10.0 ** x[2] if kz_bounds else None, speeds, track)
         return cache[key]
 
     axes = [np.linspace(0.0, 1.0, SCAN)] * len(bounds)
@@ -112,22 +149,19 @@ def lightest_bars(base: Vehicle, target: float, speeds_kmh, *, length_bounds, di
     feasible = [(u, e) for u, e in scan if e.feasible(target)]
     if not feasible:
         best = min(scan, key=lambda ue: -min(ue[1].comfort_margin(target), ue[1].rule_margin))
-        return {"enriched": best[1], "full": None, "confirmed": False, "feasible_found": False,
+        return {"enriched": best[1], "full": None, "errors": None, "confirmed": False, "feasible_found": False,
                 "evaluations": len(cache), "scan": [e for _, e in scan]}
-    u0, e0 = min(feasible, key=lambda ue: ue[1].mass_kg)
-    m0 = e0.mass_kg
-    # SLSQP meets its constraints to ~1e-6: aim 1e-4 inside them, so the optimum is feasible as stated
-    aim = target * (1.0 - AIM)
-    cons = [{"type": "ineq", "fun": lambda u: at(u).comfort_margin(aim) / target},
-            {"type": "ineq", "fun": lambda u: at(u).rule_margin / RULE - AIM}]
-    res = minimize(lambda u: at(u).mass_kg / m0, u0, method="SLSQP", bounds=[(0.0, 1.0)] * len(bounds),
-                   constraints=cons, options={"ftol": 1e-6, "eps": 1e-4, "maxiter": 60})
-    best = at(res.x)
-    if not (best.feasible(target) and best.mass_kg <= e0.mass_kg):  # SLSQP may stop outside: keep the scan's
-        best = e0
-    full = evaluate(base, best.length_m, best.diameter_m, best.kz if kz_bounds else None, speeds, track, full=True)
-    return {"enriched": best, "full": full, "confirmed": full.feasible(target), "feasible_found": True,
-            "evaluations": len(cache), "scan": [e for _, e in scan]}
+    starts = {}  # the lightest feasible scan point of each kz (one start without --kz-bounds)
+    for u, e in feasible:
+        k = round(float(u[2]), 9) if kz_bounds else 0
+        if k not in starts or e.mass_kg < starts[k][1].mass_kg:
+            starts[k] = (u, e)
+    _optimise(at, [u for u, _ in sorted(starts.values(), key=lambda ue: ue[1].mass_kg)], bounds, target,
+              min(e.mass_kg for _, e in feasible))
+    best = min((e for e in cache.values() if e.feasible(target)), key=lambda e: e.mass_kg)
+    full, errors = confirm(base, best, speeds, track, bool(kz_bounds))
+    return {"enriched": best, "full": full, "errors": errors, "confirmed": full.feasible(target),
+            "feasible_found": True, "evaluations": len(cache), "scan": [e for _, e in scan]}
 
 
 def _check(base, target, speeds, length_bounds, diameter_bounds, kz_bounds) -> Vehicle:
@@ -197,9 +231,13 @@ def main(argv=None) -> int:
               f"{x.mass_kg:.0f} kg; N = " + ", ".join(f"{n:.4f}" for n in x.comfort_index) + f" at {sp} km/h; "
               f"bar bending {x.bar_bending_hz:.2f} Hz vs body bending {x.body_bending_hz:.3f} Hz "
               f"(ratio {x.bar_bending_hz / x.body_bending_hz:.2f})")
+    err = out["errors"]
+    print("enriched model vs full: body bending " + f"{100 * err['body_bending']:+.2f} %, comfort index "
+          + ", ".join(f"{100 * x:+.2f} %" for x in err["comfort_index"])
+          + f", body-centre FRF {100 * err['frf_norm']:.2f} % ({err['frf_speed_kmh']:g} km/h)")
     verdict = "confirms" if out["confirmed"] else "does NOT confirm"
-    print(f"the full model {verdict} the design: N ≤ {args.target:g} and bar bending ≥ {RULE:g} × body bending "
-          f"({out['evaluations']} enriched-model evaluations)")
+    print(f"the full model {verdict} the design: N ≤ {args.target:g} and bar bending ≥ {design_rule.RATIO:g} × body "
+          f"bending ({out['evaluations']} enriched-model evaluations)")
     return 0
 
 

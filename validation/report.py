@@ -4,38 +4,17 @@ from __future__ import annotations
 
 import base64
 import html
-import math
 from typing import Iterable
 
-import numpy as np
+from .study import Result, as_json
 
-from .study import Result
-
-SCHEMA_VERSION = 1
-
-
-def jsonable(x):
-    """Plain JSON values: numpy scalars/arrays converted, NaN and ±inf as None."""
-    if isinstance(x, dict):
-        return {str(k): jsonable(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [jsonable(v) for v in x]
-    if isinstance(x, np.ndarray):
-        return jsonable(x.tolist())
-    if isinstance(x, (np.bool_, bool)):
-        return bool(x)
-    if isinstance(x, (np.integer,)):
-        return int(x)
-    if isinstance(x, (float, np.floating)):
-        v = float(x)
-        return v if math.isfinite(v) else None
-    return x
+SCHEMA_VERSION = 2
 
 
 def results_json(results: Iterable[Result], *, meta: dict, headline: dict, headline_figure: str | None = None) -> dict:
     results = list(results)
     checks = [dict(c.as_dict(), study=r.name) for r in results for c in r.checks]
-    return jsonable({
+    return as_json({
         "schema_version": SCHEMA_VERSION,
         **meta,
         "passed": all(c["passed"] for c in checks) and not any(r.error for r in results),
@@ -47,7 +26,7 @@ def results_json(results: Iterable[Result], *, meta: dict, headline: dict, headl
             {"name": r.name, "title": r.title, "seconds": r.seconds, "error": r.error,
              "findings": r.findings, "missing": r.missing,
              "figures": [f"figures/{f.name}.png" for f in r.figures],
-             "tables": [t.as_dict() for t in r.tables], "data": r.data}
+             "tables": [t.as_dict() for t in r.tables], "data": as_json(r.data)}
             for r in results
         ],
     })
@@ -135,7 +114,11 @@ def headline_rows(table: list[dict]) -> tuple[list[str], list[list]]:
     for r in table:
         row = [r["variant"]]
         for m in names:
-            row.append(_with_error(r["body_bending_hz"][m], r["body_bending_error"].get(m)))
+            cell = _with_error(r["body_bending_hz"][m], r["body_bending_error"].get(m))
+            best = (r.get("body_bending_best") or {}).get(m)
+            if cell is None and best and best[1] is not None:
+                cell = f"no MAC partner (best {best[1]:.2f}: {best[0]:.3f} Hz)"
+            row.append(cell)
         for j, _ in enumerate(speeds):
             for m in names:
                 N = r["comfort_index"][m]
@@ -166,11 +149,18 @@ def _figure_html(name: str, png_bytes: bytes, title: str, caption: str = "") -> 
             f"<figcaption>{cap}</figcaption></figure>")
 
 
-def report_html(results: Iterable[Result], doc: dict, summary: list[str], headline_png: bytes | None = None) -> str:
+ANSWER = "headline"
+"""The study whose table and figure open the report ("The answer"), not repeated as a section."""
+
+
+def report_html(results: Iterable[Result], doc: dict, summary: list[str]) -> str:
     """The whole report as one HTML string; every image is a data: URI. It leads with the
-    answer (the headline table and figure), then the gate's verdict, the contents and the
-    summary; then a section per study and every check."""
+    answer (the headline study's table and figure), then the gate's verdict, the contents and
+    the summary; then a section per other study and every check."""
     results = list(results)
+    answer = next((r for r in results if r.name == ANSWER), None)
+    headline_fig = answer.figures[0] if answer is not None and answer.figures else None
+    results = [r for r in results if r.name != ANSWER]
     checks = doc["checks"]
     bad = [c for c in checks if not c["passed"]]
     p = [f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
@@ -186,16 +176,15 @@ def report_html(results: Iterable[Result], doc: dict, summary: list[str], headli
         names = {r.name for r in results}
         why = [f"<a href='#{n}'>{t}</a>" for n, t in (("shapes", "mode shapes"), ("attribution", "attribution"))
                if n in names]
-        p.append("<p class='note'>Body bending 1 (undamped) and the comfort index N at the body centre (ORE B176 "
-                 "low, EN 12299 Wb); in brackets the error against the full model; '—': not computed in this run. "
+        p.append(f"<p class='note'>Body bending 1 (undamped) and the comfort index N at the body centre "
+                 f"({html.escape(str(doc.get('headline', {}).get('track', '')))}, EN 12299 Wb); in brackets the error "
+                 "against the full model; '—': not computed in this run (no MAC partner). "
                  + (f"Why they differ: {', '.join(why)}; " if why else "") +
                  "one case in depth: <code>python -m validation.compare</code>.</p>")
     else:
-        p.append("<p class='note'>The headline table needs the attribution, ride and enriched-cases studies, "
-                 "not all run here.</p>")
-    if headline_png:
-        p.append(_figure_html("headline", headline_png, "Headline: body bending 1 and the comfort index, "
-                                                          "paper's model, enriched basis and full model"))
+        p.append("<p class='note'>The headline table comes from the headline study, not run here.</p>")
+    if headline_fig is not None:
+        p.append(_figure_html(headline_fig.name, headline_fig.png, headline_fig.title, headline_fig.caption))
     status = "PASSED" if doc["passed"] else "FAILED"
     p.append(f"<p id='gate'><b>CI gate: {status}</b> — {len(checks) - len(bad)} of {len(checks)} checks passed"
              f"{' (failed checks listed below)' if bad else ''}.</p>")

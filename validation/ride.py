@@ -26,6 +26,8 @@ from carriage.track import _band as band_hz_check
 from carriage.validate import array
 from reduced.bases import BASES
 
+from .registry import FULL, ModelSpec, build
+
 
 def parse_range(text: str, name: str = "speeds") -> np.ndarray:
     """'START:STOP:STEP' (STOP included when on the grid) or a single value."""
@@ -63,15 +65,22 @@ def check_band(band):
         raise ValueError(f"--band: {e}") from None
 
 
-def build_model(args):
-    vehicle = vehicle_from_args(args)
+def model_spec(args) -> ModelSpec:
+    """The model the options ask for (validation.registry): the full model, or the reduced model on
+    --basis with the vehicle's own modelling choices (--modal-values, --jc)."""
     if args.model == "full":
-        import models
+        return FULL
+    opts = {k: n for k, n in (("body_modes", args.body_modes), ("bar_modes", args.bar_modes)) if n is not None}
+    if args.basis == "modal":
+        n = opts.pop("body_modes", 1)
+        if opts.get("bar_modes") == n:
+            opts.pop("bar_modes")
+        return ModelSpec("modal", n, modal_values=None, jc=None).with_options(**opts)
+    return ModelSpec(args.basis, modal_values=None, jc=None).with_options(**opts)
 
-        return models.build_linear(vehicle.like_for_like())
-    import reduced
 
-    return reduced.build(vehicle, args.body_modes, args.bar_modes, basis=args.basis)
+def build_model(args):
+    return build(model_spec(args), vehicle_from_args(args))
 
 
 def main(argv=None) -> int:

@@ -17,15 +17,15 @@ import sys
 
 import numpy as np
 
-import reduced
+from carriage import design_rule
 from carriage.cli import run
-from carriage.modes import undamped_modes
 from carriage.parameters import Variant, Vehicle
 from carriage.vehicle_file import load_vehicle, template, with_variant
-from reduced.febeam import bar_fe, body_fe
+
+from .evaluation import Case, evaluate
+from .registry import ENRICHED, FE, build
 
 GRAVITY = 9.81  # [m/s²]
-DESIGN_RULE_RATIO = 2.0  # bar bending ≥ 2 × body bending with bars (docs/model.md §8.1)
 
 
 def _hz(p):
@@ -37,9 +37,7 @@ def static_deflection(vehicle: Vehicle) -> dict:
     FE reduced model: K q = −g M r with r the rigid unit lift (q for a unit lift of every
     wheelset): secondary and primary springs, and the body's sag at its centre relative to the
     line through the two pivots."""
-    v = vehicle.like_for_like()
-    bars = bar_fe(v) if v.variant.has_bar_dofs else None
-    m = reduced.assemble(v, body_fe(v), bars)
+    m = build(FE, vehicle)
     r = m.static_input_response()
     q = np.linalg.solve(m.K, -GRAVITY * (m.M @ r))
     g = m.geometry
@@ -72,20 +70,26 @@ def summary(vehicle: Vehicle, meta: dict | None = None) -> dict:
     }
     out["masses_kg"]["total"] = sum(out["masses_kg"].values())
     if b is not None:
-        bar_hz = _hz(vehicle.bar_modes(1).frequencies(b.rho, b.EI)[0])
-        coupled = reduced.build(with_variant(vehicle, Variant.ABB).like_for_like(), basis="enriched")
-        md = undamped_modes(coupled, below_hz=4 * bar_hz)
-        body_hz = float(md.frequency_hz[md.find("carriage body bending 1")])
-        out["bars"] = {"mass_one_kg": b.m, "length_m": b.l, "bending_stiffness_Nm2": b.EI,
-                       "axial_stiffness_N_m": b.k,
-                       "bending_1_hz": bar_hz,
-                       "note": "one bar's first bending, free-free or clamped-clamped between the supports "
-                               "(the same root 4.730 of cos βl cosh βl = 1)"}
-        out["design_rule"] = {
-            "body_bending_with_bars_hz": body_hz, "bar_bending_hz": bar_hz,
-            "ratio": bar_hz / body_hz, "required_ratio": DESIGN_RULE_RATIO,
-            "met": bool(bar_hz >= DESIGN_RULE_RATIO * body_hz),
-            "model": coupled.name + f", kz = {vehicle.fastening.kz:g} N/m, K = {vehicle.fastening.K:g}"}
+        out.update(_bars(vehicle))
+    return out
+
+
+def _bars(vehicle: Vehicle) -> dict:
+    """The bars and the design rule: their own bending against the body's with them (the enriched
+    model of the new ABB model, like-for-like)."""
+    b = vehicle.bars
+    bar_hz = design_rule.bar_bending_hz(vehicle)
+    r = evaluate(Case(with_variant(vehicle, Variant.ABB), (ENRICHED,), reference=None))
+    body_hz = r.body_bending_hz("enriched")
+    out = {"bars": {"mass_one_kg": b.m, "length_m": b.l, "bending_stiffness_Nm2": b.EI, "axial_stiffness_N_m": b.k,
+                    "bending_1_hz": bar_hz,
+                    "note": "one bar's first bending, free-free or clamped-clamped between the supports (the same "
+                            "root 4.730 of cos βl cosh βl = 1)"}}
+    model = r.results["enriched"].model.name + f", kz = {vehicle.fastening.kz:g} N/m, K = {vehicle.fastening.K:g}"
+    out["design_rule"] = {"body_bending_with_bars_hz": body_hz, "bar_bending_hz": bar_hz,
+                          "ratio": None if body_hz is None else bar_hz / body_hz,
+                          "required_ratio": design_rule.RATIO,
+                          "met": None if body_hz is None else design_rule.met(bar_hz, body_hz), "model": model}
     return out
 
 
@@ -112,10 +116,15 @@ def _print(s: dict, file) -> None:
         b, d = s["bars"], s["design_rule"]
         w(f"  bars: l = {b['length_m']:.3f} m, {b['mass_one_kg']:.1f} kg each, EI {b['bending_stiffness_Nm2']:.4g} "
           f"N m², axial k {b['axial_stiffness_N_m']:.4g} N/m, bending 1 {b['bending_1_hz']:.2f} Hz\n")
-        verdict = "met" if d["met"] else "NOT met"
-        w(f"  design rule bar bending >= {d['required_ratio']:g} x body bending with bars: "
-          f"{d['bar_bending_hz']:.2f} vs {d['body_bending_with_bars_hz']:.3f} Hz (ratio {d['ratio']:.2f}): "
-          f"{verdict} ({d['model']})\n")
+        if d["body_bending_with_bars_hz"] is None:
+            w(f"  design rule bar bending >= {d['required_ratio']:g} x body bending with bars: bar bending "
+              f"{d['bar_bending_hz']:.2f} Hz; no mode of the coupled model is the body's first bending (the bars' "
+              f"modes mix with it: {d['model']})\n")
+        else:
+            verdict = "met" if d["met"] else "NOT met"
+            w(f"  design rule bar bending >= {d['required_ratio']:g} x body bending with bars: "
+              f"{d['bar_bending_hz']:.2f} vs {d['body_bending_with_bars_hz']:.3f} Hz (ratio {d['ratio']:.2f}): "
+              f"{verdict} ({d['model']})\n")
     sd = s["static_deflection_m"]
     w(f"  static deflection under gravity: secondary {1e3 * sd['secondary_front_m']:.1f} / "
       f"{1e3 * sd['secondary_rear_m']:.1f} mm (front / rear), primary {1e3 * sd['primary_m']:.1f} mm, "

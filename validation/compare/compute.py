@@ -1,58 +1,50 @@
 """The numbers of the comparison page, as one JSON-able dict (no figures, no HTML).
 
-For one vehicle: the paper-sized reduced model (``reduced.build(v)``), the enriched basis
-(``reduced.build(v.like_for_like(), basis="enriched")``) and the full model
-(``models.build_linear(v.like_for_like())``): MAC-paired modes and MAC matrices, mode shapes
-along body and bars (carriage.shapes), the curvature of body bending 1 at the supports,
-FRFs, ride values against speed, and the attribution of the body-bending-1 frequency
-difference (validation.studies.attribution.attribute_case). Frequencies Hz, lengths m,
-speeds km/h, accelerations m/s², errors as fractions.
+For one vehicle: the paper-faithful reduced model, the enriched basis and the full model
+(validation.registry: "paper", "enriched", "full"), evaluated as one case against the full
+model (validation.evaluation): MAC-paired modes and MAC matrices, mode shapes along body and bars
+(carriage.shapes), the curvature of body bending 1 at the supports, FRFs, ride values against
+speed, the headline numbers (the run_all headline's case, validation.studies.headline) and the
+attribution of the body-bending-1 frequency difference (validation.studies.attribution).
+Frequencies Hz, lengths m, speeds km/h, accelerations m/s², errors as fractions.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import replace
 
 import numpy as np
 
-import reduced
 from carriage.frf import track_frf
 from carriage.modes import damped_modes
 from carriage.pairing import mac_matrix, observation_rows, pair_modes
 from carriage.parameters import Variant, Vehicle
 from carriage.shapes import UNITS, beam_grid, mode_shape, support_curvature
+from carriage.track import OREB176
 from carriage.validate import number
 
-from .. import cases
-from ..report import jsonable
+from ..catalogue import describe
+from ..evaluation import BENDING, FRF_SPEED_KMH, PAIR_MARGIN, Case, CaseResult, evaluate, shipped_min_mac
+from ..registry import ENRICHED, FULL, PAPER, ModelCache
+from ..study import as_json
+from ..studies import headline as headline_study
 from ..studies.attribution import MODELS as CHAIN_MODELS
-from ..studies.attribution import attribute_case
+from ..studies.attribution import attribute
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 MODEL_KEYS = ("paper", "enriched", "full")
 MODEL_NAMES = {"paper": "paper-sized reduced model (1 body + 1 bar mode, the vehicle's choices)",
                "enriched": "enriched basis (like-for-like)", "full": "full model (Exudyn, like-for-like)"}
-BENDING = "carriage body bending 1"
 DEFAULT_BELOW_HZ = 30.0
 MAX_BELOW_HZ = 100.0  # the FRF band's upper end
-FRF_SPEED_KMH = 200.0
 FRF_BAND_HZ = (0.5, 100.0)
 FRF_POINTS = 1500  # log-spaced: 0.08 Hz at 22 Hz, within the bars' half-power width 0.11 Hz
-RIDE_SPEEDS_KMH = np.arange(0.0, 251.0, 10.0)
-HEADLINE_SPEEDS_KMH = (178.0, 250.0)
-PAIR_MARGIN = 1.5  # candidates of a model below 1.5 × below_hz (carriage.pairing.pair_modes)
+RIDE_SPEEDS_KMH = tuple(np.arange(0.0, 251.0, 10.0))
 
 
 def check_below_hz(below_hz) -> float:
     """--below-hz [Hz] in (0, MAX_BELOW_HZ]; ValueError naming it otherwise."""
     return number("--below-hz", below_hz, "Hz", high=MAX_BELOW_HZ, high_inclusive=True)
-
-
-def build_models(v: Vehicle) -> dict:
-    """{key: LinearModel} of :data:`MODEL_KEYS` for vehicle ``v`` (cached where the harness caches)."""
-    return {"paper": cases.paper(v), "enriched": reduced.build(v.like_for_like(), basis="enriched"),
-            "full": cases.full(v)}
 
 
 def _damping(model, und, dam, below_hz, min_mac) -> dict:
@@ -72,10 +64,6 @@ def _mac(model, modes, full, mfull, below_hz) -> dict:
             "mac": mac_matrix(A, B).tolist()}
 
 
-def _counterpart_without_bars(v: Vehicle) -> Vehicle | None:
-    return None if v.variant is Variant.NONE else replace(v, variant=Variant.NONE)
-
-
 def _shape_record(model, modes, index, body_x, bar_x):
     s = mode_shape(model, modes, index, body_x=body_x, bar_x=bar_x if model.has_bars else None)
     d = s.as_dict()
@@ -85,162 +73,155 @@ def _shape_record(model, modes, index, body_x, bar_x):
     return s, d
 
 
-def compute(v: Vehicle, *, below_hz: float = DEFAULT_BELOW_HZ, min_mac: float | None = None,
-            progress=None) -> dict:
+def compute(v: Vehicle, *, below_hz: float = DEFAULT_BELOW_HZ, min_mac: float | None = None, track=OREB176("low"),
+            progress=None, models: ModelCache | None = None) -> dict:
     """Every number of the page for vehicle ``v`` (see the module docstring); modes below
-    ``below_hz`` [Hz] are tabulated and drawn; ``min_mac`` defaults to the thresholds'.
-    ``progress(message)`` is told of each stage."""
+    ``below_hz`` [Hz] are tabulated and drawn; ``min_mac`` defaults to the thresholds'; ride
+    values on ``track``. ``progress(message)`` is told of each stage."""
     below_hz = check_below_hz(below_hz)
-    if min_mac is None:
-        from ..checks import load_thresholds
-
-        min_mac = load_thresholds()["pairing"]["min_mac"]
+    min_mac = shipped_min_mac() if min_mac is None else min_mac
     say = progress or (lambda msg: None)
-    say("building the models")
-    ms = build_models(v)
-    full = ms["full"]
-    und = {k: cases.modes(m) for k, m in ms.items()}
-    dam = {k: damped_modes(m) for k, m in ms.items()}
-    zeta = {k: _damping(ms[k], und[k], dam[k], below_hz, min_mac) for k in ms}
-    g = dict(full.geometry)
-    out: dict = {
-        "schema_version": SCHEMA_VERSION,
-        "case": {"vehicle": cases.describe(v), "variant": v.variant.value, "modal_values": v.modal_values,
-                 "jc": v.jc, "below_hz": below_hz, "min_mac": min_mac, "geometry": g,
-                 "bar_depth_m": v.bars.h if v.variant is not Variant.NONE else None},
-        "models": {k: {"name": m.name, "description": MODEL_NAMES[k], "dof": m.n} for k, m in ms.items()},
-    }
-
-    say("pairing the modes")
-    pairs = {k: {p.j: p for p in pair_modes(ms[k], und[k], full, und["full"], below_hz=below_hz, min_mac=min_mac)}
-             for k in ("paper", "enriched")}
-    table = []
-    mf = und["full"]
-    for j in np.flatnonzero(mf.frequency_hz < below_hz):
-        row = {"label": mf.labels[j], "full": {"index": int(j), "frequency_hz": float(mf.frequency_hz[j]),
-                                               "damping_ratio": zeta["full"].get(int(j))}}
-        for k in ("paper", "enriched"):
-            p = pairs[k].get(int(j))
-            row[k] = None if p is None else {
-                "index": p.i, "label": und[k].labels[p.i], "frequency_hz": p.freq_a,
-                "damping_ratio": zeta[k].get(p.i), "error": p.rel_error, "mac": p.mac}
-        table.append(row)
-    out["modes"] = table
-    out["unpaired"] = {k: [r["label"] for r in table if r[k] is None] for k in ("paper", "enriched")}
-    out["mac"] = {k: _mac(ms[k], und[k], full, mf, below_hz) for k in ("paper", "enriched")}
-
+    cache = ModelCache() if models is None else models
+    say("building the models and pairing the modes")
+    r = evaluate(Case(v, (PAPER, ENRICHED), reference=FULL, track=track, speeds_kmh=RIDE_SPEEDS_KMH, band_hz=below_hz,
+                      min_mac=min_mac, name=describe(v)), cache)
+    out = {"schema_version": SCHEMA_VERSION, "case": _case(v, r, below_hz, min_mac),
+           "models": {k: {"name": r.results[k].model.name, "description": MODEL_NAMES[k], "dof": r.results[k].n_dof}
+                      for k in MODEL_KEYS}}
+    out["modes"] = _mode_table(r, below_hz, min_mac)
+    out["unpaired"] = {k: [row["label"] for row in out["modes"] if row[k] is None] for k in ("paper", "enriched")}
+    out["mac"] = {k: _mac(r.results[k].model, r.results[k].modes, r.reference.model, r.reference.modes, below_hz)
+                  for k in ("paper", "enriched")}
     say("mode shapes")
+    out.update(_shapes(v, r, out["modes"], cache))
+    say("FRFs")
+    out["frf"] = _frf(r)
+    say("ride values")
+    out["ride"] = {"speeds_kmh": list(RIDE_SPEEDS_KMH), "point": "body-centre",
+                   "models": {k: {"rms_acceleration": r.results[k].ride.rms_acceleration[:, 0].tolist(),
+                                  "comfort_index": r.results[k].ride.comfort_index[:, 0].tolist()} for k in MODEL_KEYS}}
+    out["headline"] = headline(v, track, min_mac, cache)
+    say("attribution of the body-bending difference (finest meshes, up to 80 modes)")
+    att = attribute(v, min_mac=min_mac, models=cache, labels=(BENDING,))
+    out["attribution"] = {"label": BENDING, "models": CHAIN_MODELS,
+                          "row": as_json(att.rows[0]) if att.rows else None, "dropped": as_json(att.dropped)}
+    return as_json(out)
+
+
+def _case(v, r: CaseResult, below_hz, min_mac) -> dict:
+    return {"vehicle": describe(v), "variant": v.variant.value, "modal_values": v.modal_values, "jc": v.jc,
+            "below_hz": below_hz, "min_mac": min_mac, "geometry": dict(r.reference.model.geometry),
+            "bar_depth_m": v.bars.h if v.variant is not Variant.NONE else None}
+
+
+def _mode_table(r: CaseResult, below_hz, min_mac) -> list:
+    """Per full-model mode below the band: its partner in each reduced model, with damping ratios."""
+    zeta = {k: _damping(r.results[k].model, r.results[k].modes, damped_modes(r.results[k].model), below_hz, min_mac)
+            for k in MODEL_KEYS}
+    table = []
+    for j, p0 in enumerate(r.comparisons["paper"].pairs):
+        jf = p0.reference_index
+        row = {"label": p0.label, "full": {"index": jf, "frequency_hz": p0.reference_hz,
+                                           "damping_ratio": zeta["full"].get(jf)}}
+        for k in ("paper", "enriched"):
+            p = r.comparisons[k].pairs[j]
+            row[k] = None if p.hz is None else {
+                "index": p.index, "label": r.results[k].modes.labels[p.index], "frequency_hz": p.hz,
+                "damping_ratio": zeta[k].get(p.index), "error": p.error, "mac": p.mac}
+        table.append(row)
+    return table
+
+
+def _shapes(v, r: CaseResult, table, cache) -> dict:
+    full = r.reference.model
     body_x = beam_grid(full, "body")
     bar_x = beam_grid(full, "bars") if full.has_bars else None
-    out["grid"] = {"body_x_m": body_x.tolist(), "bar_x_m": None if bar_x is None else bar_x.tolist(),
-                   "units": UNITS}
     shapes, still = [], []
     for row in table:
-        rec = {"label": row["label"], "models": {}}
-        got = {}
+        rec, got = {"label": row["label"], "models": {}}, {}
         for k in MODEL_KEYS:
             if row[k] is None:
                 continue
             try:
-                s, d = _shape_record(ms[k], und[k], row[k]["index"], body_x, bar_x)
+                s, d = _shape_record(r.results[k].model, r.results[k].modes, row[k]["index"], body_x, bar_x)
             except ValueError:  # a mode of the bogies alone (e.g. bogie pitch without traction rods)
                 continue
-            got[k] = s
-            rec["models"][k] = d
+            got[k], rec["models"][k] = s, d
         if "full" not in got:
             still.append(row["label"])
             continue
         rec["difference"] = {}
         for k in ("paper", "enriched"):
-            if k not in got:
-                continue
-            diff = {"body": (got[k].body.displacement - got["full"].body.displacement).tolist()}
-            if got[k].bars is not None and got["full"].bars is not None:
-                diff["bars"] = (got[k].bars.displacement - got["full"].bars.displacement).tolist()
-            rec["difference"][k] = diff
+            if k in got:
+                diff = {"body": (got[k].body.displacement - got["full"].body.displacement).tolist()}
+                if got[k].bars is not None and got["full"].bars is not None:
+                    diff["bars"] = (got[k].bars.displacement - got["full"].bars.displacement).tolist()
+                rec["difference"][k] = diff
         shapes.append(rec)
-    out["shapes"] = shapes
-    out["shapes_not_moving_the_beams"] = still
+    bending = {k: row[k]["index"] for row in table if row["label"] == BENDING for k in MODEL_KEYS if row[k]}
+    return {"grid": {"body_x_m": body_x.tolist(), "bar_x_m": None if bar_x is None else bar_x.tolist(), "units": UNITS},
+            "shapes": shapes, "shapes_not_moving_the_beams": still,
+            "curvature": _bending_curvature(v, r, bending, body_x),
+            "animation": _animation(v, r, bending, body_x, bar_x, cache)}
 
-    say("curvature of body bending 1")
-    out["curvature"] = _bending_curvature(v, ms, und, body_x)
-    out["animation"] = _animation(v, ms, und, body_x, bar_x)
 
-    say("FRFs")
+def _frf(r: CaseResult) -> dict:
     f = np.geomspace(*FRF_BAND_HZ, FRF_POINTS)
-    points = ["body-centre", "bogie1", "bogie2"] + (["bar-centre"] if full.has_bars else [])
+    points = ["body-centre", "bogie1", "bogie2"] + (["bar-centre"] if r.reference.model.has_bars else [])
     frf = {"speed_kmh": FRF_SPEED_KMH, "freq_hz": f.tolist(), "points": points, "unit": "m/m", "models": {}}
-    for k, m in ms.items():
-        H = track_frf(m, f, points, speed_kmh=FRF_SPEED_KMH)
+    for k in MODEL_KEYS:
+        H = track_frf(r.results[k].model, f, points, speed_kmh=FRF_SPEED_KMH)
         frf["models"][k] = {"abs": H.magnitude.T.tolist(), "phase_deg": H.phase_deg.T.tolist()}
-    out["frf"] = frf
-
-    say("ride values")
-    ride = {"speeds_kmh": RIDE_SPEEDS_KMH.tolist(), "point": "body-centre", "models": {}, "headline": {}}
-    for k, m in ms.items():
-        r = cases.ride(m, RIDE_SPEEDS_KMH, ("body-centre",))
-        ride["models"][k] = {"rms_acceleration": r.rms_acceleration[:, 0].tolist(),
-                             "comfort_index": r.comfort_index[:, 0].tolist()}
-        h = cases.ride(m, HEADLINE_SPEEDS_KMH, ("body-centre",))
-        ride["headline"][k] = {"speeds_kmh": list(HEADLINE_SPEEDS_KMH), "comfort_index": h.comfort_index[:, 0].tolist()}
-    out["ride"] = ride
-
-    say("attribution of the body-bending difference (finest meshes, up to 80 modes)")
-    att = attribute_case(v, min_mac=min_mac, labels=(BENDING,))
-    row = att["rows"][0] if att["rows"] else None
-    out["attribution"] = {"label": BENDING, "models": CHAIN_MODELS, "row": row, "dropped": att["dropped"]}
-    out["headline"] = _headline(out)
-    return jsonable(out)
+    return frf
 
 
-def _bending(ms, und):
-    """{key: index of body bending 1} in each model that has it."""
-    return {k: und[k].find(BENDING) for k in ms if BENDING in und[k].labels}
+def headline(v, track, min_mac, cache=None) -> dict:
+    """Body bending 1 [Hz] and the comfort index at the headline speeds per model, with their
+    errors against the full model (the case of the run_all headline), and the FRF errors at the
+    paper's speed."""
+    r = evaluate(headline_study.case(v, track, min_mac), cache)
+    frf = evaluate(Case(v, (PAPER, ENRICHED), reference=FULL, frf_speeds_kmh=(FRF_SPEED_KMH,), min_mac=min_mac), cache)
+    return {"body_bending_hz": {k: r.body_bending_hz(k) for k in MODEL_KEYS},
+            "body_bending_error": {k: r.comparisons[k].body_bending_error for k in ("paper", "enriched")},
+            "speeds_kmh": list(r.case.speeds_kmh),
+            "comfort_index": {k: r.results[k].ride.comfort_index[:, 0].tolist() for k in MODEL_KEYS},
+            "comfort_error": {k: r.comparisons[k].comfort_error[:, 0].tolist() for k in ("paper", "enriched")},
+            "frf_speed_kmh": FRF_SPEED_KMH,
+            "frf_error": {k: float(frf.comparisons[k].frf_error[0, 0]) for k in ("paper", "enriched")}}
 
 
-def _bending_curvature(v, ms, und, body_x) -> dict:
+def _bending_curvature(v, r: CaseResult, bending: dict, body_x) -> dict:
+    """Curvature of body bending 1 (each model's MAC partner of the full model's) along the body."""
     rec = {"label": BENDING, "models": {}}
-    for k, i in _bending(ms, und).items():
-        s = mode_shape(ms[k], und[k], i, body_x=body_x)
-        m = {"frequency_hz": s.frequency_hz, "curvature": s.body.curvature.tolist()}
+    for k, i in bending.items():
+        m, md = r.results[k].model, r.results[k].modes
+        s = mode_shape(m, md, i, body_x=body_x)
+        out = {"frequency_hz": s.frequency_hz, "curvature": s.body.curvature.tolist()}
         if v.variant is not Variant.NONE:
-            m["supports"] = support_curvature(ms[k], und[k].shapes[:, i], s.factor)
-        rec["models"][k] = m
+            out["supports"] = support_curvature(m, md.shapes[:, i], s.factor)
+        rec["models"][k] = out
     return rec
 
 
-def _animation(v, ms, und, body_x, bar_x) -> dict:
+def _animation(v, r: CaseResult, bending: dict, body_x, bar_x, cache) -> dict:
     """Body bending 1 of the paper's model and the full model, of this vehicle and of the same
     vehicle without ABBs: body (and bars) displacement along x, scaled as in carriage.shapes."""
     rec = {"label": BENDING, "with_bars": {}, "without_bars": None}
-    for k, i in _bending(ms, und).items():
-        if k == "enriched":
-            continue
-        s = mode_shape(ms[k], und[k], i, body_x=body_x, bar_x=bar_x if ms[k].has_bars else None)
-        rec["with_bars"][k] = {"frequency_hz": s.frequency_hz, "body": s.body.displacement.tolist(),
-                               "bars": None if s.bars is None else s.bars.displacement.tolist()}
-    plain = _counterpart_without_bars(v)
-    if plain is not None:
+    for k in ("paper", "full"):
+        if k in bending:
+            m, md = r.results[k].model, r.results[k].modes
+            s = mode_shape(m, md, bending[k], body_x=body_x, bar_x=bar_x if m.has_bars else None)
+            rec["with_bars"][k] = {"frequency_hz": s.frequency_hz, "body": s.body.displacement.tolist(),
+                                   "bars": None if s.bars is None else s.bars.displacement.tolist()}
+    if v.variant is not Variant.NONE:
+        plain = evaluate(Case(replace(v, variant=Variant.NONE), (PAPER,), reference=FULL,
+                              min_mac=r.case.min_mac), cache)
+        pair = plain.comparisons["paper"].pair(BENDING)
         rec["without_bars"] = {}
-        for k, m in (("paper", cases.paper(plain)), ("full", cases.full(plain))):
-            md = cases.modes(m)
-            s = mode_shape(m, md, md.find(BENDING), body_x=body_x)
-            rec["without_bars"][k] = {"frequency_hz": s.frequency_hz, "body": s.body.displacement.tolist()}
+        for k, i in (("paper", None if pair is None else pair.index), ("full", None if pair is None else
+                                                                        pair.reference_index)):
+            if i is not None:
+                m, md = plain.results[k].model, plain.results[k].modes
+                s = mode_shape(m, md, i, body_x=body_x)
+                rec["without_bars"][k] = {"frequency_hz": s.frequency_hz, "body": s.body.displacement.tolist()}
     return rec
-
-
-def _headline(out) -> dict:
-    """Body bending 1 [Hz] and comfort index at 178 / 250 km/h per model, with errors vs full."""
-    bend = {}
-    for row in out["modes"]:
-        if row["label"] == BENDING:
-            bend = {k: (None if row[k] is None else row[k]["frequency_hz"]) for k in MODEL_KEYS}
-            break
-    h = {"body_bending_hz": bend, "comfort_index": {k: out["ride"]["headline"][k]["comfort_index"] for k in MODEL_KEYS},
-         "speeds_kmh": list(HEADLINE_SPEEDS_KMH)}
-    ff = bend.get("full")
-    h["body_bending_error"] = {k: (None if bend.get(k) is None or not ff else bend[k] / ff - 1) for k in ("paper", "enriched")}
-    nf = h["comfort_index"]["full"]
-    h["comfort_error"] = {k: [a / b - 1 if b else math.nan for a, b in zip(h["comfort_index"][k], nf)]
-                          for k in ("paper", "enriched")}
-    return h

@@ -278,10 +278,12 @@ def page(d, figs: dict[str, bytes]) -> str:
         N = h["comfort_index"][k]
         Ne = h["comfort_error"].get(k, [None] * len(N)) if k != "full" else [None] * len(N)
         rows.append([f"{SHORT[k]}: {d['models'][k]['name']}", d["models"][k]["dof"], _f(f), _pct(err)] +
-                    [x for n, e in zip(N, Ne) for x in (_f(n, ".3f"), _pct(e, "+.2f"))])
+                    [x for n, e in zip(N, Ne) for x in (_f(n, ".3f"), _pct(e, "+.2f"))] +
+                    [_pct(h["frf_error"].get(k), ".2f")])
     sp = h["speeds_kmh"]
     p.append(_table("", ["model", "DOF", "body bending 1 [Hz]", "vs full [%]"] +
-                    [x for s in sp for x in (f"comfort index N, {s:g} km/h", "vs full [%]")], rows))
+                    [x for s in sp for x in (f"comfort index N, {s:g} km/h", "vs full [%]")] +
+                    [f"body-centre FRF vs full, relative norm 0.5–30 Hz, {h['frf_speed_kmh']:g} km/h [%]"], rows))
     att = d["attribution"]["row"]
     if att is not None:
         big = max(att["steps"], key=lambda s: abs(s["delta_hz"]))

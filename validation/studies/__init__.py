@@ -2,36 +2,57 @@
 
 from __future__ import annotations
 
+from ..catalogue import CONVERGENCE_SPEEDS_KMH, ride_speeds, truncation_speeds
+from ..evaluation import HEADLINE_SPEEDS_KMH
 from ..study import Study
-from . import attribution, enriched, mesh, paper, ride, shapes, time_spectral, truncation, trust
+from . import (attribution, enriched, headline, mesh, paper_frf, paper_modes, ride, shapes, support_rotation,
+               time_spectral, truncation, trust)
 
 STUDIES: tuple[Study, ...] = (
-    Study("modes", "Mode tables: reduced (paper-faithful) vs paper vs full model", paper.modes_study, True, scope="paper"),
-    Study("fig3", "Fig. 3 — reference cases, undamped FRF", paper.fig3, True, scope="paper"),
-    Study("fig4", "Fig. 4 — new ABB model, undamped FRF per kz", paper.fig4, False, scope="paper"),
-    Study("fig5", "Fig. 5 — new ABB model, damped FRF per kz", paper.fig5, True, scope="paper"),
-    Study("fig6", "Fig. 6 — damped FRF at body centre for K = kx/k", paper.fig6, False, scope="paper"),
-    Study("fig7", "Fig. 7 — damped FRF at body centre for the bar lengths", paper.fig7, False, scope="paper"),
-    Study("fig8", "Fig. 8 — rotation of the support sections", paper.fig8, True, scope="paper"),
+    Study("headline", "The answer: body bending 1 and the comfort index of the paper's model, the enriched basis "
+                      "and the full model", headline.compute, figures=headline.figures, in_quick=True, cost=2,
+          speeds=lambda quick: HEADLINE_SPEEDS_KMH),
+    Study("modes", "Mode tables: reduced (paper-faithful) vs paper vs full model", paper_modes.compute,
+          paper_modes.checks, tables=paper_modes.tables, findings=paper_modes.findings, in_quick=True, scope="paper"),
+    *(Study(name, title, func, figures=paper_frf.figures, findings=paper_frf.findings, in_quick=quick, scope="paper")
+      for name, title, func, quick in (
+          ("fig3", "Fig. 3 — reference cases, undamped FRF", paper_frf.fig3, True),
+          ("fig4", "Fig. 4 — new ABB model, undamped FRF per kz", paper_frf.fig4, False),
+          ("fig5", "Fig. 5 — new ABB model, damped FRF per kz", paper_frf.fig5, True),
+          ("fig6", "Fig. 6 — damped FRF at body centre for K = kx/k", paper_frf.fig6, False),
+          ("fig7", "Fig. 7 — damped FRF at body centre for the bar lengths", paper_frf.fig7, False))),
+    Study("fig8", "Fig. 8 — rotation of the support sections", support_rotation.compute,
+          figures=support_rotation.figures, tables=support_rotation.tables, findings=support_rotation.findings,
+          in_quick=True, scope="paper"),
     Study("ride", "Figs. 9–10 — r.m.s. acceleration and comfort index vs speed; headline comfort values",
-          ride.ride_reference, True, cost=3, scope="paper"),
-    Study("ride-K", "Fig. 11 — ride values for K = 5, 2, 1, 0.5", ride.ride_K, False, cost=4, scope="paper"),
-    Study("ride-length", "Fig. 12 — ride values for the bar lengths, K = 0.5", ride.ride_length, False, cost=3, scope="paper"),
-    Study("truncation-ref", "Modal truncation — without ABBs and ABBs–spring model",
-          truncation.truncation_reference, True, cost=3),
-    Study("truncation-abb", "Modal truncation — new ABB model (K = ∞, each kz)", truncation.truncation_abb, True,
-          cost=6, scope="bars"),
-    Study("mesh", "Full-model mesh convergence", mesh.mesh_study, True, cost=2),
+          ride.compute_reference, ride.checks, ride.figures, ride.tables, in_quick=True, cost=3, scope="paper",
+          speeds=lambda quick: (*ride_speeds(quick), *HEADLINE_SPEEDS_KMH)),
+    Study("ride-K", "Fig. 11 — ride values for K = 5, 2, 1, 0.5", ride.compute_K, figures=ride.figures, cost=4,
+          scope="paper", speeds=ride_speeds),
+    Study("ride-length", "Fig. 12 — ride values for the bar lengths, K = 0.5", ride.compute_length,
+          figures=ride.figures, cost=3, scope="paper", speeds=ride_speeds),
+    Study("truncation-ref", "Modal truncation — without ABBs and ABBs–spring model", truncation.compute("truncation-ref"),
+          truncation.checks, truncation.figures, truncation.tables, truncation.findings, in_quick=True, cost=3,
+          speeds=truncation_speeds),
+    Study("truncation-abb", "Modal truncation — new ABB model (K = ∞, each kz)", truncation.compute("truncation-abb"),
+          truncation.checks, truncation.figures, truncation.tables, truncation.findings, in_quick=True, cost=6,
+          scope="bars", speeds=truncation_speeds),
+    Study("mesh", "Full-model mesh convergence", mesh.compute, mesh.checks, mesh.figures, mesh.tables, in_quick=True,
+          cost=2),
     Study("attribution", "Attribution of each discrepancy: modelling choice, truncation, discretisation",
-          attribution.attribution_study, True, cost=4),
+          attribution.compute, figures=attribution.figures, tables=attribution.tables, findings=attribution.findings,
+          in_quick=True, cost=4),
     Study("shapes", "Mode shapes: body bending 1 of the headline cases, reduced vs full, with curvature",
-          shapes.shapes_study, True),
-    Study("enriched", "Enriched basis: error against DOF, and against the full model",
-          enriched.enriched_study, False, cost=3),
+          shapes.compute, figures=shapes.figures, tables=shapes.tables, findings=shapes.findings, in_quick=True),
+    Study("enriched", "Enriched basis: error against DOF, and against the full model", enriched.compute,
+          figures=enriched.figures, tables=enriched.tables, findings=enriched.findings, cost=3,
+          speeds=lambda quick: () if quick else CONVERGENCE_SPEEDS_KMH),
     Study("enriched-cases", "Enriched basis against the full model on every case of the paper's studies",
-          enriched.enriched_cases_study, True, cost=5),
+          enriched.compute_cases, enriched.cases_checks, tables=enriched.cases_tables,
+          findings=enriched.cases_findings, in_quick=True, cost=5, speeds=lambda quick: CONVERGENCE_SPEEDS_KMH),
     Study("trust", "Where the reduced models can be trusted: a small design-space sweep of bar length and diameter",
-          trust.trust_study, True, cost=4, scope="bars"),
+          trust.compute, figures=trust.figures, tables=trust.tables, findings=trust.findings, in_quick=True, cost=4,
+          scope="bars", speeds=lambda quick: trust.SPEEDS_KMH),
 ) + time_spectral.studies()
 
 

@@ -1,27 +1,28 @@
-"""Full-model mesh convergence: element counts of body and bars refined together."""
+"""Full-model mesh convergence: element counts of body and bars refined together, each mesh's
+modes below 30 Hz MAC-paired with the finest mesh's."""
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
-from carriage.pairing import pair_modes
-
-from .. import cases
-from ..checks import at_most
-from ..figures import COLOURS, figure, legend, png
-from ..study import Context, Figure, Result, Table
 from models.mesh import DEFAULT_BAR_ELEMENTS, DEFAULT_BODY_ELEMENTS
 
-def default_mesh() -> tuple[int, int]:
-    """(body, bar) elements of the full model's default mesh (models.mesh)."""
-    return DEFAULT_BODY_ELEMENTS, DEFAULT_BAR_ELEMENTS
+from ..catalogue import describe
+from ..checks import at_most
+from ..evaluation import Case, evaluate
+from ..figures import COLOURS, figure, legend, png
+from ..registry import FULL, ModelSpec
+from ..study import Context, Figure, Table
+
+DEFAULT_MESH = (DEFAULT_BODY_ELEMENTS, DEFAULT_BAR_ELEMENTS)
 
 
 def meshes(quick: bool) -> tuple[tuple[int, int], ...]:
     """Default mesh halved, default, doubled and (full run) quadrupled, body and bars together."""
-    b, r = default_mesh()
+    b, r = DEFAULT_MESH
     out = [(b // 2, max(1, r // 2)), (b, r), (2 * b, 2 * r)]
     return tuple(out if quick else out + [(4 * b, 4 * r)])
 
@@ -30,55 +31,92 @@ def finest() -> tuple[int, int]:
     return meshes(False)[-1]
 
 
-def mesh_series(ctx: Context, v, meshes):
-    """{label: [f per mesh]} for the modes of the finest mesh below 30 Hz, MAC-paired."""
-    ref = cases.full(v, *meshes[-1])
-    mref = cases.modes(ref)
+def full_mesh(body_elements: int, bar_elements: int) -> ModelSpec:
+    """The full model on a mesh of (body, bar) elements (the default mesh: :data:`FULL` itself)."""
+    if (body_elements, bar_elements) == DEFAULT_MESH:
+        return FULL
+    return FULL.with_options(body_elements=body_elements, bar_elements=bar_elements)
+
+
+@dataclass(frozen=True)
+class MeshSeries:
+    """One vehicle: per mode label of the finest mesh below 30 Hz, its frequency [Hz] on each mesh
+    (NaN: no partner on that mesh)."""
+
+    vehicle: str
+    meshes: tuple[tuple[int, int], ...]
+    series: dict
+
+    def errors(self, label: str) -> np.ndarray:
+        fs = np.array(self.series[label])
+        return np.abs(fs / fs[-1] - 1.0)
+
+
+@dataclass(frozen=True)
+class MeshData:
+    vehicles: tuple[MeshSeries, ...]
+    default: tuple[int, int]
+    gate: float  # the gate's limit [-], drawn on the figure
+
+
+def mesh_series(ctx: Context, v, ms) -> MeshSeries:
+    ref = full_mesh(*ms[-1])
+    others = tuple(full_mesh(*m) for m in ms[:-1])
+    r = evaluate(Case(v, others, reference=ref, min_mac=ctx.min_mac), ctx.models)
     series = {}
-    for m in meshes:
-        model = cases.full(v, *m)
-        pairs = pair_modes(model, cases.modes(model), ref, mref, below_hz=30.0,
-                           min_mac=ctx.thresholds["pairing"]["min_mac"])
-        for p in pairs:
-            series.setdefault(p.label, [math.nan] * len(meshes))[meshes.index(m)] = p.freq_a
-    return series
+    for j, p in enumerate(r.comparisons[others[0].name].pairs):  # the finest mesh's modes below 30 Hz
+        series[p.label] = [r.comparisons[s.name].pairs[j].hz for s in others] + [p.reference_hz]
+        series[p.label] = [math.nan if f is None else f for f in series[p.label]]
+    return MeshSeries(describe(v), tuple(ms), series)
 
 
-def mesh_study(ctx: Context) -> Result:
-    res = Result("mesh", "Full-model mesh convergence")
+def compute(ctx: Context) -> MeshData:
     ms = meshes(ctx.quick)
-    default = default_mesh()
-    lim = ctx.thresholds["mesh"]["frequency_rel"]
-    fig, axes = figure(1, 1, width=7.5, height=4.2)
-    ax = axes[0, 0]
-    k = 0
-    for v in cases.catalogue().vehicles("mesh", ctx.quick):
-        name = cases.describe(v)
-        series = mesh_series(ctx, v, ms)
+    return MeshData(tuple(mesh_series(ctx, v, ms) for v in ctx.catalogue.vehicles("mesh", ctx.quick)), DEFAULT_MESH,
+                    ctx.thresholds["mesh"]["frequency_rel"])
+
+
+def checks(d: MeshData, th: dict) -> list:
+    lim = th["mesh"]["frequency_rel"]
+    out = []
+    for s in d.vehicles:
+        i = s.meshes.index(d.default)
+        for lab in s.series:
+            out.append(at_most(f"full-model mesh convergence: {s.vehicle}, {lab}", float(s.errors(lab)[i]), lim,
+                               f"default {d.default} vs finest {s.meshes[-1]} (body, bar) elements"))
+    return out
+
+
+def tables(d: MeshData) -> list:
+    out = []
+    for s in d.vehicles:
+        i = s.meshes.index(d.default)
         rows = []
-        idef = ms.index(default)
-        for lab, fs in series.items():
-            fs = np.array(fs)
-            errs = np.abs(fs / fs[-1] - 1.0)
+        for lab, fs in s.series.items():
             d1, d2 = abs(fs[-3] - fs[-2]), abs(fs[-2] - fs[-1])
             order = math.log2(d1 / d2) if d1 > 0 and d2 > 0 else math.nan
-            rows.append([lab] + [round(float(x), 5) for x in fs] + [round(100 * float(errs[idef]), 5),
-                                                                    None if math.isnan(order) else round(order, 2)])
-            res.checks.append(at_most(f"full-model mesh convergence: {name}, {lab}", float(errs[idef]), lim,
-                                      f"default {default} vs finest {ms[-1]} (body, bar) elements"))
+            rows.append([lab] + [round(float(x), 5) for x in fs] +
+                        [round(100 * float(s.errors(lab)[i]), 5), None if math.isnan(order) else round(order, 2)])
+        out.append(Table(f"Full model, mode frequencies [Hz] vs mesh — {s.vehicle}",
+                         ["mode"] + [f"{b}+{r} el." for b, r in s.meshes] + ["default vs finest [%]", "observed order"],
+                         rows))
+    return out
+
+
+def figures(d: MeshData) -> list:
+    fig, axes = figure(1, 1, width=7.5, height=4.2)
+    ax, k = axes[0, 0], 0
+    for s in d.vehicles:
+        for lab in s.series:
             if lab.startswith("carriage body bending"):
-                ax.loglog([m[0] for m in ms[:-1]], np.maximum(errs[:-1], 1e-9), "-o", ms=3,
-                          color=COLOURS[k % len(COLOURS)], label=f"{name}: {lab}")
+                ax.loglog([m[0] for m in s.meshes[:-1]], np.maximum(s.errors(lab)[:-1], 1e-9), "-o", ms=3,
+                          color=COLOURS[k % len(COLOURS)], label=f"{s.vehicle}: {lab}")
                 k += 1
-        res.tables.append(Table(f"Full model, mode frequencies [Hz] vs mesh — {name}",
-                                ["mode"] + [f"{b}+{r} el." for b, r in ms] +
-                                ["default vs finest [%]", "observed order"], rows))
-        res.data[name] = series
-    ax.axhline(lim, color="grey", ls=":", label=f"gate {100 * lim:g} %")
-    ax.set_xlabel(f"body elements (bar elements refined with them; default {default})")
+    finest_mesh = d.vehicles[0].meshes[-1] if d.vehicles else finest()
+    ax.axhline(d.gate, color="grey", ls=":", label=f"gate {100 * d.gate:g} %")
+    ax.set_xlabel(f"body elements (bar elements refined with them; default {d.default})")
     ax.set_ylabel("|f / f_finest − 1|")
-    ax.set_title(f"Full model: body-bending frequencies vs mesh, against the finest mesh {ms[-1]}", fontsize=9)
+    ax.set_title(f"Full model: body-bending frequencies vs mesh, against the finest mesh {finest_mesh}", fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
     legend(ax, fontsize=6)
-    res.figures.append(Figure("mesh_convergence", "Full-model mesh convergence", png(fig)))
-    return res
+    return [Figure("mesh_convergence", "Full-model mesh convergence", png(fig))]

@@ -6,16 +6,44 @@ serially in this study's process), drawn as trust maps with the 0.5 / 1 / 5 % co
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 import numpy as np
 import pandas as pd
 
-from .. import cases
-from ..study import Context, Figure, Result, Table
+from ..study import FIGURE_ONLY, Context, Figure, Table
 from ..sweep.point import evaluate, make_tasks
 from ..sweep.report import trust_section
 
 MODELS = ("modal-1", "enriched", "full")
 SPEEDS_KMH = (160.0, 250.0)
+ERRORS = {"body_bending": "body_bending_rel_error", "frf_norm": "frf_norm_rel_error", "comfort": "comfort_rel_error"}
+WITHIN = 0.005
+
+
+@dataclass(frozen=True)
+class ModelTrust:
+    """One reduced model over the points: per quantity the worst |relative error| against the
+    full model and the fraction of rows within 0.5 %."""
+
+    model: str
+    points: int
+    worst: dict
+    within: dict
+
+
+@dataclass(frozen=True)
+class TrustData:
+    points: tuple[dict, ...]
+    models: tuple[str, ...]
+    speeds_kmh: tuple[float, ...]
+    trust: tuple[ModelTrust, ...]
+    failed: tuple[str, ...]
+    table: pd.DataFrame = field(metadata=FIGURE_ONLY)
+
+    @property
+    def worst(self) -> dict:
+        return {t.model: t.worst for t in self.trust}
 
 
 def grid(ctx: Context) -> list[dict]:
@@ -23,49 +51,53 @@ def grid(ctx: Context) -> list[dict]:
     supports kept between the secondary suspensions."""
     v = ctx.catalogue.vehicle
     c, b = v.carriage, v.bars
-    span = c.lc1 - c.lc2
     n = 2 if ctx.quick else 3
-    lengths = np.linspace(0.6 * b.l, min(1.6 * b.l, 0.9 * span), n)
+    lengths = np.linspace(0.6 * b.l, min(1.6 * b.l, 0.9 * (c.lc1 - c.lc2)), n)
     diameters = np.linspace(0.75 * b.d, 1.25 * b.d, n)
     return [{"bar_length": float(l), "bar_diameter": float(d)} for l in lengths for d in diameters]
 
 
-def trust_study(ctx: Context) -> Result:
-    res = Result("trust", "Trust maps")
+def compute(ctx: Context) -> TrustData:
     cat = ctx.catalogue
     track = cat.track.name if not cat.track_text else cat.track_text
-    tasks = make_tasks(grid(ctx), cat.file_text, track, MODELS, SPEEDS_KMH, track_csv=bool(cat.track_text))
-    rows = [r for t in tasks for r in evaluate(t)]
-    table = pd.DataFrame(rows)
-    failed = table["error"].notna()
-    if failed.any():
-        res.findings.append(f"{int(failed.sum())} of {len(table)} rows failed: "
-                            + "; ".join(sorted(set(table.loc[failed, "error"])))[:300])
-    _, figs = trust_section(table)
-    for name, png in figs:
-        res.figures.append(Figure(name.removesuffix(".png"), name.removesuffix(".png").replace("_", " "), png,
-                                  "|relative error| of a reduced model against the full model over bar length "
-                                  "and diameter, worst over the speeds; contours at 0.5, 1 and 5 %"))
-    ok = table[~failed & (table["model"] != "full")]
-    rows_out, worst = [], {}
+    points = grid(ctx)
+    tasks = make_tasks(points, cat.file_text, track, MODELS, SPEEDS_KMH, track_csv=bool(cat.track_text))
+    table = pd.DataFrame([r for t in tasks for r in evaluate(t)])
+    bad = table["error"].notna()
+    ok = table[~bad]
+    trust = []
     for model in MODELS[:-1]:
         sub = ok[ok["model"] == model]
-        e_f, e_h, e_n = (sub[c].abs() for c in ("body_bending_rel_error", "frf_norm_rel_error", "comfort_rel_error"))
-        worst[model] = {"body_bending": float(e_f.max()), "frf_norm": float(e_h.max()), "comfort": float(e_n.max())}
-        rows_out.append([model, len(sub["point_key"].unique()),
-                         *(v for e in (e_f, e_h, e_n) for v in (round(100 * float(e.max()), 3),
-                                                               round(100 * float((e <= 0.005).mean()), 1)))])
-    res.tables.append(Table(
-        f"Reduced models against the full model over {len(tasks)} bar designs, {', '.join(f'{s:g}' for s in SPEEDS_KMH)} "
-        "km/h", ["model", "points", "worst body bending 1 error [%]", "within 0.5 % [% of rows]",
-                 "worst FRF norm error [%]", "within 0.5 % [% of rows]",
-                 "worst comfort index error [%]", "within 0.5 % [% of rows]"], rows_out,
-        note="Bar length and diameter around the vehicle's own bars (solid section: the mass follows d); the "
-             "fastening is the vehicle's. python -m validation.sweep runs bigger sweeps."))
-    res.data = {"points": grid(ctx), "models": list(MODELS), "speeds_kmh": list(SPEEDS_KMH), "worst": worst}
-    for model, w in worst.items():
-        res.findings.append(f"Over {len(tasks)} bar designs, {model}: body bending 1 within "
-                            f"{100 * w['body_bending']:.2f} %, FRF norm within {100 * w['frf_norm']:.2f} %, "
-                            f"comfort index within {100 * w['comfort']:.2f} % "
-                            "of the full model.")
-    return res
+        e = {k: sub[c].abs() for k, c in ERRORS.items()}
+        trust.append(ModelTrust(model, int(sub["point_key"].nunique()), {k: float(x.max()) for k, x in e.items()},
+                                {k: float((x <= WITHIN).mean()) for k, x in e.items()}))
+    return TrustData(tuple(points), MODELS, SPEEDS_KMH, tuple(trust), tuple(sorted(set(table.loc[bad, "error"]))),
+                     table)
+
+
+def figures(d: TrustData) -> list:
+    _, figs = trust_section(d.table)
+    return [Figure(name.removesuffix(".png"), name.removesuffix(".png").replace("_", " "), png,
+                   "|relative error| of a reduced model against the full model over bar length and diameter, worst "
+                   "over the speeds; contours at 0.5, 1 and 5 %") for name, png in figs]
+
+
+def tables(d: TrustData) -> list:
+    rows = [[t.model, t.points, *(v for k in ERRORS for v in (round(100 * t.worst[k], 3), round(100 * t.within[k], 1)))]
+            for t in d.trust]
+    return [Table(f"Reduced models against the full model over {len(d.points)} bar designs, "
+                  f"{', '.join(f'{s:g}' for s in d.speeds_kmh)} km/h",
+                  ["model", "points", "worst body bending 1 error [%]", "within 0.5 % [% of rows]",
+                   "worst FRF norm error [%]", "within 0.5 % [% of rows]", "worst comfort index error [%]",
+                   "within 0.5 % [% of rows]"], rows,
+                  note="Bar length and diameter around the vehicle's own bars (solid section: the mass follows d); the "
+                       "fastening is the vehicle's. python -m validation.sweep runs bigger sweeps.")]
+
+
+def findings(d: TrustData) -> list:
+    out = [f"{len(d.failed)} kinds of failed rows: " + "; ".join(d.failed)[:300]] if d.failed else []
+    for t in d.trust:
+        out.append(f"Over {len(d.points)} bar designs, {t.model}: body bending 1 within {100 * t.worst['body_bending']:.2f} "
+                   f"%, FRF norm within {100 * t.worst['frf_norm']:.2f} %, comfort index within "
+                   f"{100 * t.worst['comfort']:.2f} % of the full model.")
+    return out
