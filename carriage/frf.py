@@ -22,7 +22,7 @@ from .limits import MAX_FREQUENCIES, MAX_FREQUENCY_HZ, MAX_SPEED_KMH
 from .linear import LinearModel
 from .validate import array, number
 
-_CHUNK_BYTES = 64 * 2**20  # memory cap of one batched solve
+CHUNK_BYTES = 64 * 2**20  # memory cap of one batched solve
 DIRECT_MAX_DOF = 20
 """method="auto" solves directly up to this many coordinates and sums modes above: at 10 DOF
 a batched solve is cheapest; at the full model's ~120 DOF the modal sum is ~30× faster and
@@ -66,7 +66,7 @@ def wheelset_response(model: LinearModel, omega, rows=None, method: str = "auto"
     if choose_method(model, method) == "modal":
         return _modal_response(model, omega, rows)
     out = np.empty((omega.size, rows.shape[0], 4), dtype=complex)
-    chunk = max(1, int(_CHUNK_BYTES // (16 * n * (n + 4))))
+    chunk = max(1, int(CHUNK_BYTES // (16 * n * (n + 4))))
     M, C, K, P, R = model.M, model.C, model.K, model.P, model.R
     for a in range(0, omega.size, chunk):
         w = omega[a : a + chunk, None, None]

@@ -22,10 +22,10 @@ from scipy import integrate, signal
 
 from .atomic import write_csv
 from .comfort import ComfortIndex, check_standard, en12299_comfort, wb_magnitude, wb_weight
-from .frf import _CHUNK_BYTES, track_phases, wheelset_response
+from .frf import CHUNK_BYTES, track_phases, wheelset_response
 from .limits import MAX_SPEED_KMH, MAX_SPEEDS
 from .linear import LinearModel
-from .track import _band, track_psd_time, track_spectrum
+from .track import check_band, track_psd_time, track_spectrum
 from .validate import array, integer, number, positive
 
 MAX_GRID = 2_000_000  # frequency points of one sweep
@@ -231,7 +231,7 @@ def spectral_ride(
     sweeps: about 4× fewer points, within 1e-4 of the default).
     Simpson's rule in ω on the grid.
     """
-    f_lo, f_hi = _band(band_hz)
+    f_lo, f_hi = check_band(band_hz)
     v_kmh = array("speeds_kmh", speeds_kmh, "km/h", high=MAX_SPEED_KMH)
     if v_kmh.size > MAX_SPEEDS:
         raise ValueError(f"speeds_kmh: {v_kmh.size} speeds exceed the limit of {MAX_SPEEDS} "
@@ -258,7 +258,7 @@ def spectral_ride(
     ms = np.zeros((v.size, rows.shape[0]))
     msw = np.zeros_like(ms)
     pos = np.flatnonzero(v > 0)
-    chunk = max(1, int(_CHUNK_BYTES // (16 * f.size * 4)))
+    chunk = max(1, int(CHUNK_BYTES // (16 * f.size * 4)))
     for a in range(0, pos.size, chunk):
         idx = pos[a : a + chunk]
         vv = v_kmh[idx]

@@ -212,14 +212,14 @@ def wavenumber_band(band_hz=(0.5, 100.0), speed_kmh=(50.0, 250.0)) -> tuple[floa
     speed_kmh: one speed or (lowest, highest) [km/h], > 0.  Ω from 2π f_lo / V_max to
     2π f_hi / V_min.
     """
-    f_lo, f_hi = _band(band_hz)
+    f_lo, f_hi = check_band(band_hz)
     v = np.atleast_1d(np.asarray(speed_kmh, dtype=float)) / 3.6
     if v.ndim != 1 or v.size not in (1, 2) or np.any(~np.isfinite(v)) or np.any(v <= 0):
         raise ValueError(f"speed_kmh = {speed_kmh!r} must be one speed or (lowest, highest), > 0 km/h")
     return 2 * np.pi * f_lo / v.max(), 2 * np.pi * f_hi / v.min()
 
 
-def _band(band_hz) -> tuple[float, float]:
+def check_band(band_hz) -> tuple[float, float]:
     try:
         lo, hi = (float(b) for b in band_hz)
     except (TypeError, ValueError):

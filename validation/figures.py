@@ -1,4 +1,5 @@
-"""Figure helpers: matplotlib (Agg) figures rendered to PNG bytes, one house style.
+"""Figure helpers: matplotlib figures drawn on their own Agg canvas (no pyplot, no global
+backend) and rendered to PNG bytes, one house style.
 
 Line style tells the model (solid: paper-faithful reduced, dashed: full model, dotted:
 converged reduced), colour tells the case.
@@ -9,29 +10,28 @@ from __future__ import annotations
 import io
 
 import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
 PAPER = dict(ls="-", lw=1.3)
 FULL = dict(ls="--", lw=1.3)
 CONVERGED = dict(ls=":", lw=1.5)
-COLOURS = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+COLOURS = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
 DPI = 90
 
 
-def figure(nrows: int = 1, ncols: int = 1, *, width: float = 6.4, height: float = 3.6, **kw):
-    """(fig, axes array) sized per panel [inch]."""
-    kw.setdefault("layout", "constrained")
-    fig, axes = plt.subplots(nrows, ncols, figsize=(width * ncols, height * nrows), squeeze=False, **kw)
-    return fig, axes
+def figure(nrows: int = 1, ncols: int = 1, *, width: float = 6.4, height: float = 3.6, dpi: float | None = None,
+           layout: str = "constrained"):
+    """(fig, axes array) sized per panel [inch], on an Agg canvas of its own."""
+    fig = Figure(figsize=(width * ncols, height * nrows), layout=layout, **({} if dpi is None else {"dpi": dpi}))
+    FigureCanvasAgg(fig)
+    return fig, fig.subplots(nrows, ncols, squeeze=False)
 
 
 def png(fig) -> bytes:
-    """The figure as PNG bytes; closes it."""
+    """The figure as PNG bytes."""
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=DPI, bbox_inches="tight")
-    plt.close(fig)
     return buf.getvalue()
 
 

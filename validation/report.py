@@ -32,7 +32,7 @@ def results_json(results: Iterable[Result], *, meta: dict, headline: dict, headl
     })
 
 
-_CSS = """
+CSS = """
 body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;margin:1.5em auto;max-width:1250px;
 color:#222;line-height:1.4;padding:0 1em}
 h1{font-size:1.5em}h2{font-size:1.2em;border-bottom:1px solid #ccc;margin-top:2em}h3{font-size:1em}
@@ -53,7 +53,7 @@ def _cell(v) -> str:
     return html.escape(str(v))
 
 
-def _table(title, columns, rows, note="", row_class=None) -> str:
+def html_table(title, columns, rows, note="", row_class=None) -> str:
     out = [f"<h3>{html.escape(title)}</h3>" if title else "", "<table><tr>"]
     out += [f"<th>{html.escape(str(c))}</th>" for c in columns]
     out.append("</tr>")
@@ -142,7 +142,7 @@ def _headline_table(table: list[dict]) -> str:
     return "".join(out)
 
 
-def _figure_html(name: str, png_bytes: bytes, title: str, caption: str = "") -> str:
+def figure_html(name: str, png_bytes: bytes, title: str, caption: str = "") -> str:
     b64 = base64.b64encode(png_bytes).decode("ascii")
     cap = html.escape(title) + (" — " + html.escape(caption) if caption else "")
     return (f"<figure><img alt='{html.escape(title)}' src='data:image/png;base64,{b64}'>"
@@ -164,7 +164,7 @@ def report_html(results: Iterable[Result], doc: dict, summary: list[str]) -> str
     checks = doc["checks"]
     bad = [c for c in checks if not c["passed"]]
     p = [f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
-         f"<title>Reduced vs full carriage model — validation report</title><style>{_CSS}</style></head><body>",
+         f"<title>Reduced vs full carriage model — validation report</title><style>{CSS}</style></head><body>",
          "<h1>How far can the reduced modal model be trusted? — validation report</h1>",
          f"<p class='note'>Generated {html.escape(doc.get('generated_utc', ''))}; "
          f"mode: {'quick subset' if doc.get('quick') else 'full run'}; thresholds version "
@@ -184,7 +184,7 @@ def report_html(results: Iterable[Result], doc: dict, summary: list[str]) -> str
     else:
         p.append("<p class='note'>The headline table comes from the headline study, not run here.</p>")
     if headline_fig is not None:
-        p.append(_figure_html(headline_fig.name, headline_fig.png, headline_fig.title, headline_fig.caption))
+        p.append(figure_html(headline_fig.name, headline_fig.png, headline_fig.title, headline_fig.caption))
     status = "PASSED" if doc["passed"] else "FAILED"
     p.append(f"<p id='gate'><b>CI gate: {status}</b> — {len(checks) - len(bad)} of {len(checks)} checks passed"
              f"{' (failed checks listed below)' if bad else ''}.</p>")
@@ -199,7 +199,7 @@ def report_html(results: Iterable[Result], doc: dict, summary: list[str]) -> str
                  html.escape(", ".join(r.name for r in errs)) + "</p>")
     p.append("</div>")
     if bad:
-        p.append(_table("Failed checks", ["check", "value", "limit", "", "detail"], _check_rows(bad),
+        p.append(html_table("Failed checks", ["check", "value", "limit", "", "detail"], _check_rows(bad),
                         row_class=lambda i: "fail"))
     p.append("<nav><h2 id='contents'>Contents</h2><ol>"
              "<li><a href='#findings'>Summary of findings</a></li>"
@@ -210,7 +210,7 @@ def report_html(results: Iterable[Result], doc: dict, summary: list[str]) -> str
     p += [f"<li>{html.escape(s)}</li>" for s in summary]
     p.append("</ul>")
     p.append("<h2 id='studies'>Studies and their run times</h2>")
-    p.append(_table("", ["study", "title", "time [s]", "figures", "status"],
+    p.append(html_table("", ["study", "title", "time [s]", "figures", "status"],
                     [[r.name, r.title, round(r.seconds, 2), len(r.figures),
                       "crashed" if r.error else ("incomplete" if r.missing else "ok")] for r in results]))
     for r in results:
@@ -223,11 +223,11 @@ def report_html(results: Iterable[Result], doc: dict, summary: list[str]) -> str
         if r.error:
             p.append(f"<pre class='missing'>{html.escape(r.error)}</pre>")
         for f in r.figures:
-            p.append(_figure_html(f.name, f.png, f.title, f.caption))
+            p.append(figure_html(f.name, f.png, f.title, f.caption))
         for t in r.tables:
-            p.append(_table(t.title, t.columns, t.rows, t.note))
+            p.append(html_table(t.title, t.columns, t.rows, t.note))
     p.append("<h2 id='all-checks'>All checks</h2>")
-    p.append(_table("", ["check", "value", "limit", "", "detail"], _check_rows(checks),
+    p.append(html_table("", ["check", "value", "limit", "", "detail"], _check_rows(checks),
                     row_class=lambda i: "pass" if checks[i]["passed"] else "fail"))
     p.append("</body></html>\n")
     return "".join(p)

@@ -22,7 +22,7 @@ from carriage.cli import add_track_argument, add_vehicle_arguments, positive_int
 from carriage.limits import MAX_SPEED_KMH, MAX_SPEEDS
 from carriage.linear import POINTS
 from carriage.ride import spectral_ride
-from carriage.track import _band as band_hz_check
+from carriage.track import check_band as band_hz_check
 from carriage.validate import array
 from reduced.bases import BASES
 

@@ -12,9 +12,9 @@ import tempfile
 
 import numpy as np
 
-from ..figures import COLOURS, MODEL_SHORT as SHORT, MODEL_STYLE as STYLE, figure, legend, plt, png
+from ..figures import COLOURS, MODEL_SHORT as SHORT, MODEL_STYLE as STYLE, figure, legend, png
 from ..figures import mark_attachments as _marks
-from ..report import _CSS, _table
+from ..report import CSS, html_table
 SECTIONS = (("summary", "The answer for this case"), ("models", "The three models"),
             ("modes", "Modes, MAC-paired with the full model"), ("shapes", "Mode shapes along body and bars"),
             ("curvature", "Curvature of body bending 1"), ("animation", "Body bending 1, animated"),
@@ -178,8 +178,7 @@ def _gif(d) -> bytes:
     x = np.array(d["grid"]["body_x_m"])
     xb = None if d["grid"]["bar_x_m"] is None else np.array(d["grid"]["bar_x_m"]) + g.get("l2", 0.0)
     keys = [k for k in ("paper", "full") if k in an["with_bars"]]
-    fig, axes = plt.subplots(1, len(keys), figsize=(5.4 * len(keys), 3.2), squeeze=False, dpi=75,
-                             layout="constrained")
+    fig, axes = figure(1, len(keys), width=5.4, height=3.2, dpi=75)
     bars = xb is not None and any(an["with_bars"][k]["bars"] is not None for k in keys)
     amp, drop = 0.35, (0.8 if bars else 0.0)  # drawn amplitude [-] and the bars' drawn depth below the body
     lines = []
@@ -224,7 +223,6 @@ def _gif(d) -> bytes:
             data = f.read()
     finally:
         os.unlink(tmp)
-        plt.close(fig)
     return data
 
 
@@ -264,7 +262,7 @@ def page(d, figs: dict[str, bytes]) -> str:
     case = d["case"]
     title = f"Why the models differ — {case['vehicle']}"
     p = [f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
-         f"<style>{_CSS}</style></head><body>", f"<h1>{html.escape(title)}</h1>",
+         f"<style>{CSS}</style></head><body>", f"<h1>{html.escape(title)}</h1>",
          f"<p class='note'>Vehicle: {html.escape(case['vehicle'])} (modal values {case['modal_values']}, "
          f"Jc {case['jc']}); modes below {case['below_hz']:g} Hz; MAC pairing limit {case['min_mac']:g}. "
          f"Produced by <code>python -m validation.compare</code>. The models: docs/model.md §2 (reduced), §3 "
@@ -281,7 +279,7 @@ def page(d, figs: dict[str, bytes]) -> str:
                     [x for n, e in zip(N, Ne) for x in (_f(n, ".3f"), _pct(e, "+.2f"))] +
                     [_pct(h["frf_error"].get(k), ".2f")])
     sp = h["speeds_kmh"]
-    p.append(_table("", ["model", "DOF", "body bending 1 [Hz]", "vs full [%]"] +
+    p.append(html_table("", ["model", "DOF", "body bending 1 [Hz]", "vs full [%]"] +
                     [x for s in sp for x in (f"comfort index N, {s:g} km/h", "vs full [%]")] +
                     [f"body-centre FRF vs full, relative norm 0.5–30 Hz, {h['frf_speed_kmh']:g} km/h [%]"], rows))
     att = d["attribution"]["row"]
@@ -300,7 +298,7 @@ def page(d, figs: dict[str, bytes]) -> str:
     p.append("<nav><h2 id='contents'>Contents</h2><ol>" + "".join(
         f"<li><a href='#{sid}'>{html.escape(t)}</a></li>" for sid, t in SECTIONS) + "</ol></nav>")
     p.append(f"<h2 id='models'>{SECTIONS[1][1]}</h2>")
-    p.append(_table("", ["key", "model", "DOF", "what it is"],
+    p.append(html_table("", ["key", "model", "DOF", "what it is"],
                     [[k, m["name"], m["dof"], m["description"]] for k, m in d["models"].items()]))
 
     p.append(f"<h2 id='modes'>{SECTIONS[2][1]}</h2>")
@@ -315,7 +313,7 @@ def page(d, figs: dict[str, bytes]) -> str:
     cols = ["mode (full model's label)", "full [Hz]", "full ζ"]
     for k in ("paper", "enriched"):
         cols += [f"{SHORT[k]} [Hz]", f"{SHORT[k]} ζ", f"{SHORT[k]} vs full [%]", f"{SHORT[k]} MAC"]
-    p.append("<div id='mode-table'>" + _table(
+    p.append("<div id='mode-table'>" + html_table(
         "", cols, rows, note="Frequencies of the undamped modes; damping ratios ζ of the damped mode paired "
                              "with each (MAC within the model); '—': no partner with MAC ≥ the limit.") + "</div>")
     p.append(_img("mac.png", figs["mac.png"], "MAC matrices of the reduced models against the full model"))
@@ -337,7 +335,7 @@ def page(d, figs: dict[str, bytes]) -> str:
             rows.append([SHORT[k], _f(m["frequency_hz"])] + ([None] * 4 if s is None else [
                 _f(s["inside"][0], ".5f"), _f(s["outside"][0], ".5f"), _f(s["ratio_outside_inside"][0], ".3f"),
                 _f(s["ratio_outside_inside"][1], ".3f")]))
-        p.append(_table("", ["model", "frequency [Hz]", "κ inside at l2 [1/m²]", "κ outside at l2 [1/m²]",
+        p.append(html_table("", ["model", "frequency [Hz]", "κ inside at l2 [1/m²]", "κ outside at l2 [1/m²]",
                              "ratio outside/inside at l2", "ratio at l1"], rows,
                         note="Curvature just inside and just outside the bar supports (span between them is "
                              "inside). A smooth free-free mode gives a ratio of 1; the full model's jump is the "
@@ -364,7 +362,7 @@ def page(d, figs: dict[str, bytes]) -> str:
         models = d["attribution"]["models"]
         rows = [[s["step"], s["class"], models[s["from"]], models[s["to"]], _f(s["from_hz"]), _f(s["to_hz"]),
                  _f(s["delta_hz"], "+.5f"), _f(s["cumulative_hz"], "+.5f")] for s in att["steps"]]
-        p.append(_table("", ["step", "kind", "from", "to", "from [Hz]", "to [Hz]", "Δf [Hz]", "cumulative [Hz]"], rows))
+        p.append(html_table("", ["step", "kind", "from", "to", "from [Hz]", "to [Hz]", "Δf [Hz]", "cumulative [Hz]"], rows))
         closure = att["closure_hz"]
         rel = abs(closure) / abs(att["total_hz"]) if att["total_hz"] else 0.0
         p.append(f"<p id='closure'>Each step is the difference of two consecutive models, so the parts telescope: "

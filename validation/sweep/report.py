@@ -12,7 +12,7 @@ from matplotlib.colors import BoundaryNorm
 
 from carriage.atomic import write_bytes, write_text
 from validation.figures import figure, png
-from validation.report import _figure_html
+from validation.report import figure_html
 
 from . import maps
 
@@ -126,7 +126,7 @@ def render(table, out_dir, meta: dict | None = None, *, speed_kmh=None) -> Path:
     body = (f"<h1>Design-space sweep</h1><ul>{meta_html}<li>points: {data['points']}; parameters: "
             f"{', '.join(data['parameters'])}; rows with an error left out: {data['failed_rows']}</li></ul>"
             f"<h2>Trust: reduced models against the full model</h2>{_trust_table(data['trust'])}"
-            + "".join(_figure_html(n, b, t) for n, b, t in figs))
+            + "".join(figure_html(n, b, t) for n, b, t in figs))
     path = out / "sweep.html"
     write_text(path, f"<!doctype html><html><head><meta charset='utf-8'><title>sweep</title>"
                      f"<style>{STYLE}</style></head><body>{body}</body></html>")
@@ -139,5 +139,5 @@ def trust_section(table) -> tuple[str, list[tuple[str, bytes]]]:
     figs = [(f"sweep_trust_{m['model']}_{m['metric']}.png", trust_figure(m)) for m in trust
             if (m["x"], m["y"]) == (trust[0]["x"], trust[0]["y"])]
     html_ = ("<h2>Where the reduced models can be trusted (design-space sweep)</h2>" + _trust_table(trust)
-             + "".join(_figure_html(n, b, n) for n, b in figs))
+             + "".join(figure_html(n, b, n) for n, b in figs))
     return html_, figs
