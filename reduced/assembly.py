@@ -71,13 +71,55 @@ def _model_name(variant: str, n: int, body_kinds, bar_kinds) -> str:
     return f"reduced ({variant}, {n} DOF: " + "; ".join(f"{p} {count(k)}" for p, k in parts.items()) + ")"
 
 
-def assemble(vehicle: Vehicle, body: Basis, bars: Basis | None = None) -> LinearModel:
-    """The reduced model of ``vehicle`` on the given bases (docs/model.md §2).
+@dataclass(frozen=True)
+class Layout:
+    """Where the coordinates are: the body basis's first (``nb``), the bar basis's (``nr``, none
+    without bar coordinates), then zb1, zb2, θb1, θb2; and the rows of the points the springs join."""
 
-    body: the body's basis; bars: the bar pair's, required exactly when the variant has bar
-    coordinates (the new ABB model). Bases are made by :func:`reduced.bases.make_bases`, or
-    are any object with the :class:`reduced.basis.Basis` interface.
-    """
+    body: Basis
+    bars: Basis | None
+
+    @property
+    def nb(self) -> int:
+        return self.body.size
+
+    @property
+    def nr(self) -> int:
+        return 0 if self.bars is None else self.bars.size
+
+    @property
+    def n(self) -> int:
+        return self.nb + self.nr + 4
+
+    def zb(self, i: int) -> int:
+        return self.nb + self.nr + i
+
+    def theta_b(self, i: int) -> int:
+        return self.nb + self.nr + 2 + i
+
+    def row(self, part, values) -> np.ndarray:
+        r = np.zeros(self.n)
+        r[part] = values
+        return r
+
+    def unit(self, i: int) -> np.ndarray:
+        return self.row(i, 1.0)
+
+    def body_disp(self, xc: float) -> np.ndarray:
+        return self.row(slice(0, self.nb), self.body.shape([xc])[0])
+
+    def body_rot(self, xc: float) -> np.ndarray:
+        return self.row(slice(0, self.nb), self.body.slope([xc])[0])
+
+    def bar_disp(self, x: float) -> np.ndarray:
+        return self.row(slice(self.nb, self.nb + self.nr), self.bars.shape([x])[0])
+
+    def bar_rot(self, x: float) -> np.ndarray:
+        return self.row(slice(self.nb, self.nb + self.nr), self.bars.slope([x])[0])
+
+
+def check_bases(vehicle: Vehicle, body: Basis, bars: Basis | None) -> None:
+    """ValueError unless the bases fit the vehicle (and its fastening is within what they resolve)."""
     if not isinstance(vehicle, Vehicle):
         raise ValueError(f"vehicle = {vehicle!r} must be a carriage.parameters.Vehicle")
     with_bars = vehicle.variant.has_bar_dofs
@@ -94,78 +136,80 @@ def assemble(vehicle: Vehicle, body: Basis, bars: Basis | None = None) -> Linear
                              f"{length!r} m long")
     if with_bars:  # before any matrix is assembled
         check_fastening(vehicle, basis_inverse_mass(vehicle, body, bars), basis_eigenvalue(body, bars))
-    v, c = vehicle, vehicle.carriage
 
-    nb = body.size
-    nr = bars.size if with_bars else 0
-    n = nb + nr + 4
-    ib = slice(0, nb)
-    ir = slice(nb, nb + nr)
-    izb = (nb + nr, nb + nr + 1)
-    ith = (nb + nr + 2, nb + nr + 3)
 
-    def row(part, values):
-        r = np.zeros(n)
-        r[part] = values
-        return r
-
-    def body_disp(xc):
-        return row(ib, body.shape([xc])[0])
-
-    def body_rot(xc):
-        return row(ib, body.slope([xc])[0])
-
-    def bar_disp(x):
-        return row(ir, bars.shape([x])[0])
-
-    def bar_rot(x):
-        return row(ir, bars.slope([x])[0])
-
-    def unit(i):
-        return row(i, 1.0)
-
-    s = _Springs(n)
+def springs(v: Vehicle, L: Layout) -> _Springs:
+    """Every spring and damper of the vehicle by the point-spring rule (docs/model.md §2.5)."""
+    c, s = v.carriage, _Springs(L.n)
     # secondary vertical and traction rods, bogie i above xc = lc1 (i = 0), lc2 (i = 1)
     for i, xs in enumerate((c.lc1, c.lc2)):
-        s.add(body_disp(xs) - unit(izb[i]), 2 * c.kzc, 2 * c.czc)
-        s.add(c.hc * body_rot(xs) + c.hb * unit(ith[i]), 2 * c.kxc, 2 * c.cxc)
+        s.add(L.body_disp(xs) - L.unit(L.zb(i)), 2 * c.kzc, 2 * c.czc)
+        s.add(c.hc * L.body_rot(xs) + c.hb * L.unit(L.theta_b(i)), 2 * c.kxc, 2 * c.cxc)
     # primary: axles 1, 2 under bogie 1 at +ab, −ab; 3, 4 under bogie 2
     for j in range(4):
         i, sign = divmod(j, 2)
         arm = c.ab if sign == 0 else -c.ab
-        s.add(unit(izb[i]) + arm * unit(ith[i]), 2 * c.kzb, 2 * c.czb, axle=j)
+        s.add(L.unit(L.zb(i)) + arm * L.unit(L.theta_b(i)), 2 * c.kzb, 2 * c.czb, axle=j)
     if v.variant is not Variant.NONE:
         b = v.bars
         # the two bars' longitudinal stiffness between the supports' lower ends, h below
-        s.add(b.h * (body_rot(b.l1) - body_rot(b.l2)), 2 * v.ke)
-    if with_bars:
+        s.add(b.h * (L.body_rot(b.l1) - L.body_rot(b.l2)), 2 * v.ke)
+    if L.bars is not None:
         b = v.bars
         for xs, xb in ((b.l1, b.l), (b.l2, 0.0)):
-            s.add(body_disp(xs) - bar_disp(xb), 2 * v.kz)
-            s.add(body_rot(xs) - bar_rot(xb), 2 * v.ktheta)
+            s.add(L.body_disp(xs) - L.bar_disp(xb), 2 * v.kz)
+            s.add(L.body_rot(xs) - L.bar_rot(xb), 2 * v.ktheta)
+    return s
 
-    M = np.zeros((n, n))
-    M[ib, ib] = body.mass_matrix()
+
+def matrices(v: Vehicle, L: Layout, s: _Springs) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(M, K, C): the springs' K and C with the beams' own matrices and the bogies' inertia."""
+    c = v.carriage
+    ib, ir = slice(0, L.nb), slice(L.nb, L.nb + L.nr)
+    M = np.zeros((L.n, L.n))
+    M[ib, ib] = L.body.mass_matrix()
     K, C = s.K, s.C
-    K[ib, ib] += body.stiffness_matrix()
-    C[ib, ib] += body.damping_matrix()
-    if with_bars:
-        M[ir, ir] = bars.mass_matrix()
-        K[ir, ir] += bars.stiffness_matrix()
-        C[ir, ir] += bars.damping_matrix()
+    K[ib, ib] += L.body.stiffness_matrix()
+    C[ib, ib] += L.body.damping_matrix()
+    if L.bars is not None:
+        M[ir, ir] = L.bars.mass_matrix()
+        K[ir, ir] += L.bars.stiffness_matrix()
+        C[ir, ir] += L.bars.damping_matrix()
     for i in range(2):
-        M[izb[i], izb[i]] = c.mb
-        M[ith[i], ith[i]] = c.Jb
+        M[L.zb(i), L.zb(i)] = c.mb
+        M[L.theta_b(i), L.theta_b(i)] = c.Jb
+    return M, K, C
 
-    labels = body.labels + (bars.labels if with_bars else ()) + ("zb1", "zb2", "θb1", "θb2")
-    components = {"body": np.arange(nb), "bogie1": np.array([izb[0], ith[0]]), "bogie2": np.array([izb[1], ith[1]])}
-    if with_bars:
-        components["bars"] = np.arange(nb, nb + nr)
-    bogie_rows = np.zeros((2, 2, n))
+
+def bookkeeping(L: Layout) -> tuple[tuple[str, ...], dict, np.ndarray]:
+    """(DOF labels, components, bogie rows) of :class:`carriage.linear.LinearModel`."""
+    labels = L.body.labels + (L.bars.labels if L.bars is not None else ()) + ("zb1", "zb2", "θb1", "θb2")
+    components = {"body": np.arange(L.nb), "bogie1": np.array([L.zb(0), L.theta_b(0)]),
+                  "bogie2": np.array([L.zb(1), L.theta_b(1)])}
+    if L.bars is not None:
+        components["bars"] = np.arange(L.nb, L.nb + L.nr)
+    bogie_rows = np.zeros((2, 2, L.n))
     for i in range(2):
-        bogie_rows[i, 0, izb[i]] = 1.0
-        bogie_rows[i, 1, ith[i]] = 1.0
+        bogie_rows[i, 0, L.zb(i)] = 1.0
+        bogie_rows[i, 1, L.theta_b(i)] = 1.0
+    return labels, components, bogie_rows
 
+
+def assemble(vehicle: Vehicle, body: Basis, bars: Basis | None = None) -> LinearModel:
+    """The reduced model of ``vehicle`` on the given bases (docs/model.md §2).
+
+    body: the body's basis; bars: the bar pair's, required exactly when the variant has bar
+    coordinates (the new ABB model). Bases are made by :func:`reduced.bases.make_bases`, or
+    are any object with the :class:`reduced.basis.Basis` interface.
+    """
+    check_bases(vehicle, body, bars)
+    v, c = vehicle, vehicle.carriage
+    with_bars = v.variant.has_bar_dofs
+    L = Layout(body, bars if with_bars else None)
+    n, nb = L.n, L.nb
+    s = springs(v, L)
+    M, K, C = matrices(v, L, s)
+    labels, components, bogie_rows = bookkeeping(L)
     # axles relative to the body centre, which the body coordinates refer to
     shift = c.centre - 0.5 * c.lc
     return LinearModel(

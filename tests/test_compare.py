@@ -143,7 +143,8 @@ def test_every_figure_is_written_and_embedded(run_ok):
     for f in files:
         head = f.read_bytes()[:8]
         assert head.startswith(b"\x89PNG") if f.suffix == ".png" else head.startswith(b"GIF89a")
-    assert not [p for p in out.parent.iterdir() if p.name.startswith(".")]  # no temporary folder left
+    # no temporary folder left (the lock file that keeps a second compare out stays, like run_all's)
+    assert [p.name for p in out.parent.iterdir() if p.name.startswith(".")] == [f".{out.name}.lock"]
 
 
 # --- fast: bad input, atomic output, stdout redirection ------------------------------------------

@@ -257,18 +257,10 @@ def _pct(x, spec="+.3f"):
     return None if x is None else format(100 * x, spec)
 
 
-def page(d, figs: dict[str, bytes]) -> str:
-    """compare.html as one string; every image a data: URI."""
-    case = d["case"]
-    title = f"Why the models differ — {case['vehicle']}"
-    p = [f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
-         f"<style>{CSS}</style></head><body>", f"<h1>{html.escape(title)}</h1>",
-         f"<p class='note'>Vehicle: {html.escape(case['vehicle'])} (modal values {case['modal_values']}, "
-         f"Jc {case['jc']}); modes below {case['below_hz']:g} Hz; MAC pairing limit {case['min_mac']:g}. "
-         f"Produced by <code>python -m validation.compare</code>. The models: docs/model.md §2 (reduced), §3 "
-         f"(full), the attribution's steps §3.11 and §7.5.</p>"]
+def _summary(d) -> list[str]:
+    """The answer for this case: the headline numbers, the attribution's largest part, the curvature."""
     h = d["headline"]
-    p.append(f"<h2 id='summary'>{SECTIONS[0][1]}</h2>")
+    p = [f"<h2 id='summary'>{SECTIONS[0][1]}</h2>"]
     rows = []
     for k in ("paper", "enriched", "full"):
         f = h["body_bending_hz"].get(k)
@@ -278,10 +270,9 @@ def page(d, figs: dict[str, bytes]) -> str:
         rows.append([f"{SHORT[k]}: {d['models'][k]['name']}", d["models"][k]["dof"], _f(f), _pct(err)] +
                     [x for n, e in zip(N, Ne) for x in (_f(n, ".3f"), _pct(e, "+.2f"))] +
                     [_pct(h["frf_error"].get(k), ".2f")])
-    sp = h["speeds_kmh"]
     p.append(html_table("", ["model", "DOF", "body bending 1 [Hz]", "vs full [%]"] +
-                    [x for s in sp for x in (f"comfort index N, {s:g} km/h", "vs full [%]")] +
-                    [f"body-centre FRF vs full, relative norm 0.5–30 Hz, {h['frf_speed_kmh']:g} km/h [%]"], rows))
+                        [x for s in h["speeds_kmh"] for x in (f"comfort index N, {s:g} km/h", "vs full [%]")] +
+                        [f"body-centre FRF vs full, relative norm 0.5–30 Hz, {h['frf_speed_kmh']:g} km/h [%]"], rows))
     att = d["attribution"]["row"]
     if att is not None:
         big = max(att["steps"], key=lambda s: abs(s["delta_hz"]))
@@ -295,13 +286,11 @@ def page(d, figs: dict[str, bytes]) -> str:
                                                               if k != "full") +
                  "): the bars act on the body through concentrated moments, which one smooth free-free mode "
                  "cannot draw. <a href='#curvature'>The curvature</a>.</p>")
-    p.append("<nav><h2 id='contents'>Contents</h2><ol>" + "".join(
-        f"<li><a href='#{sid}'>{html.escape(t)}</a></li>" for sid, t in SECTIONS) + "</ol></nav>")
-    p.append(f"<h2 id='models'>{SECTIONS[1][1]}</h2>")
-    p.append(html_table("", ["key", "model", "DOF", "what it is"],
-                    [[k, m["name"], m["dof"], m["description"]] for k, m in d["models"].items()]))
+    return p
 
-    p.append(f"<h2 id='modes'>{SECTIONS[2][1]}</h2>")
+
+def _modes(d, figs) -> list[str]:
+    p = [f"<h2 id='modes'>{SECTIONS[2][1]}</h2>"]
     rows = []
     for r in d["modes"]:
         row = [r["label"], _f(r["full"]["frequency_hz"]), _f(r["full"]["damping_ratio"])]
@@ -317,7 +306,6 @@ def page(d, figs: dict[str, bytes]) -> str:
         "", cols, rows, note="Frequencies of the undamped modes; damping ratios ζ of the damped mode paired "
                              "with each (MAC within the model); '—': no partner with MAC ≥ the limit.") + "</div>")
     p.append(_img("mac.png", figs["mac.png"], "MAC matrices of the reduced models against the full model"))
-
     p.append(f"<h2 id='shapes'>{SECTIONS[3][1]}</h2>")
     p.append("<p class='note'>Every shape scaled alike: rotated to real, unit max |displacement| over body "
              "and bars, the body centre moving up (carriage.shapes). Dash-dotted: suspensions lc1, lc2; "
@@ -326,25 +314,30 @@ def page(d, figs: dict[str, bytes]) -> str:
         name = f"shape_{i:02d}_{slug(rec['label'])}.png"
         p.append(f"<h3 id='shape-{i:02d}'>{html.escape(rec['label'])}</h3>")
         p.append(_img(name, figs[name], f"Mode shape: {rec['label']}, all models, and the difference"))
+    return p
 
-    p.append(f"<h2 id='curvature'>{SECTIONS[4][1]}</h2>")
-    if "curvature_bending1.png" in figs:
-        rows = []
-        for k, m in d["curvature"]["models"].items():
-            s = m.get("supports")
-            rows.append([SHORT[k], _f(m["frequency_hz"])] + ([None] * 4 if s is None else [
-                _f(s["inside"][0], ".5f"), _f(s["outside"][0], ".5f"), _f(s["ratio_outside_inside"][0], ".3f"),
-                _f(s["ratio_outside_inside"][1], ".3f")]))
-        p.append(html_table("", ["model", "frequency [Hz]", "κ inside at l2 [1/m²]", "κ outside at l2 [1/m²]",
+
+def _curvature(d, figs) -> list[str]:
+    p = [f"<h2 id='curvature'>{SECTIONS[4][1]}</h2>"]
+    if "curvature_bending1.png" not in figs:
+        return p + ["<p class='missing'>No model has a mode paired with the full model's body bending 1.</p>"]
+    rows = []
+    for k, m in d["curvature"]["models"].items():
+        s = m.get("supports")
+        rows.append([SHORT[k], _f(m["frequency_hz"])] + ([None] * 4 if s is None else [
+            _f(s["inside"][0], ".5f"), _f(s["outside"][0], ".5f"), _f(s["ratio_outside_inside"][0], ".3f"),
+            _f(s["ratio_outside_inside"][1], ".3f")]))
+    p.append(html_table("", ["model", "frequency [Hz]", "κ inside at l2 [1/m²]", "κ outside at l2 [1/m²]",
                              "ratio outside/inside at l2", "ratio at l1"], rows,
                         note="Curvature just inside and just outside the bar supports (span between them is "
                              "inside). A smooth free-free mode gives a ratio of 1; the full model's jump is the "
                              "bars' concentrated moment."))
-        p.append(_img("curvature_bending1.png", figs["curvature_bending1.png"], "Curvature of body bending 1"))
-    else:
-        p.append("<p class='missing'>No model has a mode labelled body bending 1.</p>")
+    p.append(_img("curvature_bending1.png", figs["curvature_bending1.png"], "Curvature of body bending 1"))
+    return p
 
-    p.append(f"<h2 id='animation'>{SECTIONS[5][1]}</h2>")
+
+def _responses(figs) -> list[str]:
+    p = [f"<h2 id='animation'>{SECTIONS[5][1]}</h2>"]
     if "bending1.gif" in figs:
         p.append(_img("bending1.gif", figs["bending1.gif"], "Animation of body bending 1, with and without bars",
                       "Body bending 1 of the paper-sized model (left) and the full model (right): with the bars "
@@ -353,23 +346,46 @@ def page(d, figs: dict[str, bytes]) -> str:
     p.append(_img("frf.png", figs["frf.png"], "Damped FRFs at the body centre, above the bogies and at the bar centre"))
     p.append(f"<h2 id='ride'>{SECTIONS[7][1]}</h2>")
     p.append(_img("ride.png", figs["ride.png"], "Ride values against speed at the body centre"))
+    return p
 
-    p.append(f"<h2 id='attribution'>{SECTIONS[8][1]}</h2>")
+
+def _attribution(d, figs) -> list[str]:
+    p = [f"<h2 id='attribution'>{SECTIONS[8][1]}</h2>"]
+    att = d["attribution"]["row"]
     if att is None:
-        p.append("<p class='missing'>Body bending 1 is not in every model of the chain: " +
-                 html.escape(str(d["attribution"]["dropped"])) + "</p>")
-    else:
-        models = d["attribution"]["models"]
-        rows = [[s["step"], s["class"], models[s["from"]], models[s["to"]], _f(s["from_hz"]), _f(s["to_hz"]),
-                 _f(s["delta_hz"], "+.5f"), _f(s["cumulative_hz"], "+.5f")] for s in att["steps"]]
-        p.append(html_table("", ["step", "kind", "from", "to", "from [Hz]", "to [Hz]", "Δf [Hz]", "cumulative [Hz]"], rows))
-        closure = att["closure_hz"]
-        rel = abs(closure) / abs(att["total_hz"]) if att["total_hz"] else 0.0
-        p.append(f"<p id='closure'>Each step is the difference of two consecutive models, so the parts telescope: "
-                 f"Σ Δf = {sum(s['delta_hz'] for s in att['steps']):+.6f} Hz against full − paper-sized = "
-                 f"{att['total_hz']:+.6f} Hz; closure error {closure:.2e} Hz ({rel:.1e} of the difference). "
-                 + ("" if att["order"] is None else
-                    f"Truncation converges at the observed order {att['order']:.2f} in N.") + "</p>")
-        p.append(_img("attribution.png", figs["attribution.png"], "Attribution of the body-bending-1 difference"))
+        return p + ["<p class='missing'>Body bending 1 is not in every model of the chain: " +
+                    html.escape(str(d["attribution"]["dropped"])) + "</p>"]
+    models = d["attribution"]["models"]
+    rows = [[s["step"], s["class"], models[s["from"]], models[s["to"]], _f(s["from_hz"]), _f(s["to_hz"]),
+             _f(s["delta_hz"], "+.5f"), _f(s["cumulative_hz"], "+.5f")] for s in att["steps"]]
+    p.append(html_table("", ["step", "kind", "from", "to", "from [Hz]", "to [Hz]", "Δf [Hz]", "cumulative [Hz]"], rows))
+    closure = att["closure_hz"]
+    rel = abs(closure) / abs(att["total_hz"]) if att["total_hz"] else 0.0
+    p.append(f"<p id='closure'>Each step is the difference of two consecutive models, so the parts telescope: "
+             f"Σ Δf = {sum(s['delta_hz'] for s in att['steps']):+.6f} Hz against full − paper-sized = "
+             f"{att['total_hz']:+.6f} Hz; closure error {closure:.2e} Hz ({rel:.1e} of the difference). "
+             + ("" if att["order"] is None else f"Truncation converges at the observed order {att['order']:.2f} in N.")
+             + "</p>")
+    p.append(_img("attribution.png", figs["attribution.png"], "Attribution of the body-bending-1 difference"))
+    return p
+
+
+def page(d, figs: dict[str, bytes]) -> str:
+    """compare.html as one string; every image a data: URI."""
+    case = d["case"]
+    title = f"Why the models differ — {case['vehicle']}"
+    p = [f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
+         f"<style>{CSS}</style></head><body>", f"<h1>{html.escape(title)}</h1>",
+         f"<p class='note'>Vehicle: {html.escape(case['vehicle'])} (modal values {case['modal_values']}, "
+         f"Jc {case['jc']}); modes below {case['below_hz']:g} Hz; MAC pairing limit {case['min_mac']:g}. "
+         f"Produced by <code>python -m validation.compare</code>. The models: docs/model.md §2 (reduced), §3 "
+         f"(full), the attribution's steps §3.11 and §7.5.</p>"]
+    p += _summary(d)
+    p.append("<nav><h2 id='contents'>Contents</h2><ol>" + "".join(
+        f"<li><a href='#{sid}'>{html.escape(t)}</a></li>" for sid, t in SECTIONS) + "</ol></nav>")
+    p.append(f"<h2 id='models'>{SECTIONS[1][1]}</h2>")
+    p.append(html_table("", ["key", "model", "DOF", "what it is"],
+                        [[k, m["name"], m["dof"], m["description"]] for k, m in d["models"].items()]))
+    p += _modes(d, figs) + _curvature(d, figs) + _responses(figs) + _attribution(d, figs)
     p.append("</body></html>\n")
     return "".join(p)

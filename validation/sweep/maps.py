@@ -13,12 +13,13 @@ import itertools
 
 import numpy as np
 
+from carriage import design_rule
+
 PARAMETERS = {"bar_length": ("bar length", "m"), "bar_diameter": ("bar diameter", "m"),
               "kz": ("fastening stiffness kz", "N/m"), "K": ("fastening ratio K", "-")}
 ERRORS = {"body_bending_rel_error": "body bending frequency", "comfort_rel_error": "comfort index",
           "frf_norm_rel_error": "FRF norm"}
 LEVELS = (0.005, 0.01, 0.05)  # |relative error| contours: 0.5 %, 1 %, 5 %
-RULE_RATIO = 2.0  # design rule: bar bending ≥ 2 × body bending
 
 
 def _ok(table):
@@ -104,7 +105,7 @@ def design_maps(table, speed_kmh=None) -> dict:
     return {"speed_kmh": v, "x": "bar_length", "y": "bar_diameter", "x_values": x.tolist(), "y_values": y.tolist(),
             "comfort_index": f["comfort_index"].to_numpy(float).tolist(),
             "body_bending_hz": f["body_bending_hz"].to_numpy(float).tolist(), "ratio": ratio.tolist(),
-            "rule_ratio": RULE_RATIO, "rule_boundary": contour_segments(x, y, ratio, RULE_RATIO)}
+            "rule_ratio": design_rule.RATIO, "rule_boundary": contour_segments(x, y, ratio, design_rule.RATIO)}
 
 
 def pareto(table, speed_kmh=None) -> dict:
@@ -114,7 +115,7 @@ def pareto(table, speed_kmh=None) -> dict:
     v = chosen_speed(_ok(table), speed_kmh)
     f = _full_at(table, v)
     mass, n = f["bar_mass_kg"].to_numpy(float), f["comfort_index"].to_numpy(float)
-    rule = (f["bar_bending_hz"] / f["body_bending_hz"]).to_numpy(float) >= RULE_RATIO
+    rule = (f["bar_bending_hz"] / f["body_bending_hz"]).to_numpy(float) >= design_rule.RATIO
     front = np.array([not np.any((mass <= mass[i]) & (n <= n[i]) & ((mass < mass[i]) | (n < n[i])))
                       for i in range(mass.size)], dtype=bool)
     return {"speed_kmh": v, "point_key": f["point_key"].astype(str).tolist(), "bar_mass_kg": mass.tolist(),
