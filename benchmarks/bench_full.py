@@ -57,7 +57,7 @@ def paper_vehicle(variant="abb", **fastening):
     v = CAT.variant(variant)
     return v.with_fastening(**fastening) if fastening else v
 from carriage.track import random_track  # noqa: E402
-from models.studies import (axial_stiffness_study, free_free_body, gravity_study,  # noqa: E402
+from validation.full_defaults import (axial_stiffness_study, free_free_body, gravity_study,  # noqa: E402
                             mesh_study, tracked_frequencies)
 from models.timedomain import DEFAULT_STEP, HarmonicProfile, simulate  # noqa: E402
 

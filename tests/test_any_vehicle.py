@@ -21,7 +21,7 @@ from carriage.modes import undamped_modes
 from carriage.pairing import pair_modes
 from carriage.parameters import Carriage, Vehicle
 from carriage.vehicle_file import VEHICLES, load_vehicle, with_variant
-from models.studies import free_free_body
+from validation.full_defaults import free_free_body
 from validation.convergence import error_case, errors
 from validation.evaluation import evaluate
 from validation.registry import ENRICHED

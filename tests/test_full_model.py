@@ -21,7 +21,7 @@ from carriage.parameters import paper_vehicle
 from models.builder import build_free_body, build_system
 from models.linearise import ASYMMETRY_BOUND, asymmetry, linearise, reduction
 from models.mesh import DEFAULT_BAR_ELEMENTS, DEFAULT_BODY_ELEMENTS, body_breakpoints, body_nodes
-from models.studies import free_free_body, low_modes, tracked_frequencies
+from validation.full_defaults import free_free_body, low_modes, tracked_frequencies
 
 VARIANTS = ("none", "spring", "abb")
 

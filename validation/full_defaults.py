@@ -11,8 +11,8 @@ import scipy.linalg as sla
 
 from carriage.modes import undamped_modes
 
-from .builder import BODY_AXIAL_STIFFNESS, build_free_body
-from .linearise import build_linear
+from models.builder import BODY_AXIAL_STIFFNESS, build_free_body
+from models import build_linear
 
 TRACKED = ("carriage body bending 1", "carriage body bending 2", "bars bounce", "bars pitch")
 
