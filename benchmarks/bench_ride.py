@@ -23,7 +23,7 @@ from carriage.frf import choose_method, track_frf  # noqa: E402
 from carriage.ride import spectral_ride  # noqa: E402
 from carriage.track import track_psd  # noqa: E402
 from validation.cases import Catalogue  # noqa: E402
-from validation.ride import parse_range  # noqa: E402
+from validation.ride import parse_speeds  # noqa: E402
 
 
 def per_speed(model, point, speeds_kmh, f, method):
@@ -50,7 +50,7 @@ def main(argv=None) -> int:
     p.add_argument("--repeat", type=int, default=3)
     p.add_argument("--vehicle", default=None, metavar="FILE", help="vehicle file (default: the paper's)")
     args = p.parse_args(argv)
-    speeds = parse_range(args.speeds)
+    speeds = parse_speeds(args.speeds)
     v = Catalogue.from_files(args.vehicle).design
     if args.model == "full":
         import models

@@ -29,7 +29,7 @@ from scipy.fft import irfft, next_fast_len
 
 from .limits import MAX_FREQUENCY_HZ
 from .reference import ORE_B176
-from .validate import array, integer, positive
+from .validate import array, integer, parse_float, positive, read_text
 
 LEVELS = tuple(ORE_B176["A"])
 MAX_GRID_POINTS = 2**24  # cap of the interpolation grid (memory: 4 arrays of 8 B each)
@@ -129,39 +129,53 @@ class TabulatedSpectrum:
 
     @classmethod
     def from_csv(cls, path) -> "TabulatedSpectrum":
-        """Two columns, wavenumber Ω [rad/m] and one-sided PSD S [m²/(rad/m)]; a header row and
-        lines starting with # are skipped."""
+        """Two columns, wavenumber Ω [rad/m] and one-sided PSD S [m²/(rad/m)], separated by a comma,
+        semicolon or tab; lines starting with # skipped; the first row may be a header (see
+        :meth:`from_text`). UTF-8 (a byte-order mark dropped), or UTF-16/UTF-32 with their
+        byte-order mark, read as such; any other encoding is refused naming the file
+        (carriage.validate.read_text)."""
         path = Path(path)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except OSError as e:
-            raise ValueError(f"track file {str(path)!r} cannot be read: {e.strerror}") from None
-        return cls.from_text(text, str(path))
+        return cls.from_text(read_text(path, f"track file {str(path)!r}"), str(path))
 
     @classmethod
     def from_text(cls, text: str, name: str) -> "TabulatedSpectrum":
-        """The same from the CSV's text; ``name`` names it in messages (a file's path)."""
-        lines = text.splitlines()
-        path = name
+        """The same from the CSV's text; ``name`` names it in messages (a file's path). Numbers as
+        carriage.validate.parse_float reads them ('−', U+2212, is a minus sign). The first row is
+        a header only when no cell of it is a number or looks like one (starts with a digit, a
+        sign or a point: "1.O" is a mistyped number, refused naming the line and the cell)."""
         rows, first = [], True
-        for i, line in enumerate(lines, 1):
+        for i, line in enumerate(text.lstrip("\ufeff").splitlines(), 1):
             t = line.strip()
             if not t or t.startswith("#"):
                 continue
-            cells = [c.strip() for c in t.replace(";", ",").split(",")]
-            try:
-                if len(cells) != 2:
-                    raise ValueError
-                rows.append([float(cells[0]), float(cells[1])])
-            except ValueError:
-                if not first:  # only the first row may be a header
-                    raise ValueError(f"{path}: line {i} {line!r} must be two numbers: wavenumber [rad/m], "
-                                     "PSD [m²/(rad/m)]") from None
+            cells = [c.strip() for c in t.replace(";", ",").replace("\t", ",").split(",")]
+            numbers, bad = [], None
+            for j, c in enumerate(cells, 1):
+                try:
+                    numbers.append(parse_float(c))
+                except ValueError as e:
+                    bad = bad or (j, c, str(e))
+            if first and bad is not None and len(cells) == 2 and all(_header_cell(c) for c in cells):
+                first = False  # a header: names, no numbers
+                continue
             first = False
+            if bad is not None:
+                j, c, why = bad
+                raise ValueError(f"{name}: line {i}, column {j}: {c!r} {why} (a row is two numbers: "
+                                 "wavenumber [rad/m], PSD [m²/(rad/m)]; only a first row of two names is a header)")
+            if len(cells) != 2:
+                raise ValueError(f"{name}: line {i} {line!r} must be two numbers: wavenumber [rad/m], "
+                                 "PSD [m²/(rad/m)]")
+            rows.append(numbers)
         if not rows:
-            raise ValueError(f"{path}: no rows of wavenumber [rad/m], PSD [m²/(rad/m)]")
+            raise ValueError(f"{name}: no rows of wavenumber [rad/m], PSD [m²/(rad/m)]")
         a = np.array(rows)
         return cls(name, a[:, 0], a[:, 1])
+
+
+def _header_cell(cell: str) -> bool:
+    """A plausible column name: not empty, not starting like a number (a digit, sign or point)."""
+    return bool(cell) and not (cell[0] in "+-−." or cell[0].isdigit())
 
 
 SPECTRA = {"ore-b176-low": OREB176("low"), "ore-b176-high": OREB176("high")}

@@ -15,11 +15,13 @@ import sys
 
 import numpy as np
 
-from carriage.cli import add_vehicle_arguments, check_output_file, positive_int, print_modes, run, vehicle_from_args
+from carriage.cli import (add_vehicle_arguments, check_output_file, parse_values, positive_int, print_modes, run,
+                          vehicle_from_args)
 from carriage.frf import track_frf
 from carriage.limits import MAX_FREQUENCIES, MAX_FREQUENCY_HZ, MAX_SPEED_KMH
 from carriage.linear import POINTS, resolve_point
 from carriage.modes import damped_modes, undamped_modes
+from carriage.validate import parse_float
 
 from . import build
 from .bases import BASES
@@ -44,31 +46,22 @@ def _point(text: str) -> str | float:
 
 def _speed(text: str) -> float:
     try:
-        v = float(text)
+        v = parse_float(text)
     except ValueError:
         v = math.nan
     if not (math.isfinite(v) and 0 < v <= MAX_SPEED_KMH):
-        raise argparse.ArgumentTypeError(f"speed = {text!r} km/h must be finite and > 0, at most {MAX_SPEED_KMH:g} km/h")
+        raise argparse.ArgumentTypeError(f"--speed = {text!r} km/h must be finite and > 0, at most {MAX_SPEED_KMH:g} km/h")
     return v
 
 
 def parse_grid(text: str) -> np.ndarray:
-    """Frequencies [Hz] of ``START:STOP:N``: N points, 0 <= START <= STOP (START < STOP if N > 1)."""
-    parts = text.split(":")
+    """Frequencies [Hz] of --freq: START:STOP:STEP (STOP on the grid), a list a,b,c or one value,
+    in [0, MAX_FREQUENCY_HZ], at most MAX_FREQUENCIES (carriage.cli.parse_values)."""
     try:
-        start, stop, n = float(parts[0]), float(parts[1]), int(parts[2])
-        ok = len(parts) == 3
-    except (ValueError, IndexError):
-        ok = False
-    ok = ok and math.isfinite(start) and math.isfinite(stop) and 0 <= start <= stop <= MAX_FREQUENCY_HZ
-    ok = ok and 1 <= n <= MAX_FREQUENCIES  # checked before allocating the grid
-    if not (ok and (n == 1 or start < stop)):
-        raise argparse.ArgumentTypeError(
-            f"frequency grid = {text!r} must be START:STOP:N [Hz] with 0 <= START < STOP <= "
-            f"{MAX_FREQUENCY_HZ:g} and an integer N >= 1, at most {MAX_FREQUENCIES} (START = STOP only for "
-            "N = 1; the limits: carriage.limits)"
-        )
-    return np.linspace(start, stop, n)
+        return parse_values("--freq", text, "Hz", low=0.0, high=MAX_FREQUENCY_HZ, limit=MAX_FREQUENCIES,
+                            what="points", limit_name="carriage.limits.MAX_FREQUENCIES")
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -94,8 +87,9 @@ def build_parser() -> argparse.ArgumentParser:
                                 "rear end; repeatable (default body-centre)")
             p.add_argument("--speed", type=_speed, default=200.0, metavar="KMH",
                            help="vehicle speed [km/h] (default 200)")
-            p.add_argument("--freq", type=parse_grid, default="0.5:100:400",
-                           metavar="START:STOP:N", help="frequency grid [Hz] (default 0.5:100:400)")
+            p.add_argument("--freq", type=parse_grid, default="0.5:100:0.25", metavar="START:STOP:STEP",
+                           help="frequencies [Hz]: START:STOP:STEP with STOP on the grid, or a list a,b,c "
+                                "(default 0.5:100:0.25, 399 points)")
             p.add_argument("--acceleration", action="store_true",
                            help="acceleration FRF [(m/s²)/m] instead of displacement [m/m]")
             d = p.add_mutually_exclusive_group()

@@ -61,7 +61,7 @@ def test_bad_input_is_refused_before_any_work(capsys, monkeypatch):
                         (["--target", "0.6", "--length-bounds", "8:4"], "--length-bounds = 8:4 m must be LO:HI"),
                         (["--target", "0.6", "--length-bounds", "3:25"], "--length-bounds high = 25 m must be below 19"),
                         (["--target", "0.6", "--diameter-bounds", "0.1:x"], "--diameter-bounds = '0.1:x'"),
-                        (["--target", "0.6", "--speeds", "-5"], "--speeds[0] = -5.0 km/h")):
+                        (["--target", "0.6", "--speeds", "-5"], "--speeds = '-5': value = -5 km/h")):
         assert run(design.main, argv) == 2
         err = capsys.readouterr().err
         assert words in err, (words, err)

@@ -93,7 +93,7 @@ def _read_csv(path):
 def test_frf_csv_matches_the_library(tmp_path, capsys, damped):
     path = tmp_path / "frf.csv"
     argv = ["frf", "--variant", "abb", "--point", "body-centre", "--point", "bogie1", "--point", "7.5",
-            "--point", "bar-centre", "--speed", "160", "--freq", "0.5:60:120", "--acceleration", "--csv", str(path)]
+            "--point", "bar-centre", "--speed", "160", "--freq", "0.5:60:0.5", "--acceleration", "--csv", str(path)]
     code, out, err = run(argv + ([] if damped else ["--undamped"]), capsys)
     assert code == 0 and out == ""
     assert os.listdir(tmp_path) == ["frf.csv"]  # no temporary file left behind
@@ -119,7 +119,7 @@ def test_frf_table_defaults(capsys):
     assert code == 0
     lines = out.strip().splitlines()
     assert lines[0].split()[:2] == ["frequency_hz", "body-centre_abs"]
-    assert len(lines) == 1 + 400  # default grid 0.5:100:400 Hz
+    assert len(lines) == 1 + 399  # default grid 0.5:100:0.25 Hz: (100 - 0.5)/0.25 + 1 values
     first = np.array(lines[1].split(), dtype=float)
     H = track_frf(reduced.build(paper_vehicle("none")), [0.5], speed_kmh=200.0)["body-centre"][0]
     assert first[0] == 0.5 and first[1] == pytest.approx(abs(H), rel=1e-8)
@@ -129,7 +129,7 @@ def test_frf_table_defaults(capsys):
 def test_frf_csv_replaces_an_existing_file(tmp_path, capsys):
     path = tmp_path / "out.csv"
     path.write_text("old\n")
-    code, _, _ = run(["frf", "--freq", "1:2:3", "--csv", str(path)], capsys)
+    code, _, _ = run(["frf", "--freq", "1:2:0.5", "--csv", str(path)], capsys)
     assert code == 0
     assert "old" not in path.read_text()
     header, data = _read_csv(path)
@@ -138,14 +138,17 @@ def test_frf_csv_replaces_an_existing_file(tmp_path, capsys):
 
 
 BAD = [
-    (["frf", "--freq", "1:2"], "frequency grid = '1:2'"),
-    (["frf", "--freq", "a:b:c"], "frequency grid"),
-    (["frf", "--freq", "5:1:10"], "0 <= START < STOP"),
-    (["frf", "--freq=-1:2:3"], "frequency grid"),
-    (["frf", "--freq", "0:10:0"], "integer N >= 1"),
-    (["frf", "--freq", "0:inf:10"], "frequency grid"),
-    (["frf", "--speed", "-5"], "speed = '-5' km/h must be finite and > 0"),
-    (["frf", "--speed", "nan"], "speed = 'nan'"),
+    (["frf", "--freq", "1:2"], "--freq = '1:2' must be START:STOP:STEP"),
+    (["frf", "--freq", "a:b:c"], "--freq = 'a:b:c': START 'a' is not a number"),
+    (["frf", "--freq", "5:1:10"], "is reversed: it needs START <= STOP"),
+    (["frf", "--freq=-1:2:3"], "START = -1 Hz must be a finite number in [0, 100000] Hz"),
+    (["frf", "--freq", "0:10:0"], "STEP = 0 Hz must be a finite number in (0, ∞)"),
+    (["frf", "--freq", "0:inf:10"], "STOP = inf Hz must be a finite number in [0, 100000] Hz"),
+    (["frf", "--freq", "0.5:100:400"], "STOP = 100 is not START + k·400 for a whole k (the nearest on the grid: "
+                                       "0.5 and 400.5); for 400 points use 0.5:100:0.2493734336"),
+    (["frf", "--freq", "1,2,2"], "--freq: 2.0 Hz is given twice"),
+    (["frf", "--speed", "-5"], "--speed = '-5' km/h must be finite and > 0"),
+    (["frf", "--speed", "nan"], "--speed = 'nan'"),
     (["frf", "--point", "roof"], "point = 'roof' must be one of body-centre"),
     (["frf", "--point", "30"], "body position xc = 30.0 m must be in [0, 26.4] m"),
     (["frf", "--variant", "spring", "--point", "bar-centre"], "point 'bar-centre' needs bar coordinates"),
@@ -184,9 +187,13 @@ def test_bad_input_is_refused_before_any_work(argv, message, capsys, monkeypatch
 
 
 def test_parse_grid():
-    np.testing.assert_array_equal(rcli.parse_grid("0.5:100:400"), np.linspace(0.5, 100, 400))
+    """START:STOP:STEP: START + k·STEP up to STOP, which is exact; a list; one value."""
+    np.testing.assert_array_equal(rcli.parse_grid("0.5:100:0.25"), 0.5 + 0.25 * np.arange(399))
     np.testing.assert_array_equal(rcli.parse_grid("3:3:1"), [3.0])
-    assert math.isclose(rcli.parse_grid("0:1:11")[1], 0.1)
+    g = rcli.parse_grid("0:1:0.1")  # 0.1 is not exact in binary: STOP is still on the grid, and last
+    assert g.size == 11 and g[-1] == 1.0 and math.isclose(g[1], 0.1)
+    np.testing.assert_array_equal(rcli.parse_grid("5,1.5,2"), [5.0, 1.5, 2.0])
+    np.testing.assert_array_equal(rcli.parse_grid("1e−1:0.3:0.1"), [0.1, 0.2, 0.3])  # U+2212 is a minus
 
 
 def test_basis_choices_come_from_the_library():

@@ -68,8 +68,8 @@ def test_reduced_cli_refuses(argv, words, capsys):
 
 
 @pytest.mark.parametrize("argv, words", [
-    (["--speeds", "0:1e308:1e-300"], ["--speeds", "10000"]),
-    (["--speeds", "0:1e7:1"], ["--speeds", "10000"]),
+    (["--speeds", "0:1e308:1e-300"], ["--speeds", "STOP = 1e308 km/h", "[0, 1000]"]),
+    (["--speeds", "0:1000:1e-5"], ["--speeds", "1e+08 speeds", "limit of 10000", "MAX_SPEEDS"]),
     (["--speeds", "1e308"], ["--speeds", "1000"]),
     (["--band", "0.5:1e308"], ["band", "100000"]),
     (["--model", "full", "--K", "1e12"], ["K = kx/k", "or inf"]),
@@ -111,9 +111,12 @@ def test_full_model_size_limits_before_exudyn():
 
 
 @pytest.mark.parametrize("argv, words", [
-    (["--speeds", "100", "0"], ["speed_kmh = 0.0"]),  # the old code simulated 100 km/h first
+    (["--speeds", "100", "0"], ["--speeds", "0 km/h", "(0, 1000]"]),  # the old code simulated 100 km/h first
+    (["--speeds", "100", "100"], ["--speeds", "100.0 km/h is given twice"]),
     (["--step", "1e-7"], ["MAX_TIME_STEPS"]),
-    (["--record", "1"], ["record_s"]),
+    (["--record", "1"], ["--record", "1.0 s", "[5, ∞)"]),
+    (["--record", "nan"], ["--record", "'nan' is not a number"]),
+    (["--discard", "0.5"], ["--discard (at least the fade-in, 1 s) = 0.5 s"]),
     (["--seed", "-1"], ["seed"]),
     (["--out", ""], ["--out", "empty"]),
     (["--out", "/"], ["--out", "folder"]),

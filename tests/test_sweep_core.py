@@ -32,9 +32,9 @@ def _refused(capsys, argv, *words):
 
 # --- spec ---------------------------------------------------------------------------------------
 def test_param_syntax():
-    p = parse_param("bar_length=3:9:4")
+    p = parse_param("bar_length=3:9:2")  # a step, STOP on the grid
     assert np.allclose(p.grid(), [3, 5, 7, 9])
-    q = parse_param("kz=1e7:1e9:3:log")
+    q = parse_param("kz=1e7:1e9:10:log")  # a ratio step
     assert np.allclose(q.grid(), [1e7, 1e8, 1e9], rtol=1e-12)
     k = parse_param("K=0.5,1,2,5,inf")
     assert k.values == (0.5, 1.0, 2.0, 5.0, math.inf)
@@ -70,10 +70,12 @@ def test_spec_file(tmp_path):
     ("secondary.vertical_stifness_per_bogie=1e6,2e6", ["did you mean 'secondary.vertical_stiffness_per_bogie'"]),
     ("bar_length=9:3:3", ["bar_length", "9:3", "reversed"]),
     ("bar_length=3:3:3", ["bar_length", "3:3", "empty"]),
-    ("bar_length=3:9:1", ["bar_length", "N = 1", ">= 2"]),
-    ("bar_length=3:9", ["bar_length", "needs the number of values"]),
+    ("bar_length=3:9:4", ["--param bar_length = '3:9:4'", "STOP = 9 is not START + k·4", "for 4 values use 3:9:2"]),
+    ("bar_length=3:9:0", ["bar_length", "STEP = 0", "(0, ∞)"]),
+    ("kz=1e7:1e10:1:log", ["kz", "RATIO = 1", "(1, ∞)"]),
+    ("bar_length=3:9", ["bar_length", "a grid needs a step, 3:9:STEP"]),
     ("kz=0:1e9:3:log", ["kz", "log range needs LO > 0"]),
-    ("bar_length=3,inf", ["bar_length", "finite (only K may be inf)"]),
+    ("bar_length=3,inf", ["bar_length", "value 'inf' is not allowed", "finite (only K and fastening.longitudinal_ratio"]),
 ])
 def test_bad_param_refused(capsys, tmp_path, param, words):
     out = tmp_path / "out"

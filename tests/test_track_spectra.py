@@ -4,6 +4,7 @@ spectral ride values and the random realisations alike."""
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -88,7 +89,7 @@ BAD_FILES = [
     ("1,1e-6\n2,0\n", r"PSD must be finite and > 0 .*row 2 has 0.0"),
     ("1,1e-6\n2,-1e-7\n", r"row 2 has -1e-07"),
     ("0,1e-6\n2,1e-7\n", r"row 1 has 0.0 rad/m"),
-    ("1,1e-6\nx,y\n", r"line 2 'x,y' must be two numbers"),
+    ("1,1e-6\nx,y\n", r"line 2, column 1: 'x' is not a number"),
     ("1,1e-6\n", r"at least 2 rows"),
     ("", r"no rows"),
 ]
@@ -119,3 +120,76 @@ def test_ride_cli_takes_a_track_file(tmp_path, capsys):
 
     assert run(ride_cli.main, ["--track", str(bad)]) == 2
     assert "strictly increasing" in capsys.readouterr().err
+
+
+# --- what a track file may look like ---------------------------------------------------------------
+W4 = [0.01, 0.1, 1.0, 10.0]  # rad/m
+S4 = [1e-3, 1e-5, 1e-7, 1e-9]  # m²/(rad/m)
+ROWS4 = "0.01,1e-3\n0.1,1e-5\n1,1e-7\n10,1e-9\n"
+
+
+@pytest.mark.parametrize("text", [
+    "\ufeff" + ROWS4,  # a byte-order mark before a row of numbers: the row is data, not a header
+    "\ufeffwavenumber_rad_per_m,psd_m2_per_rad_per_m\n" + ROWS4,  # ... and before a header
+    "# Ω [rad/m]; S [m²/(rad/m)]\nΩ;S\n0.01;1e−3\n0.1;1e−5\n1;1e−7\n10;1e−9\n",  # '−' (U+2212), ';'
+    "wavenumber\tpsd\n" + ROWS4.replace(",", "\t"),  # tab-separated, as spreadsheets save text
+])
+def test_track_files_read_every_row(tmp_path, text):
+    p = tmp_path / "t.csv"
+    p.write_text(text, encoding="utf-8")
+    t = TabulatedSpectrum.from_csv(p)
+    assert t.wavenumber.tolist() == W4 and t.values.tolist() == S4
+
+
+@pytest.mark.parametrize("mark, encoding", [(b"\xff\xfe", "utf-16-le"), (b"\xfe\xff", "utf-16-be"),
+                                           (b"\xff\xfe\0\0", "utf-32-le")])
+def test_track_files_in_utf16_with_a_byte_order_mark_are_read(tmp_path, mark, encoding):
+    p = tmp_path / "t.csv"
+    p.write_bytes(mark + ("wavenumber,psd\n" + ROWS4).encode(encoding))
+    t = TabulatedSpectrum.from_csv(p)
+    assert t.wavenumber.tolist() == W4 and t.values.tolist() == S4
+
+
+@pytest.mark.parametrize("data, words", [
+    (("1.O, 2e-7\n" + ROWS4).encode(), r"line 1, column 1: '1.O' is not a number"),  # a typo, not a header
+    (("0.01,1e-3\n0.1,1e-5,3\n").encode(), r"line 2 '0.1,1e-5,3' must be two numbers"),
+    (("wavenumber,psd\n0.01,1e-3\n0.1,nan\n").encode(), r"line 3, column 2: 'nan' is not a number \(nan\)"),
+    (("0.01,1e-3\n0.1,1e400\n").encode(), r"line 2, column 2: '1e400' is beyond the largest float"),
+    (("wavenumber,psd\n" + ROWS4).encode("utf-16-le"), r"looks like UTF-16-LE without a byte-order mark"),
+    (("wavenumber [1/m], PSD [m²/(rad/m)]\n" + ROWS4).encode("latin-1"),
+     r"is not UTF-8: byte 0xb2 on line 1 \(Latin-1 or Windows-1252\?\): save it as UTF-8"),
+])
+def test_track_files_refused_naming_file_line_and_cell(tmp_path, data, words):
+    p = tmp_path / "bad.csv"
+    p.write_bytes(data)
+    with pytest.raises(ValueError, match=words) as e:
+        TabulatedSpectrum.from_csv(p)
+    assert str(p) in str(e.value)
+
+
+def test_a_utf16_track_file_on_the_command_line(tmp_path, capsys):
+    """The ride and the sweep take a UTF-16 track file as its UTF-8 twin (the sweep reads the text
+    again for its tasks); a Latin-1 one is refused in one line naming it."""
+    from carriage.cli import run
+    from validation.sweep import cli as sweep_cli
+
+    w = np.geomspace(0.005, 40.0, 400)
+    utf8 = _csv(tmp_path, w, ore_low(w), name="a.csv")
+    utf16 = tmp_path / "b.csv"
+    utf16.write_bytes(utf8.read_text(encoding="utf-8").encode("utf-16"))
+    values = []
+    for path in (utf8, utf16):
+        assert ride_cli.main(["--track", str(path), "--speeds", "100", "--json", "--variant", "none"]) == 0
+        values.append(json.loads(capsys.readouterr().out)["points"][0]["comfort_index"])
+    assert values[0] == values[1]
+    out = tmp_path / "sweep"
+    assert sweep_cli.cli(["--track", str(utf16), "--param", "K=5", "--models", "modal-1", "--speeds", "100",
+                          "--serial", "--quiet", "--out", str(out)]) == 0
+    import pandas as pd
+
+    assert pd.read_parquet(out / "results.parquet").error.isna().all()
+    latin = tmp_path / "c.csv"
+    latin.write_bytes("Ω [1/m],S\n".encode("utf-8").replace("Ω".encode(), b"\xa9") + b"1,1\n2,1\n")
+    assert run(ride_cli.main, ["--track", str(latin)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and str(latin) in err and "not UTF-8" in err

@@ -25,7 +25,9 @@ from scipy.optimize import minimize
 
 import models
 import reduced
-from carriage.cli import add_track_argument, add_vehicle_arguments, run, track_from_args, vehicle_from_args
+from carriage.cli import (add_track_argument, add_vehicle_arguments, parse_interval, parse_value_list, run,
+                          track_from_args, vehicle_from_args)
+from carriage.limits import MAX_SPEED_KMH, MAX_SPEEDS
 from carriage.modes import undamped_modes
 from carriage.parameters import Variant, Vehicle
 from carriage.ride import spectral_ride
@@ -157,11 +159,8 @@ def _check(base, target, speeds, length_bounds, diameter_bounds, kz_bounds) -> V
 
 
 def _pair(text: str, name: str) -> tuple[float, float]:
-    try:
-        lo, hi = (float(x) for x in text.split(":"))
-    except ValueError:
-        raise ValueError(f"{name} = {text!r} must be LO:HI") from None
-    return lo, hi
+    """LO:HI of a bounds option (carriage.cli.parse_interval; the ranges are checked by _check)."""
+    return parse_interval(name, text, ordered=False)
 
 
 def main(argv=None) -> int:
@@ -169,16 +168,19 @@ def main(argv=None) -> int:
     add_vehicle_arguments(p)
     add_track_argument(p)
     p.add_argument("--target", type=float, required=True, help="comfort index N to meet at every speed")
-    p.add_argument("--speeds", type=float, nargs="+", default=[250.0], metavar="KMH", help="speeds [km/h] (250)")
+    p.add_argument("--speeds", nargs="+", default=["250"], metavar="KMH",
+                   help="speeds [km/h] > 0: values, lists a,b,c or ranges START:STOP:STEP (250)")
     p.add_argument("--length-bounds", default="3:12", metavar="LO:HI", help="bar length [m] (3:12)")
     p.add_argument("--diameter-bounds", default="0.10:0.25", metavar="LO:HI", help="bar diameter [m] (0.10:0.25)")
     p.add_argument("--kz-bounds", default=None, metavar="LO:HI", help="also size the fastening kz [N/m]")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     args = p.parse_args(argv)
+    speeds = parse_value_list("--speeds", args.speeds, "km/h", low=0.0, low_inclusive=False, high=MAX_SPEED_KMH,
+                              limit=MAX_SPEEDS, what="speeds")
     base = vehicle_from_args(args)
     track = track_from_args(args)
     kz = None if args.kz_bounds is None else _pair(args.kz_bounds, "--kz-bounds")
-    out = lightest_bars(base, args.target, args.speeds, length_bounds=_pair(args.length_bounds, "--length-bounds"),
+    out = lightest_bars(base, args.target, speeds, length_bounds=_pair(args.length_bounds, "--length-bounds"),
                         diameter_bounds=_pair(args.diameter_bounds, "--diameter-bounds"), kz_bounds=kz, track=track)
     if args.json:
         doc = {k: (v.as_dict() if isinstance(v, Evaluation) else v) for k, v in out.items() if k != "scan"}
@@ -186,7 +188,7 @@ def main(argv=None) -> int:
         sys.stdout.write("\n")
         return 0
     e, f = out["enriched"], out["full"]
-    sp = ", ".join(f"{s:g}" for s in args.speeds)
+    sp = ", ".join(f"{s:g}" for s in speeds)
     if not out["feasible_found"]:
         print(f"no design in the box meets N ≤ {args.target:g} at {sp} km/h and the design rule (enriched model; "
               f"closest: l = {e.length_m:.3f} m, d = {e.diameter_m:.4f} m, N = {max(e.comfort_index):.4f}, "

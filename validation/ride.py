@@ -6,61 +6,35 @@
 
 Spectral values (carriage.ride.spectral_ride) of the reduced model (reduced.build, one body
 and one bar mode, paper's table values) or the full model (models.build_linear, like-for-like
-parameters). Speeds in km/h, STOP included when on the step.
+parameters). Speeds in km/h: START:STOP:STEP (STOP must lie on the grid) or a list a,b,c.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 
 import numpy as np
 
-from carriage.cli import add_track_argument, add_vehicle_arguments, positive_int, run, track_from_args, vehicle_from_args
-from carriage.limits import MAX_SPEED_KMH, MAX_SPEEDS
+from carriage.cli import (add_track_argument, add_vehicle_arguments, parse_interval, parse_values, positive_int, run,
+                          track_from_args, vehicle_from_args)
+from carriage.limits import MAX_FREQUENCY_HZ, MAX_SPEED_KMH, MAX_SPEEDS
 from carriage.linear import POINTS
 from carriage.ride import spectral_ride
-from carriage.track import _band as band_hz_check
-from carriage.validate import array
 from reduced.bases import BASES
 
 
-def parse_range(text: str, name: str = "speeds") -> np.ndarray:
-    """'START:STOP:STEP' (STOP included when on the grid) or a single value."""
-    try:
-        parts = [float(p) for p in text.split(":")]
-    except ValueError:
-        raise ValueError(f"--{name} = {text!r} must be START:STOP:STEP or one number") from None
-    if len(parts) == 1:
-        return np.array(parts)
-    if len(parts) != 3:
-        raise ValueError(f"--{name} = {text!r} must be START:STOP:STEP or one number")
-    a, b, s = parts
-    if not all(math.isfinite(x) for x in parts) or s <= 0 or b < a:
-        raise ValueError(f"--{name} = {text!r} needs finite START <= STOP and STEP > 0")
-    count = (b - a) / s + 1e-9  # a float, inf when STOP − START overflows: checked before allocating
-    if not count < MAX_SPEEDS:
-        raise ValueError(f"--{name} = {text!r} gives {count + 1:.3g} values, more than the limit of "
-                         f"{MAX_SPEEDS} (carriage.limits.MAX_SPEEDS)")
-    return a + s * np.arange(int(math.floor(count)) + 1)
+def parse_speeds(text: str, option: str = "--speeds") -> np.ndarray:
+    """Speeds [km/h] of ``option``: START:STOP:STEP (STOP on the grid), a list a,b,c or one value,
+    in [0, MAX_SPEED_KMH], at most MAX_SPEEDS (carriage.cli.parse_values)."""
+    return parse_values(option, text, "km/h", low=0.0, high=MAX_SPEED_KMH, limit=MAX_SPEEDS, what="speeds",
+                        limit_name="carriage.limits.MAX_SPEEDS")
 
 
-def _band(text: str):
-    try:
-        lo, hi = (float(p) for p in text.split(":"))
-    except ValueError:
-        raise ValueError(f"--band = {text!r} must be LO:HI in Hz") from None
-    return lo, hi
-
-
-def check_band(band):
-    """The library's check of the band [Hz], as a --band message."""
-    try:
-        return band_hz_check(band)
-    except ValueError as e:
-        raise ValueError(f"--band: {e}") from None
+def check_band(text: str) -> tuple[float, float]:
+    """--band LO:HI [Hz]: 0 < LO < HI <= MAX_FREQUENCY_HZ."""
+    return parse_interval("--band", text, "Hz", low=0.0, high=MAX_FREQUENCY_HZ, low_inclusive=False)
 
 
 def build_model(args):
@@ -86,14 +60,15 @@ def main(argv=None) -> int:
     p.add_argument("--basis", choices=tuple(BASES), default="modal", help="reduced model: displacement basis (modal)")
     add_vehicle_arguments(p)
     p.add_argument("--point", choices=list(POINTS), default="body-centre")
-    p.add_argument("--speeds", default="0:250:10", metavar="START:STOP:STEP", help="km/h (0:250:10)")
+    p.add_argument("--speeds", default="0:250:10", metavar="START:STOP:STEP",
+                   help="km/h: START:STOP:STEP with STOP on the grid, or a list a,b,c (0:250:10)")
     add_track_argument(p)
     p.add_argument("--standard", choices=["EN12299", "ISO2631"], default="EN12299", help="Wb set")
     p.add_argument("--band", default="0.5:100", metavar="LO:HI", help="integration band [Hz] (0.5:100)")
     p.add_argument("--json", action="store_true", help='print {"points": [{speed_kmh, rms_acceleration, comfort_index}, ...]}')
     args = p.parse_args(argv)
-    speeds = array("--speeds", parse_range(args.speeds), "km/h", high=MAX_SPEED_KMH)
-    band = check_band(_band(args.band))
+    speeds = parse_speeds(args.speeds)
+    band = check_band(args.band)
     track = track_from_args(args)
     model = build_model(args)
     r = spectral_ride(model, args.point, speeds, band_hz=band, track=track, standard=args.standard)

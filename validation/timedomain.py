@@ -45,13 +45,14 @@ import time
 
 import numpy as np
 
-from carriage.cli import add_track_argument, add_vehicle_arguments, check_output_file, run, track_from_args, vehicle_from_args
+from carriage.cli import (add_track_argument, add_vehicle_arguments, check_output_file, parse_value_list, run,
+                          track_from_args, vehicle_from_args)
 from carriage.comfort import wb_weight
-from carriage.limits import MAX_SPEED_KMH, MAX_TIME_STEPS
+from carriage.limits import MAX_SPEED_KMH, MAX_SPEEDS, MAX_TIME_STEPS
 from carriage.linear import POINTS
 from carriage.ride import lsim_response, spectral_ride, steady_state_response, time_ride
 from carriage.track import random_track, track_spectrum
-from carriage.validate import integer, non_negative, number, positive
+from carriage.validate import integer, non_negative, number, parse_float, positive
 
 DEFAULT_SPEEDS_KMH = (100.0, 160.0, 250.0)
 STEP = 2.0**-13
@@ -73,23 +74,45 @@ def fade_window(t, T):
     return 0.5 * (1 - np.cos(np.pi * s)), np.where((t > 0) & (t < T), 0.5 * np.pi / T * np.sin(np.pi * s), 0.0)
 
 
-def check_case(speed_kmh: float, record_s: float, discard_s: float, fade: float, step: float, seed: int = 0):
+def check_case(speed_kmh: float, record_s: float, discard_s: float, fade: float, step: float, seed: int = 0,
+               names: dict | None = None):
     """The arguments of :func:`run_case`, checked before any work: (V [km/h], record, discard, fade,
     step [s]); ValueError naming the first bad one (the steps of the run are bounded by
-    :data:`carriage.limits.MAX_TIME_STEPS`)."""
-    v = number("speed_kmh", speed_kmh, "km/h", high=MAX_SPEED_KMH, high_inclusive=True)
+    :data:`carriage.limits.MAX_TIME_STEPS`). ``names``: how the caller's user wrote an argument
+    (e.g. {"record_s": "--record"}), for the messages; the argument's name otherwise."""
+    n = {k: k for k in ("speed_kmh", "record_s", "discard_s", "fade", "step", "seed")} | (names or {})
+    v = number(n["speed_kmh"], speed_kmh, "km/h", high=MAX_SPEED_KMH, high_inclusive=True)
     # EN 12299's comfort index of the record takes 5-s windows (carriage.ride.time_ride)
-    record_s = number("record_s (at least one 5-s EN 12299 window)", record_s, "s", low=5.0, low_inclusive=True)
-    fade = non_negative("fade", fade, "s")
-    discard_s = number("discard_s (at least the fade-in)", discard_s, "s", low=fade, low_inclusive=True)
-    h = number("step (content to 100 Hz)", step, "s", high=1e-3, high_inclusive=True)
-    integer("seed", seed, 0, 2**32 - 1)
+    record_s = number(f"{n['record_s']} (at least one 5-s EN 12299 window)", record_s, "s", low=5.0,
+                      low_inclusive=True)
+    fade = non_negative(n["fade"], fade, "s")
+    discard_s = number(f"{n['discard_s']} (at least the fade-in, {fade:g} s)", discard_s, "s", low=fade,
+                       low_inclusive=True)
+    h = number(f"{n['step']} (content to 100 Hz)", step, "s", high=1e-3, high_inclusive=True)
+    integer(n["seed"], seed, 0, 2**32 - 1)
     steps = (discard_s + record_s) / h
     if not steps <= MAX_TIME_STEPS:
-        raise ValueError(f"(discard_s + record_s) / step = ({discard_s:g} + {record_s:g}) s / {h:g} s = {steps:.3g} "
-                         f"steps exceeds the limit of {MAX_TIME_STEPS} (carriage.limits.MAX_TIME_STEPS: memory "
-                         "and time)")
+        raise ValueError(f"({n['discard_s']} + {n['record_s']}) / {n['step']} = ({discard_s:g} + {record_s:g}) s / "
+                         f"{h:g} s = {steps:.3g} steps exceeds the limit of {MAX_TIME_STEPS} "
+                         "(carriage.limits.MAX_TIME_STEPS: memory and time)")
     return v, record_s, discard_s, fade, h
+
+
+CLI_NAMES = {"speed_kmh": "--speeds", "record_s": "--record", "discard_s": "--discard", "step": "--step",
+             "seed": "--seed", "fade": "the fade-in"}
+"""How the command line writes :func:`check_case`'s arguments (its messages name the options)."""
+
+
+def _seconds(option: str):
+    """An argparse type: a number of seconds (carriage.validate.parse_float), named ``option``."""
+
+    def parse(text: str) -> float:
+        try:
+            return parse_float(text)
+        except ValueError as e:
+            raise argparse.ArgumentTypeError(f"{option} = {text!r} {e}") from None
+
+    return parse
 
 
 def _rel_rms(a, b):
@@ -201,8 +224,10 @@ def _table(cases) -> str:
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python -m validation.timedomain", description=__doc__.split("\n")[0])
     add_vehicle_arguments(p)
-    p.add_argument("--speeds", type=float, nargs="+", default=list(DEFAULT_SPEEDS_KMH), metavar="KMH")
-    p.add_argument("--record", type=float, default=25.0, metavar="S", help="record = track period [s] (25)")
+    p.add_argument("--speeds", nargs="+", default=[f"{v:g}" for v in DEFAULT_SPEEDS_KMH], metavar="KMH",
+                   help="speeds [km/h] > 0: values, lists a,b,c or ranges START:STOP:STEP (100 160 250)")
+    p.add_argument("--record", type=_seconds("--record"), default=25.0, metavar="S",
+                   help="record = track period [s], at least 5 (25)")
     p.add_argument("--discard", type=float, default=15.0, metavar="S", help="start-up discarded [s] (15)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--step", type=float, default=STEP, metavar="S",
@@ -211,13 +236,15 @@ def main(argv=None) -> int:
     p.add_argument("--out", default=None, metavar="FILE", help="also write the JSON here (atomically)")
     add_track_argument(p)
     args = p.parse_args(argv)
-    for v in args.speeds:  # every argument and the output path before the first computation
-        check_case(v, args.record, args.discard, 1.0, args.step, args.seed)
+    speeds = parse_value_list("--speeds", args.speeds, "km/h", low=0.0, low_inclusive=False, high=MAX_SPEED_KMH,
+                              limit=MAX_SPEEDS, what="speeds")
+    for v in speeds:  # every argument and the output path before the first computation
+        check_case(float(v), args.record, args.discard, 1.0, args.step, args.seed, names=CLI_NAMES)
     if args.out is not None:
         check_output_file("--out", args.out)
     track = track_from_args(args)
     vehicle = vehicle_from_args(args).like_for_like()
-    cases = time_vs_spectral(vehicle, args.speeds, record_s=args.record, discard_s=args.discard,
+    cases = time_vs_spectral(vehicle, [float(v) for v in speeds], record_s=args.record, discard_s=args.discard,
                              seed=args.seed, step=args.step, progress=True, track=track)
     if args.out:
         from carriage.atomic import write_json

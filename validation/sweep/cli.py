@@ -1,7 +1,7 @@
 """python -m validation.sweep: design-space sweeps of the reduced and full models (docs/sweep.md).
 
     python -m validation.sweep [--vehicle FILE] [--track NAME|FILE]
-        (--spec FILE | --param NAME=LO:HI[:N][:log] ... | --points CSV)
+        (--spec FILE | --param NAME=LO:HI:STEP|NAME=LO:HI[:RATIO]:log|NAME=a,b,c ... | --points CSV)
         [--sample grid|sobol|halton|lhs --n N --seed S]
         --models modal-1,enriched,full --speeds 50:250:50 [--grid default|fast] --out DIR [--csv]
         [--workers N | --scheduler ADDRESS | --serial] [--chunk N]
@@ -20,10 +20,9 @@ import sys
 from pathlib import Path
 
 from carriage.cli import add_track_argument, positive_int, run
-from carriage.limits import MAX_SPEED_KMH
 from carriage.ride import GRIDS
 from carriage.track import track_spectrum
-from carriage.validate import array
+from carriage.validate import read_text
 
 from . import engine
 from .report import render
@@ -40,8 +39,9 @@ def _parser() -> argparse.ArgumentParser:
     add_track_argument(p)
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--spec", metavar="FILE", help="TOML spec of the parameters and sampling (docs/sweep.md)")
-    src.add_argument("--param", action="append", metavar="NAME=LO:HI[:N][:log]|NAME=a,b,c",
-                     help="a parameter and its range or values (repeat for more)")
+    src.add_argument("--param", action="append", metavar="NAME=LO:HI:STEP|NAME=a,b,c",
+                     help="a parameter and its values: a grid LO:HI:STEP (HI on the grid) or LO:HI:RATIO:log, "
+                          "a range LO:HI[:log] for a quasi-random --sample, or a list a,b,c (repeat for more)")
     src.add_argument("--points", metavar="CSV", help="explicit points: columns name the parameters, a row a point")
     p.add_argument("--sample", choices=SAMPLES, default=None,
                    help="grid (product of the values; default) or a quasi-random sample of --n points")
@@ -49,7 +49,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=None, help="seed of a quasi-random sample (default 0)")
     p.add_argument("--models", default="modal-1,enriched,full",
                    help="comma-separated: modal-1, modal-N, enriched, full, full-time (default modal-1,enriched,full)")
-    p.add_argument("--speeds", default="50:250:50", metavar="START:STOP:STEP", help="km/h (default 50:250:50)")
+    p.add_argument("--speeds", default="50:250:50", metavar="START:STOP:STEP",
+                   help="km/h: START:STOP:STEP with STOP on the grid, or a list a,b,c (default 50:250:50)")
     p.add_argument("--grid", default="default", choices=tuple(GRIDS),
                    help="spectral ride's integration grid: default (the harness's) or fast (half the points, "
                         "within 1e-5 of it; carriage.ride.GRIDS)")
@@ -71,9 +72,7 @@ def _parser() -> argparse.ArgumentParser:
 
 def _spec(args) -> Spec:
     if args.spec is not None:
-        s = load_spec(args.spec)
-        over = {k: getattr(args, k) for k in ("sample", "n", "seed") if getattr(args, k) is not None}
-        return Spec(s.params, sample=over.get("sample", s.sample), n=over.get("n", s.n), seed=over.get("seed", s.seed))
+        return load_spec(args.spec, sample=args.sample, n=args.n, seed=args.seed)
     if args.points is not None:
         if args.sample not in (None, "grid") or args.n is not None:
             raise ValueError("--sample and --n do not apply to --points (the CSV gives the points)")
@@ -85,7 +84,7 @@ def _spec(args) -> Spec:
 def prepare(args):
     """(tasks, store) of the arguments; every check done, nothing computed. ValueError names the
     first problem."""
-    from validation.ride import parse_range
+    from validation.ride import parse_speeds
 
     from carriage.vehicle_file import vehicle_from_data
 
@@ -105,9 +104,9 @@ def prepare(args):
         raise ValueError(f"{source}: not valid TOML: {e}") from None
     spectrum = track_spectrum(args.track)
     track_csv = Path(args.track).suffix.lower() in (".csv", ".txt") and args.track not in ("low", "high")
-    track = Path(args.track).read_text(encoding="utf-8") if track_csv else spectrum.name
+    track = read_text(args.track, f"track file {args.track!r}") if track_csv else spectrum.name
     models = check_models(args.models)
-    speeds = array("--speeds", parse_range(args.speeds), "km/h", high=MAX_SPEED_KMH)
+    speeds = parse_speeds(args.speeds)
     pos = speeds[speeds > 0]
     if pos.size:  # the spectrum must cover the band 0.5-100 Hz at every speed (as spectral_ride asks)
         import math
@@ -116,8 +115,10 @@ def prepare(args):
     if "full-time" in models and not pos.size == speeds.size:
         raise ValueError("--speeds: full-time needs speeds > 0 km/h (a track realisation is run at each)")
     spec = _spec(args)
+    for note in spec.notes:
+        print(f"note: {note}", file=sys.stderr)
     points = spec.points()
-    check_points(points, vehicle_text, source)
+    check_points(points, vehicle_text, source, progress=not args.quiet)
     tasks = make_tasks(points, vehicle_text, track, models, speeds, track_csv=track_csv, vehicle_source=source,
                        grid=args.grid)
     manifest = {

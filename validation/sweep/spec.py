@@ -2,11 +2,15 @@
 
 A parameter is named ``bar_length`` [m], ``bar_diameter`` [m], ``kz`` [N/m], ``K`` [-] (may be
 inf) or ``section.key``, any numeric key of the vehicle file (docs/vehicle_file.md), e.g.
-``body.bending_stiffness``. Values: a range ``LO:HI[:N][:log]`` or a list ``a,b,c``
-(:func:`parse_param`), a TOML spec file (:func:`load_spec`) or a CSV of points
-(:func:`load_points_csv`). :func:`build_vehicle` makes the vehicle of one point;
-:func:`point_key` names a point's result; :data:`CODE_VERSION` the models' source.
-Everything here raises ValueError naming the parameter, the value and what is allowed.
+``body.bending_stiffness`` or ``bars.tabulated_first_mode.modal_mass``. Values: a grid
+``LO:HI:STEP`` (HI on the grid) or ``LO:HI:RATIO:log``, a continuous range ``LO:HI[:log]`` (a
+quasi-random sample's) or a list ``a,b,c`` (:func:`parse_param`, the syntax of every CLI:
+carriage.cli.parse_range), a TOML spec file (:func:`load_spec`) or a CSV of points
+(:func:`load_points_csv`). :class:`VehicleBuilder` makes the vehicles of points from one
+vehicle file, parsed once (:func:`build_vehicle`, :func:`check_points`); :func:`point_key`
+names a point's result; :func:`code_version` the models' source.
+Everything here raises ValueError naming the parameter as the user wrote it, the value and what
+is allowed.
 """
 
 from __future__ import annotations
@@ -18,13 +22,17 @@ import io
 import itertools
 import json
 import math
+import numbers
+import sys
 import tomllib
 from dataclasses import dataclass, field
-from functools import cache
+from functools import cache, lru_cache
 from pathlib import Path
 
 import numpy as np
 
+from carriage.cli import grid_range, parse_range
+from carriage.validate import parse_float, read_text, show
 from carriage.vehicle_file import PAPER_FILE, SCHEMA, vehicle_from_data
 
 SPECIAL = {"bar_length": "m", "bar_diameter": "m", "kz": "N/m", "K": "-"}
@@ -32,7 +40,10 @@ SPECIAL = {"bar_length": "m", "bar_diameter": "m", "kz": "N/m", "K": "-"}
 SAMPLES = ("grid", "sobol", "halton", "lhs")
 MAX_POINTS = 1_000_000
 """A sweep of more points is refused (a typo in N, not a design study)."""
+CHECK_PROGRESS_POINTS = 20_000
+"""check_points shows a progress bar (tqdm, stderr) from this many points (~1 s of checks)."""
 _NUMERIC_KINDS = ("positive", "non-negative", "ratio", "ratio-inf")
+_TABLE_KEYS = ("lo", "hi", "n", "step", "log", "values")
 
 
 def file_parameters() -> dict[str, str]:
@@ -44,6 +55,14 @@ def file_parameters() -> dict[str, str]:
 def parameter_names() -> dict[str, str]:
     """Every parameter name a sweep accepts -> its unit."""
     return {**SPECIAL, **file_parameters()}
+
+
+def infinite_allowed(name: str) -> bool:
+    """Whether parameter ``name`` may be inf: K, and the vehicle-file keys that take "inf"."""
+    if name == "K":
+        return True
+    sec, _, key = name.rpartition(".")
+    return sec in SCHEMA and key in SCHEMA[sec] and SCHEMA[sec][key].kind == "ratio-inf"
 
 
 def check_name(name: str, where: str = "parameter") -> str:
@@ -58,27 +77,36 @@ def check_name(name: str, where: str = "parameter") -> str:
                      "(e.g. body.bending_stiffness; docs/vehicle_file.md)")
 
 
-def _float(name: str, text, what: str = "value") -> float:
-    if isinstance(text, (int, float)) and not isinstance(text, bool):
-        v = float(text)
+def _float(name: str, value, what: str = "value", where: str | None = None) -> float:
+    """A value of parameter ``name`` as given (a number, or text as carriage.validate.parse_float
+    reads it); inf only where :func:`infinite_allowed`. ``where`` starts the messages (default
+    "parameter NAME")."""
+    where = f"parameter {name}" if where is None else where
+    if isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_)):
+        try:
+            v = float(value)
+        except OverflowError:  # a TOML integer of hundreds of digits
+            raise ValueError(f"{where}: {what} {show(value)} is beyond the largest float "
+                             f"({np.finfo(float).max:.3g})") from None
+    elif isinstance(value, str):
+        try:
+            v = parse_float(value)
+        except ValueError as e:
+            raise ValueError(f"{where}: {what} {value!r} {e}") from None
     else:
-        t = str(text).strip().lower()
-        if t in ("inf", "infinity", "∞"):
-            v = math.inf
-        else:
-            try:
-                v = float(t)
-            except ValueError:
-                raise ValueError(f"parameter {name}: {what} {text!r} is not a number") from None
-    if math.isnan(v) or (math.isinf(v) and not (name == "K" and v > 0)):
-        raise ValueError(f"parameter {name}: {what} {text!r} must be finite (only K may be inf)")
+        raise ValueError(f"{where}: {what} {show(value)} must be a number")
+    if math.isnan(v) or (math.isinf(v) and not (infinite_allowed(name) and v > 0)):
+        raise ValueError(f"{where}: {what} {repr(value) if isinstance(value, str) else show(value)} is not allowed: "
+                         f"{name} must be finite (only K and fastening.longitudinal_ratio may be inf)")
     return v
 
 
 @dataclass(frozen=True)
 class Param:
     """One parameter: an explicit list of ``values``, or a range [lo, hi] with ``n`` grid values
-    (n None: only for random sampling), uniform or log-uniform (``log``)."""
+    (both ends included; n None: a continuous range, for a quasi-random sample), evenly or
+    geometrically (``log``) spaced. :func:`parse_param` and :func:`load_spec` make it from a
+    step (``LO:HI:STEP``), which must put HI on the grid."""
 
     name: str
     values: tuple[float, ...] | None = None
@@ -92,6 +120,8 @@ class Param:
         if self.values is not None:
             if len(self.values) == 0:
                 raise ValueError(f"parameter {self.name}: the list of values is empty")
+            if len(self.values) > MAX_POINTS:
+                raise ValueError(f"parameter {self.name}: {len(self.values)} values exceed the limit of {MAX_POINTS}")
             object.__setattr__(self, "values", tuple(_float(self.name, v) for v in self.values))
             return
         lo, hi = _float(self.name, self.lo, "LO"), _float(self.name, self.hi, "HI")
@@ -100,25 +130,27 @@ class Param:
         if not lo < hi:
             raise ValueError(f"parameter {self.name}: range LO:HI = {lo:g}:{hi:g} is "
                              f"{'empty' if lo == hi else 'reversed'}: it needs LO < HI (one value: give a list)")
+        if not isinstance(self.log, bool):
+            raise ValueError(f"parameter {self.name}: log = {show(self.log)} must be true or false")
         if self.log and lo <= 0:
             raise ValueError(f"parameter {self.name}: a log range needs LO > 0, not {lo:g}")
-        if self.n is not None and (isinstance(self.n, bool) or not isinstance(self.n, int) or self.n < 2):
-            raise ValueError(f"parameter {self.name}: N = {self.n!r} grid values must be an integer >= 2")
+        if self.n is not None and (isinstance(self.n, bool) or not isinstance(self.n, numbers.Integral)
+                                   or self.n < 2):
+            raise ValueError(f"parameter {self.name}: n = {show(self.n)} grid values must be an integer >= 2")
         if self.n is not None and self.n > MAX_POINTS:
-            raise ValueError(f"parameter {self.name}: N = {self.n} exceeds the limit of {MAX_POINTS} points")
+            raise ValueError(f"parameter {self.name}: n = {show(self.n)} exceeds the limit of {MAX_POINTS} points")
         object.__setattr__(self, "lo", lo)
         object.__setattr__(self, "hi", hi)
+        object.__setattr__(self, "n", None if self.n is None else int(self.n))
 
     def grid(self) -> np.ndarray:
-        """The grid values (a list's values, or N values from LO to HI, both included)."""
+        """The grid values (a list's values, or n values from LO to HI, both included)."""
         if self.values is not None:
             return np.array(self.values)
         if self.n is None:
-            raise ValueError(f"parameter {self.name}: a grid needs the number of values, "
-                             f"{self.lo:g}:{self.hi:g}:N (or a quasi-random --sample)")
-        if self.log:
-            return np.geomspace(self.lo, self.hi, self.n)
-        return np.linspace(self.lo, self.hi, self.n)
+            raise ValueError(f"parameter {self.name}: a grid needs a step, {self.lo:g}:{self.hi:g}:STEP "
+                             "(or a quasi-random --sample)")
+        return (np.geomspace if self.log else np.linspace)(self.lo, self.hi, self.n)
 
     def from_unit(self, u: np.ndarray) -> np.ndarray:
         """Values for samples u in [0, 1): uniform or log-uniform in a range, a list's entries
@@ -131,7 +163,7 @@ class Param:
         return self.lo + u * (self.hi - self.lo)
 
     def describe(self) -> dict:
-        """JSON-able description (inf written as "inf")."""
+        """JSON-able description (inf written as "inf"); a grid by its count n, however given."""
         if self.values is not None:
             return {"values": [_json_float(v) for v in self.values]}
         return {"lo": self.lo, "hi": self.hi, "n": self.n, "log": self.log}
@@ -141,65 +173,90 @@ def _json_float(v: float):
     return "inf" if math.isinf(v) else v
 
 
-def parse_param(text: str) -> Param:
-    """``NAME=LO:HI[:N][:log]`` or ``NAME=v1,v2,...`` (a single value is a one-entry list)."""
+def parse_param(text: str, option: str = "--param") -> Param:
+    """``NAME=LO:HI:STEP``, ``NAME=LO:HI:RATIO:log``, ``NAME=LO:HI[:log]`` (continuous) or
+    ``NAME=v1,v2,...`` (a single value is a one-entry list); ``option`` names it in messages."""
     if "=" not in text:
-        raise ValueError(f"--param {text!r} must be NAME=LO:HI[:N][:log] or NAME=v1,v2,...")
+        raise ValueError(f"{option} {text!r} must be NAME=LO:HI:STEP, NAME=LO:HI[:RATIO]:log, NAME=LO:HI "
+                         "or NAME=v1,v2,...")
     name, _, value = (s.strip() for s in text.partition("="))
-    check_name(name, "--param")
+    check_name(name, option)
     if not value:
-        raise ValueError(f"--param {text!r}: no values after '='")
+        raise ValueError(f"{option} {text!r}: no values after '='")
     if ":" not in value:
         return Param(name, values=tuple(v for v in value.split(",")))
-    parts = [p.strip() for p in value.split(":")]
-    log = parts[-1].lower() == "log"
-    if log:
-        parts = parts[:-1]
-    if len(parts) not in (2, 3):
-        raise ValueError(f"--param {text!r} must be NAME=LO:HI[:N][:log]")
-    n = None
-    if len(parts) == 3:
-        try:
-            n = int(parts[2])
-        except ValueError:
-            raise ValueError(f"--param {text!r}: N = {parts[2]!r} must be an integer >= 2") from None
-    return Param(name, lo=parts[0], hi=parts[1], n=n, log=log)
+    r = parse_range(f"{option} {name}", value, SPECIAL.get(name) or parameter_names()[name], limit=MAX_POINTS,
+                    step_required=False, log_allowed=True, limit_name="the sweep's limit")
+    return Param(name, lo=r.start, hi=r.stop, n=r.count, log=r.log)
+
+
+def _table_number(name: str, key: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise ValueError(f"parameter {name}: {key} = {show(value)} must be a number")
+    return _float(name, value, key)
+
+
+def _param_from_table(name: str, value: dict) -> Param:
+    """{lo, hi[, n | step][, log]} or {values}: every key type-checked (module docstring)."""
+    unknown = set(value) - set(_TABLE_KEYS)
+    if unknown:
+        raise ValueError(f"parameter {name}: unknown keys {sorted(unknown)} (lo, hi, n or step, log; or values)")
+    if "values" in value:
+        if set(value) != {"values"}:
+            raise ValueError(f"parameter {name}: values is a list on its own, not with "
+                             f"{', '.join(sorted(set(value) - {'values'}))}")
+        if not isinstance(value["values"], list):
+            raise ValueError(f"parameter {name}: values = {show(value['values'])} must be a list, e.g. [1, 2, 3]")
+        return Param(name, values=tuple(value["values"]))
+    if "lo" not in value or "hi" not in value:
+        raise ValueError(f"parameter {name}: a range needs lo and hi")
+    log = value.get("log", False)
+    if not isinstance(log, bool):
+        raise ValueError(f"parameter {name}: log = {show(log)} must be true or false (a TOML boolean, unquoted)")
+    lo, hi = _table_number(name, "lo", value["lo"]), _table_number(name, "hi", value["hi"])
+    if "n" in value and "step" in value:
+        raise ValueError(f"parameter {name}: give n (the number of grid values) or step, not both")
+    n = value.get("n")
+    if n is not None and (isinstance(n, bool) or not isinstance(n, int)):
+        raise ValueError(f"parameter {name}: n = {show(n)} must be an integer >= 2 (the number of grid values)")
+    if "step" in value:
+        step = _table_number(name, "step", value["step"])
+        Param(name, lo=lo, hi=hi, log=log)  # the range's own checks first
+        if not (step > 1 if log else step > 0):
+            raise ValueError(f"parameter {name}: step = {show(step)} must be {'a ratio > 1' if log else '> 0'}")
+        n = grid_range(f"parameter {name}", lo, hi, step, log, limit=MAX_POINTS,
+                       limit_name="the sweep's limit", spell=lambda t, count: f"step = {t} (or n = {count})").count
+    return Param(name, lo=lo, hi=hi, n=n, log=log)
 
 
 def _param_from_toml(name: str, value) -> Param:
     check_name(name, "spec parameter")
     if isinstance(value, str):
-        return parse_param(f"{name}={value}")
+        return parse_param(f"{name}={value}", option="parameter")
     if isinstance(value, list):
         return Param(name, values=tuple(value))
-    if isinstance(value, (int, float)) and not isinstance(value, bool):
+    if isinstance(value, numbers.Real) and not isinstance(value, bool):
         return Param(name, values=(value,))
     if isinstance(value, dict):
-        unknown = set(value) - {"lo", "hi", "n", "log", "values"}
-        if unknown:
-            raise ValueError(f"spec parameter {name}: unknown keys {sorted(unknown)} (lo, hi, n, log or values)")
-        if "values" in value:
-            return Param(name, values=tuple(value["values"]))
-        if "lo" not in value or "hi" not in value:
-            raise ValueError(f"spec parameter {name}: a range needs lo and hi")
-        return Param(name, lo=value["lo"], hi=value["hi"], n=value.get("n"), log=bool(value.get("log", False)))
-    raise ValueError(f"spec parameter {name} = {value!r} must be a list, a range table or 'LO:HI[:N][:log]'")
+        return _param_from_table(name, value)
+    raise ValueError(f"spec parameter {name} = {show(value)} must be a list, a range table or 'LO:HI:STEP'")
 
 
 @dataclass(frozen=True)
 class Spec:
     """A sweep: parameters and sampling (grid, or a quasi-random sample of ``n`` points with ``seed``),
-    or explicit ``points`` (a CSV)."""
+    or explicit ``points`` (a CSV; ``notes``: what reading it said, e.g. duplicates taken once)."""
 
     params: tuple[Param, ...] = ()
     sample: str = "grid"
     n: int | None = None
     seed: int = 0
     points_csv: tuple[dict, ...] | None = field(default=None, compare=True)
+    notes: tuple[str, ...] = field(default=(), compare=False)
 
     def __post_init__(self):
         if self.sample not in SAMPLES:
-            raise ValueError(f"--sample = {self.sample!r} must be one of {', '.join(SAMPLES)}")
+            raise ValueError(f"--sample = {show(self.sample)} must be one of {', '.join(SAMPLES)}")
         if self.points_csv is not None:
             if not self.points_csv:
                 raise ValueError("--points: the CSV has no rows")
@@ -214,17 +271,17 @@ class Spec:
             if self.n is not None:
                 raise ValueError("--n applies to a quasi-random --sample (sobol, halton, lhs), not to the grid")
             for p in self.params:
-                p.grid()  # every range has its N
-            total = math.prod(len(p.grid()) for p in self.params)
+                p.grid()  # every range has its step
+            total = math.prod(p.n if p.values is None else len(p.values) for p in self.params)
             if total > MAX_POINTS:
                 raise ValueError(f"the grid has {total} points, more than the limit of {MAX_POINTS}")
         else:
             if self.n is None or isinstance(self.n, bool) or not isinstance(self.n, int) or self.n < 1:
-                raise ValueError(f"--n = {self.n!r}: a {self.sample} sample needs a number of points >= 1")
+                raise ValueError(f"--n = {show(self.n)}: a {self.sample} sample needs a number of points >= 1")
             if self.n > MAX_POINTS:
-                raise ValueError(f"--n = {self.n} exceeds the limit of {MAX_POINTS} points")
+                raise ValueError(f"--n = {show(self.n)} exceeds the limit of {MAX_POINTS} points")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or not 0 <= self.seed < 2**32:
-            raise ValueError(f"--seed = {self.seed!r} must be an integer in [0, 2^32)")
+            raise ValueError(f"--seed = {show(self.seed)} must be an integer in [0, 2^32)")
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -274,95 +331,190 @@ class Spec:
         return d
 
 
-def load_spec(path) -> Spec:
-    """A TOML spec: optional ``sample``, ``n``, ``seed`` and a ``[parameters]`` table whose entries
-    are a list of values, a string 'LO:HI[:N][:log]' or a table {lo, hi, n, log}."""
+def load_spec(path, *, sample: str | None = None, n: int | None = None, seed: int | None = None) -> Spec:
+    """A TOML spec: optional ``sample`` (text), ``n``, ``seed`` (integers) and a ``[parameters]``
+    table whose entries are a list of values, a string 'LO:HI:STEP' (the --param syntax) or a
+    table {lo, hi, n or step, log} (docs/sweep.md); every key type-checked. ``sample``, ``n``,
+    ``seed`` given here (the command line's) replace the file's."""
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as e:
-        raise ValueError(f"--spec {str(path)!r} cannot be read: {e.strerror}") from None
+        data = tomllib.loads(read_text(path, f"--spec {str(path)!r}"))
     except tomllib.TOMLDecodeError as e:
         raise ValueError(f"--spec {path}: not valid TOML: {e}") from None
     unknown = set(data) - {"sample", "n", "seed", "parameters"}
     if unknown:
         raise ValueError(f"--spec {path}: unknown keys {sorted(unknown)} (sample, n, seed, [parameters])")
+    if "sample" in data and data["sample"] not in SAMPLES:
+        raise ValueError(f"--spec {path}: sample = {show(data['sample'])} must be one of {', '.join(SAMPLES)}")
+    for key, lo, hi in (("n", 1, MAX_POINTS), ("seed", 0, 2**32 - 1)):
+        v = data.get(key)
+        if v is not None and (isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi):
+            raise ValueError(f"--spec {path}: {key} = {show(v)} must be an integer in [{lo}, {hi}]")
     table = data.get("parameters")
     if not isinstance(table, dict) or not table:
         raise ValueError(f"--spec {path}: needs a [parameters] table with at least one parameter")
     try:
         params = tuple(_param_from_toml(k, v) for k, v in table.items())
+        return Spec(params, sample=sample or data.get("sample", "grid"), n=data.get("n") if n is None else n,
+                    seed=data.get("seed", 0) if seed is None else seed)
     except ValueError as e:
         raise ValueError(f"--spec {path}: {e}") from None
-    return Spec(params, sample=data.get("sample", "grid"), n=data.get("n"), seed=data.get("seed", 0))
+
+
+def _csv_rows(text: str):
+    """(line number, cells) of the CSV's rows that are not blank or comments (#)."""
+    reader = csv.reader(io.StringIO(text.lstrip("\ufeff")))
+    for cells in reader:
+        if cells and any(c.strip() for c in cells) and not cells[0].lstrip().startswith("#"):
+            yield reader.line_num, [c.strip() for c in cells]
+
+
+def _header(where: str, line: int, cells: list[str]) -> list[str]:
+    """The header row: parameter names; a row of numbers (or a mistyped one) is not a header."""
+    for j, c in enumerate(cells, 1):
+        try:
+            parse_float(c)
+        except ValueError:
+            continue
+        raise ValueError(f"{where}: line {line} is not a header (column {j} is the number {c!r}): the first row "
+                         "names the parameters, e.g. bar_length,K")
+    for c in cells:
+        check_name(c, f"{where}: column")
+    if len(set(cells)) != len(cells):
+        raise ValueError(f"{where}: a column is named twice in {cells}")
+    return cells
 
 
 def load_points_csv(path) -> Spec:
-    """Points from a CSV: a header naming parameters, one row a point (numbers; 'inf' for K)."""
+    """Points from a CSV (UTF-8, a byte-order mark dropped; UTF-16 with its mark; carriage.validate.
+    read_text): a header naming parameters, then one row a point, numbers as
+    carriage.validate.parse_float reads them ('−' a minus sign; inf only where the parameter may
+    be inf); lines starting with # skipped. A point given twice is taken once (said in ``notes``);
+    constant columns and a single point are fine."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as e:
-        raise ValueError(f"--points {str(path)!r} cannot be read: {e.strerror}") from None
-    rows = [r for r in csv.reader(io.StringIO(text)) if r and not r[0].lstrip().startswith("#")]
-    if not rows:
-        raise ValueError(f"--points {path}: empty (a header naming the parameters, then one row per point)")
-    header = [h.strip() for h in rows[0]]
-    for h in header:
-        check_name(h, f"--points {path}: column")
-    if len(set(header)) != len(header):
-        raise ValueError(f"--points {path}: a column is named twice in {header}")
-    pts = []
-    for i, r in enumerate(rows[1:], 2):
+    where = f"--points {str(path)!r}"
+    rows = _csv_rows(read_text(path, where))
+    first = next(rows, None)
+    if first is None:
+        raise ValueError(f"{where}: empty (a header naming the parameters, then one row per point)")
+    header = _header(where, *first)
+    seen: dict[tuple, int] = {}
+    pts, dups = [], []
+    for i, r in rows:
         if len(r) != len(header):
-            raise ValueError(f"--points {path}: line {i} has {len(r)} cells, the header {len(header)}")
-        pts.append({h: _float(h, c, f"line {i}") for h, c in zip(header, r)})
+            raise ValueError(f"{where}: line {i} has {len(r)} cells, the header {len(header)}")
+        if len(seen) >= MAX_POINTS:
+            raise ValueError(f"{where}: more than {MAX_POINTS} points (the sweep's limit)")
+        p = {}
+        for h, c in zip(header, r):
+            p[h] = _float(h, c, "value", f"{where}: line {i}, column {h}")
+        key = tuple(p.values())
+        if key in seen:
+            dups.append(f"line {i} (= line {seen[key]})")
+            continue
+        seen[key] = i
+        pts.append(p)
     if not pts:
-        raise ValueError(f"--points {path}: no rows after the header")
-    if len(pts) > MAX_POINTS:
-        raise ValueError(f"--points {path}: {len(pts)} points exceed the limit of {MAX_POINTS}")
-    return Spec(points_csv=tuple(pts))
+        raise ValueError(f"{where}: no rows after the header")
+    notes = ()
+    if dups:
+        shown = ", ".join(dups[:5]) + (f" and {len(dups) - 5} more" if len(dups) > 5 else "")
+        notes = (f"{where}: {len(dups)} point{'s' if len(dups) > 1 else ''} given twice, taken once: {shown}",)
+    return Spec(points_csv=tuple(pts), notes=notes)
 
 
 # --- vehicles of points --------------------------------------------------------------------------
-def build_vehicle(vehicle_text: str, params: dict, source: str = "vehicle file"):
-    """The like-for-like vehicle (integrated modal values, Jc = mc lc²/12: every model of the sweep
-    uses it) of one point. ``section.key`` parameters edit the file's TOML, which is loaded again
-    (every check of the file applies; [modelling] modal_values is set to "integrated", so the
-    tabulated first modes only give the damping); then, in this order, bar_length
-    (:meth:`Vehicle.with_bar_length`), bar_diameter (:meth:`Vehicle.with_bar_diameter`), kz, K."""
-    data = tomllib.loads(vehicle_text)
-    edits = {k: v for k, v in params.items() if k not in SPECIAL}
-    if edits:
+class VehicleBuilder:
+    """The vehicles of a sweep's points from one vehicle file, its TOML parsed once.
+
+    A point's vehicle is the like-for-like vehicle (integrated modal values, Jc = mc lc²/12: every
+    model of the sweep uses it): its ``section.key`` values are written into a copy of the parsed
+    file (only the tables edited are copied; nested tables such as [bars.tabulated_first_mode]
+    as such), which is loaded through vehicle_from_data (every check of the file applies;
+    [modelling] modal_values is set to "integrated", so the tabulated first modes only give the
+    damping); then, in this order, bar_length (:meth:`Vehicle.with_bar_length`), bar_diameter
+    (:meth:`Vehicle.with_bar_diameter`), kz, K. Without file keys the file's own vehicle, built
+    once, is the start."""
+
+    def __init__(self, vehicle_text: str, source: str = "vehicle file"):
+        try:
+            self._data = tomllib.loads(vehicle_text)
+        except tomllib.TOMLDecodeError as e:
+            raise ValueError(f"{source}: not valid TOML: {e}") from None
+        self.source = source
+        self._plain = None
+
+    def _edited(self, edits: dict) -> dict:
+        """The parsed file with the edits written in; the parsed file itself is never changed."""
+        data, copied = dict(self._data), set()
+
+        def table(path: tuple[str, ...], name: str) -> dict:
+            d = data
+            for i, part in enumerate(path):
+                cur = d.get(part, {})
+                if not isinstance(cur, dict):
+                    raise ValueError(f"{name}: [{'.'.join(path[:i + 1])}] of the vehicle file is not a table")
+                if path[:i + 1] not in copied:
+                    cur = d[part] = dict(cur)
+                    copied.add(path[:i + 1])
+                d = cur
+            return d
+
         for name, value in edits.items():
             sec, _, key = name.rpartition(".")
-            data.setdefault(sec, {})
-            if not isinstance(data[sec], dict):
-                raise ValueError(f"{name}: section [{sec}] of the vehicle file is not a table")
-            data[sec][key] = value
+            t = table(tuple(sec.split(".")), name)
+            t[key] = value
             if sec == "bars" and key == "length":
-                data[sec].pop("front_support", None)
-                data[sec].pop("rear_support", None)
-        data.setdefault("modelling", {})["modal_values"] = "integrated"
-    v = vehicle_from_data(data, source)[0].like_for_like()
-    if "bar_length" in params:
-        v = v.with_bar_length(params["bar_length"])
-    if "bar_diameter" in params:
-        v = v.with_bar_diameter(params["bar_diameter"])
-    if "kz" in params or "K" in params:
-        if v.bars is None:
-            raise ValueError("kz, K: this vehicle has no bars to fasten")
-        v = v.with_fastening(kz=params.get("kz"), K=params.get("K"))
-    return v
+                t.pop("front_support", None)
+                t.pop("rear_support", None)
+        table(("modelling",), "modal_values")["modal_values"] = "integrated"
+        return data
+
+    def vehicle(self, params: dict):
+        """The vehicle of one point (class docstring); ValueError naming what is refused."""
+        edits = {k: v for k, v in params.items() if k not in SPECIAL}
+        if edits:
+            v = vehicle_from_data(self._edited(edits), self.source)[0].like_for_like()
+        else:
+            if self._plain is None:
+                self._plain = vehicle_from_data(self._data, self.source)[0].like_for_like()
+            v = self._plain
+        if "bar_length" in params:
+            v = v.with_bar_length(params["bar_length"])
+        if "bar_diameter" in params:
+            v = v.with_bar_diameter(params["bar_diameter"])
+        if "kz" in params or "K" in params:
+            if v.bars is None:
+                raise ValueError("kz, K: this vehicle has no bars to fasten")
+            v = v.with_fastening(kz=params.get("kz"), K=params.get("K"))
+        return v
 
 
-def check_points(points: list[dict], vehicle_text: str, source: str = "vehicle file") -> None:
-    """Build the vehicle of every point; ValueError naming the first point that is refused."""
-    for i, p in enumerate(points, 1):
-        try:
-            build_vehicle(vehicle_text, p, source)
-        except ValueError as e:
-            raise ValueError(f"point {i} ({format_point(p)}): {e}") from None
+@lru_cache(maxsize=4)
+def _builder(vehicle_text: str, source: str) -> VehicleBuilder:
+    return VehicleBuilder(vehicle_text, source)
+
+
+def build_vehicle(vehicle_text: str, params: dict, source: str = "vehicle file"):
+    """The vehicle of one point (:class:`VehicleBuilder`; the builder of a file text is kept, so
+    that the points of a sweep parse their file once per process)."""
+    return _builder(vehicle_text, source).vehicle(params)
+
+
+def check_points(points: list[dict], vehicle_text: str, source: str = "vehicle file", progress: bool = True) -> None:
+    """Build the vehicle of every point (the file parsed once); ValueError naming the first point
+    that is refused. From :data:`CHECK_PROGRESS_POINTS` points a progress bar (tqdm, stderr)."""
+    from tqdm import tqdm
+
+    builder = VehicleBuilder(vehicle_text, source)
+    bar = tqdm(points, desc="checking points", unit="point", file=sys.stderr, dynamic_ncols=True,
+               disable=not progress or len(points) < CHECK_PROGRESS_POINTS)
+    with bar:
+        for i, p in enumerate(bar, 1):
+            try:
+                builder.vehicle(p)
+            except ValueError as e:
+                raise ValueError(f"point {i} ({format_point(p)}): {e}") from None
 
 
 def format_point(p: dict) -> str:
@@ -413,8 +565,6 @@ def code_version() -> str:
     return source_hash(Path(__file__).resolve().parents[2])
 
 
-CODE_VERSION = code_version()
-
 
 def point_key(params: dict, vehicle_text: str, track: str, models, speeds, version: str | None = None,
               grid: str = "default") -> str:
@@ -427,4 +577,5 @@ def point_key(params: dict, vehicle_text: str, track: str, models, speeds, versi
 
 
 __all__ = ["Param", "Spec", "SPECIAL", "SAMPLES", "parse_param", "load_spec", "load_points_csv", "build_vehicle",
-           "check_points", "point_key", "code_version", "source_hash", "MODEL_SOURCES", "parameter_names", "check_name", "CODE_VERSION"]
+           "check_points", "point_key", "code_version", "source_hash", "MODEL_SOURCES", "parameter_names", "check_name",
+           "VehicleBuilder"]

@@ -53,7 +53,8 @@ class Store:
     @classmethod
     def open(cls, out, manifest: dict) -> "Store":
         """The store for ``manifest`` (JSON-able: at least the :data:`IDENTITY` entries) in ``out``;
-        ValueError, before anything is written, if ``out`` holds another sweep or is not a folder."""
+        ValueError if ``out`` holds another sweep or is not a folder. Nothing is written here: a
+        run refused after this (e.g. by the engine) leaves the folder as it was."""
         out = Path(out)
         check_out(out)
         old = out / "sweep.json"
@@ -69,10 +70,14 @@ class Store:
         elif out.exists() and any(out.iterdir()):
             raise ValueError(f"--out {str(out)!r} is a folder with other files and no sweep.json: use a new "
                              "or empty folder")
-        store = cls(out, manifest)
-        store.parts.mkdir(parents=True, exist_ok=True)
-        write_json(out / "sweep.json", store.manifest)
-        return store
+        return cls(out, manifest)
+
+    def _begin(self) -> None:
+        """Before the first part is written: the folder, and sweep.json unless the folder has one
+        (a rerun's, whose counts stay until :meth:`finish` writes the new ones)."""
+        self.parts.mkdir(parents=True, exist_ok=True)
+        if not (self.out / "sweep.json").exists():
+            write_json(self.out / "sweep.json", self.manifest)
 
     # --- reading ----------------------------------------------------------------------------
     def part_files(self) -> list[Path]:
@@ -98,6 +103,7 @@ class Store:
         name = hashlib.sha256("\n".join(keys).encode()).hexdigest()[:16]
         cols = {f.name: [r.get(f.name) for r in rows] for f in self.schema}
         table = pa.Table.from_pydict(cols, schema=self.schema)
+        self._begin()
         return write_bytes(self.parts / f"{name}.parquet", _parquet_bytes(table))
 
     def write(self, rows: list[dict], name: str | None = None) -> Path | None:
@@ -106,6 +112,7 @@ class Store:
 
     def finish(self, counts: dict, *, csv: bool = False):
         """sweep.json with the counts; results.parquet of all rows (and results.csv), atomically."""
+        self._begin()
         df = load_parts(self.out, self.schema)
         write_bytes(self.out / "results.parquet", _parquet_bytes(_table(df, self.schema)))
         if csv:
