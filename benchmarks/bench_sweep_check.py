@@ -18,8 +18,6 @@ import sys
 import tomllib
 from pathlib import Path
 
-import numpy as np
-
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from benchmarks.timing import best_of  # noqa: E402
