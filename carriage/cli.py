@@ -187,7 +187,8 @@ def parse_values(option: str, text: str, unit: str = "", *, low: float = -math.i
         r = parse_range(option, text, unit, low=low, high=high, limit=limit, what=what, limit_name=limit_name)
         v = r.values()
         if not low_inclusive and v[0] <= low:
-            raise ValueError(f"{option} = {text!r}: START = {show(v[0])} {unit} must be > {low:g} {unit}".strip())
+            u = f" {unit}" if unit else ""
+            raise ValueError(f"{option} = {text!r}: START = {v[0]:g}{u} must be > {low:g}{u}")
         return v
     parts = text.split(",")
     if len(parts) > limit:

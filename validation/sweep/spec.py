@@ -185,7 +185,8 @@ def parse_param(text: str, option: str = "--param") -> Param:
         raise ValueError(f"{option} {text!r}: no values after '='")
     if ":" not in value:
         return Param(name, values=tuple(v for v in value.split(",")))
-    r = parse_range(f"{option} {name}", value, SPECIAL.get(name) or parameter_names()[name], limit=MAX_POINTS,
+    unit = parameter_names()[name]
+    r = parse_range(f"{option} {name}", value, "" if unit in ("-", "") else unit, limit=MAX_POINTS,
                     step_required=False, log_allowed=True, limit_name="the sweep's limit")
     return Param(name, lo=r.start, hi=r.stop, n=r.count, log=r.log)
 
