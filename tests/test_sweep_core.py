@@ -367,8 +367,9 @@ def test_other_sweep_refused(capsys, tmp_path):
 
 def test_store_refuses_foreign_folder(tmp_path):
     (tmp_path / "x.txt").write_text("mine")
-    with pytest.raises(ValueError, match="other files and no sweep.json"):
+    with pytest.raises(ValueError, match="holds files that no sweep wrote \\(x.txt\\)"):
         Store.open(tmp_path, {"parameters": ["K"]})
+    assert [p.name for p in tmp_path.iterdir()] == ["x.txt"]
 
 
 def test_bar_bending_is_the_bar_designs_closed_form():

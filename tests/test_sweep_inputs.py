@@ -4,6 +4,7 @@ columns, a single point, vehicle-file keys, encodings), every numeric key of the
 (nested tables too), the points' vehicles built from one parse of the file, a refused rerun
 that leaves the folder as it was, and no source hashing at import."""
 
+import re
 import json
 import math
 import subprocess
@@ -232,17 +233,37 @@ def test_every_numeric_key_of_the_vehicle_file_can_be_swept():
 
 def test_a_nested_key_point_equals_the_file_edited_by_hand():
     """The vehicle of bars.tabulated_first_mode.modal_mass = 900 is the vehicle of the file with
-    that line edited (and integrated modal values), loaded as a file."""
+    that line edited (and integrated modal values), loaded as a file (each model then applies its
+    own modelling choices)."""
     edited = TEXT.replace("modal_mass = 975.0", "modal_mass = 900.0") + '\n[modelling]\nmodal_values = "integrated"\n'
     assert edited.count("900.0") == 1
-    want = vehicle_from_data(tomllib.loads(edited), "edited")[0].like_for_like()
+    want = vehicle_from_data(tomllib.loads(edited), "edited")[0]
     assert build_vehicle(TEXT, {"bars.tabulated_first_mode.modal_mass": 900.0}) == want
 
 
 def test_the_docs_nested_example_is_taken(tmp_path):
-    tasks = _prepare(tmp_path, "--param", "bars.tabulated_first_mode.modal_mass=900,1000")
-    assert [t.params for t in tasks] == [{"bars.tabulated_first_mode.modal_mass": 900.0},
-                                         {"bars.tabulated_first_mode.modal_mass": 1000.0}]
+    tasks = _prepare(tmp_path, "--param", "bars.tabulated_first_mode.modal_damping=700,1000")
+    assert [t.params for t in tasks] == [{"bars.tabulated_first_mode.modal_damping": 700.0},
+                                         {"bars.tabulated_first_mode.modal_damping": 1000.0}]
+
+
+@pytest.mark.parametrize("key, value, why", [
+    ("bars.tabulated_first_mode.modal_mass", "900,1000", "the tabulated modal mass enters no model"),
+    ("body.pitch_inertia", "1.9e6,2e6", "Jc = mc lc²/12"),
+])
+def test_a_key_no_model_uses_is_refused_with_the_reason(tmp_path, key, value, why):
+    """A point that edits the file uses integrated modal values, and the like-for-like models the
+    uniform beam's Jc: sweeping these keys with modal-1 alone would give bit-identical rows."""
+    with pytest.raises(ValueError, match=f"parameter {re.escape(key)}: no model of the sweep .* depends on it"
+                                         f".*{re.escape(why)}"):
+        _prepare(tmp_path, "--param", f"{key}={value}")
+
+
+def test_a_key_some_models_ignore_is_said(tmp_path, capsys):
+    args = cli._parser().parse_args(["--param", "body.pitch_inertia=1.9e6,2e6", "--models", "paper,modal-1",
+                                     "--speeds", "100", "--out", str(tmp_path / "o"), "--quiet"])
+    cli.prepare(args)
+    assert "note: parameter body.pitch_inertia does not enter modal-1" in capsys.readouterr().err
 
 
 def test_points_are_checked_on_one_parse_of_the_file(monkeypatch, capsys):
@@ -299,8 +320,8 @@ def test_a_rerun_refused_after_the_checks_leaves_the_folder_as_it_was(tmp_path, 
     assert (out / "sweep.json").read_bytes() == before
     monkeypatch.undo()
 
-    def interrupted(tasks, evaluate, store, **kw):
-        store.write_part(evaluate(tasks[0]))
+    def interrupted(tasks, evaluate, store, **kw):  # computes the missing point, then Ctrl-C
+        store.write_part(evaluate(next(t for t in tasks if t.key not in store.done_keys())))
         raise KeyboardInterrupt
 
     monkeypatch.setattr(engine, "run", interrupted)

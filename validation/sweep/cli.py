@@ -30,6 +30,8 @@ from .point import check_models, evaluate, make_tasks
 from .spec import (SAMPLES, Spec, check_points, code_version, default_vehicle_text, load_points_csv, load_spec,
                    parse_param)
 from .store import Store
+from .uses import check_keys
+from .. import output
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -119,6 +121,8 @@ def prepare(args):
         print(f"note: {note}", file=sys.stderr)
     points = spec.points()
     check_points(points, vehicle_text, source, progress=not args.quiet)
+    for note in check_keys(vehicle_text, points[0], models, source):
+        print(f"note: {note}", file=sys.stderr)
     tasks = make_tasks(points, vehicle_text, track, models, speeds, track_csv=track_csv, vehicle_source=source,
                        grid=args.grid)
     manifest = {
@@ -141,12 +145,13 @@ def main(argv=None) -> int:
     else:  # Dask: a LocalCluster by default, or the cluster at --scheduler
         scheduler = args.scheduler
         workers = None if scheduler is not None else (args.workers or os.cpu_count() or 1)
-    counts = engine.run(tasks, evaluate, store, workers=workers, scheduler=scheduler, chunk=args.chunk,
-                        progress=not args.quiet)
-    df = store.finish(counts, csv=args.csv)
+    with output.lock(store.out, "sweep"):
+        counts = engine.run(tasks, evaluate, store, workers=workers, scheduler=scheduler, chunk=args.chunk,
+                            progress=not args.quiet)
+        df = store.finish(counts, csv=args.csv)
+        page = render(df, store.out, {"vehicle": args.vehicle or "vehicles/paper.toml", "track": args.track,
+                                      "models": args.models, "speeds [km/h]": args.speeds})
     failed_total = int(df.loc[df["error"].notna(), "point_key"].nunique()) if len(df) else 0
-    page = render(df, store.out, {"vehicle": args.vehicle or "vehicles/paper.toml", "track": args.track,
-                                  "models": args.models, "speeds [km/h]": args.speeds})
     print(f"{counts['total']} points ({len(df)} rows): {counts['computed']} computed, {counts['done_before']} "
           f"done before, {failed_total} failed; {counts['seconds']:.1f} s; results in "
           f"{store.out / 'results.parquet'}, maps in {page}")

@@ -25,8 +25,8 @@ import math
 import numbers
 import sys
 import tomllib
-from dataclasses import dataclass, field
-from functools import cache, lru_cache
+from dataclasses import dataclass, field, replace
+from functools import cache
 from pathlib import Path
 
 import numpy as np
@@ -428,14 +428,14 @@ def load_points_csv(path) -> Spec:
 class VehicleBuilder:
     """The vehicles of a sweep's points from one vehicle file, its TOML parsed once.
 
-    A point's vehicle is the like-for-like vehicle (integrated modal values, Jc = mc lc²/12: every
-    model of the sweep uses it): its ``section.key`` values are written into a copy of the parsed
+    A point's vehicle is the file's with its ``section.key`` values written into a copy of the parsed
     file (only the tables edited are copied; nested tables such as [bars.tabulated_first_mode]
     as such), which is loaded through vehicle_from_data (every check of the file applies;
     [modelling] modal_values is set to "integrated", so the tabulated first modes only give the
-    damping); then, in this order, bar_length (:meth:`Vehicle.with_bar_length`), bar_diameter
-    (:meth:`Vehicle.with_bar_diameter`), kz, K. Without file keys the file's own vehicle, built
-    once, is the start."""
+    damping), with integrated modal values when the bars are resized; then, in this order,
+    bar_length (:meth:`Vehicle.with_bar_length`), bar_diameter (:meth:`Vehicle.with_bar_diameter`),
+    kz, K. Without file keys the file's own vehicle, built once, is the start. Each model applies
+    its own modelling choices (validation.registry: like-for-like for all but "paper")."""
 
     def __init__(self, vehicle_text: str, source: str = "vehicle file"):
         try:
@@ -475,11 +475,13 @@ class VehicleBuilder:
         """The vehicle of one point (class docstring); ValueError naming what is refused."""
         edits = {k: v for k, v in params.items() if k not in SPECIAL}
         if edits:
-            v = vehicle_from_data(self._edited(edits), self.source)[0].like_for_like()
+            v = vehicle_from_data(self._edited(edits), self.source)[0]
         else:
             if self._plain is None:
-                self._plain = vehicle_from_data(self._data, self.source)[0].like_for_like()
+                self._plain = vehicle_from_data(self._data, self.source)[0]
             v = self._plain
+        if "bar_length" in params or "bar_diameter" in params:  # the tabulated bar values no longer hold
+            v = replace(v, modal_values="integrated")
         if "bar_length" in params:
             v = v.with_bar_length(params["bar_length"])
         if "bar_diameter" in params:
@@ -491,15 +493,10 @@ class VehicleBuilder:
         return v
 
 
-@lru_cache(maxsize=4)
-def _builder(vehicle_text: str, source: str) -> VehicleBuilder:
-    return VehicleBuilder(vehicle_text, source)
-
-
 def build_vehicle(vehicle_text: str, params: dict, source: str = "vehicle file"):
-    """The vehicle of one point (:class:`VehicleBuilder`; the builder of a file text is kept, so
-    that the points of a sweep parse their file once per process)."""
-    return _builder(vehicle_text, source).vehicle(params)
+    """The vehicle of one point (:class:`VehicleBuilder`: the file parsed for this point, 3 ms,
+    against the point's own ~0.1–1 s; a sweep's check of many points keeps one builder)."""
+    return VehicleBuilder(vehicle_text, source).vehicle(params)
 
 
 def check_points(points: list[dict], vehicle_text: str, source: str = "vehicle file", progress: bool = True) -> None:

@@ -13,10 +13,11 @@ from __future__ import annotations
 import hashlib
 import io
 import json
-import os
 from pathlib import Path
 
 from carriage.atomic import write_bytes, write_json
+
+from .. import output
 
 from .point import COLUMNS, STRING_COLUMNS
 
@@ -55,8 +56,7 @@ class Store:
         """The store for ``manifest`` (JSON-able: at least the :data:`IDENTITY` entries) in ``out``;
         ValueError if ``out`` holds another sweep or is not a folder. Nothing is written here: a
         run refused after this (e.g. by the engine) leaves the folder as it was."""
-        out = Path(out)
-        check_out(out)
+        out = output.check(out, COMMAND, owns=owns)
         old = out / "sweep.json"
         if old.exists():
             try:
@@ -67,15 +67,14 @@ class Store:
             if diff:
                 raise ValueError(f"--out {str(out)!r} holds the results of another sweep (different "
                                  f"{', '.join(diff)}): use another folder, or remove it")
-        elif out.exists() and any(out.iterdir()):
-            raise ValueError(f"--out {str(out)!r} is a folder with other files and no sweep.json: use a new "
-                             "or empty folder")
         return cls(out, manifest)
 
     def _begin(self) -> None:
         """Before the first part is written: the folder, and sweep.json unless the folder has one
         (a rerun's, whose counts stay until :meth:`finish` writes the new ones)."""
         self.parts.mkdir(parents=True, exist_ok=True)
+        if not (self.out / output.MARKER).exists():
+            output.mark(self.out, COMMAND, [])
         if not (self.out / "sweep.json").exists():
             write_json(self.out / "sweep.json", self.manifest)
 
@@ -128,15 +127,17 @@ def _table(df, schema):
     return pa.Table.from_pandas(df, schema=schema, preserve_index=False)
 
 
-def check_out(out: Path) -> None:
-    """ValueError unless ``out`` is a folder, or can be made one (its parent exists and is writable)."""
-    if out.exists() and not out.is_dir():
-        raise ValueError(f"--out {str(out)!r} is a file, not a folder")
-    parent = out if out.exists() else out.resolve().parent
-    if not parent.is_dir():
-        raise ValueError(f"--out {str(out)!r}: folder {str(parent)!r} does not exist")
-    if not os.access(parent, os.W_OK):
-        raise ValueError(f"--out {str(out)!r}: folder {str(parent)!r} is not writable")
+COMMAND = "sweep"
+FILES = ("sweep.json", "results.parquet", "results.csv", "sweep.html", "sweep_maps.json")
+"""What a sweep writes at the top of its folder; and parts/*.parquet, figures/*.png (:func:`owns`)."""
+
+
+def owns(rel: str) -> bool:
+    """Whether a file of a sweep folder (path relative to it) is one a sweep writes (its marker
+    lists none: the parts come and go with the run; validation.output)."""
+    folder, _, name = rel.rpartition("/")
+    return (rel in FILES or (folder == "parts" and (name.endswith(".parquet") or name.endswith(".tmp")))
+            or (folder == "figures" and name.endswith(".png")))
 
 
 def load_parts(out, schema=None):
