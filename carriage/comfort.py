@@ -99,8 +99,8 @@ def wb_filter(fs: float, standard: str = "EN12299", *, tolerance: float = 0.02, 
     """Second-order sections of the digital Wb at sample rate fs [Hz], for ``sosfilt``.
 
     Raises ValueError when the magnitude departs from the analogue one by more than
-    ``tolerance`` anywhere up to ``f_check`` [Hz] (the bilinear map's error grows as (f/fs)²;
-    at 80 Hz it is 1.4 % at 1 kHz, 0.34 % at 2 kHz, 0.085 % at 4 kHz for EN 12299).
+    ``tolerance`` anywhere up to ``f_check`` [Hz] (the bilinear map's error grows as (f/fs)²:
+    docs/model.md §6.5).
     """
     _params(standard)
     fs = number("sample rate fs (twice f_check at least)", fs, "Hz", low=2.0 * f_check)

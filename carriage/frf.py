@@ -24,9 +24,8 @@ from .validate import array, number
 
 CHUNK_BYTES = 64 * 2**20  # memory cap of one batched solve
 DIRECT_MAX_DOF = 20
-"""method="auto" solves directly up to this many coordinates and sums modes above: at 10 DOF
-a batched solve is cheapest; at the full model's ~120 DOF the modal sum is ~30× faster and
-agrees to ~1e-9 (benchmarks/bench_full.py)."""
+"""method="auto" solves directly up to this many coordinates and sums modes above, where the
+modal sum is the cheaper (benchmarks/bench_full.py and bench_reduced.py measure both)."""
 METHODS = ("auto", "direct", "modal")
 
 

@@ -59,14 +59,10 @@ GRIDS = {
     "fast": dict(points_per_width=12, points_per_period=12, max_step_hz=0.04, paired=True),
 }
 """Named integration grids of :func:`spectral_ride` (keyword arguments of :func:`frequency_grid`).
-"default": what the harness and its gate use. "fast": for design-space sweeps, half the points
-(the wheelbase filter's period at the lowest speed in 12 steps, not 24; a peak's half-power
-width in 6), laid out piecewise uniform (:func:`_paired_grid`). Measured on the paper's three
-variants and three other bar designs, reduced and full models, body centre, 10–250 km/h:
-comfort index and r.m.s. acceleration within 5e-7 of a 4× finer grid than the default (the
-default itself: 3e-6), so within 1e-5 of the default (benchmarks/bench_sweep_point.py prints the
-study; tests/test_ride_fast.py holds these). A lone ζ = 0.001 peak (6 points per half-power width)
-costs ~1e-5; half the points of the default, about half the time of a full-model point."""
+"default": what the harness and its gate use. "fast": for design-space sweeps, the wheelbase
+filter's period at the lowest speed in 12 steps (not 24) and a peak's half-power width in 6
+(not 24), laid out piecewise uniform (:func:`_paired_grid`): about half the points. Their
+accuracy is measured in docs/model.md §6.1 (tests/test_ride_fast.py keeps it true)."""
 
 
 def frequency_grid(model: LinearModel, band_hz, speeds_kmh, *, points_per_width: int = 48,
@@ -80,10 +76,8 @@ def frequency_grid(model: LinearModel, band_hz, speeds_kmh, *, points_per_width:
     piecewise-uniform layout of :func:`_paired_grid` instead of the graded one below.
     Peaks: around each damped mode near the band, ``points_per_width`` points per half-power
     width 2ζf at the peak, spacing growing as cosh until it meets the base spacing, which
-    takes over. With Simpson's rule the mean square of a ζ = 0.01 oscillator comes out to
-    ~5e-7, the reduced model's sweep to ~1e-5 of a 400 001-point uniform grid
-    (tests/test_ride.py). Raises ValueError for an undamped or unstable mode near the band
-    (:func:`damped_peaks`).
+    takes over; Simpson's rule on it (its accuracy: docs/model.md §6.1). Raises ValueError for
+    an undamped or unstable mode near the band (:func:`damped_peaks`).
     """
     f_lo, f_hi = band_hz
     v = array("speeds_kmh", speeds_kmh, "km/h", high=MAX_SPEED_KMH) / 3.6
@@ -134,8 +128,7 @@ def _paired_grid(model: LinearModel, band_hz, df: float, ds: float) -> np.ndarra
     near a peak is split into an even number of equal steps no larger than the graded grid's
     local spacing ds·√(b² + (f − f_p)²) (b = ζ f_p). Simpson's rule pairs consecutive steps
     from the first, so no pair of its straddles a change of step and it stays fourth-order
-    everywhere; the graded grid's smoothly growing steps make it third-order there, which on a
-    coarse base grid costs ~1e-4 at low speed (benchmarks/bench_sweep_point.py)."""
+    everywhere (the graded grid's smoothly growing steps make it third-order there)."""
     f_lo, f_hi = band_hz
     n_pairs = max(1, math.ceil((f_hi - f_lo) / (2 * df)))
     if 2 * n_pairs + 1 > MAX_GRID:
@@ -227,8 +220,7 @@ def spectral_ride(
     every positive speed); standard: Wb set;
     n_freq: None for the adaptive grid of :func:`frequency_grid`, or the number of points of
     a uniform grid over the band; method: of :func:`carriage.frf.wheelset_response`;
-    grid: the adaptive grid's settings, a name of :data:`GRIDS` ("default"; "fast" for
-    sweeps: about 4× fewer points, within 1e-4 of the default).
+    grid: the adaptive grid's settings, a name of :data:`GRIDS` ("default"; "fast" for sweeps).
     Simpson's rule in ω on the grid.
     """
     f_lo, f_hi = check_band(band_hz)

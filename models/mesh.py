@@ -2,10 +2,8 @@
 
 The body mesh has a node at lc2, l2, lc/2, l1, lc1 (xc from the body's rear end) and
 elements of nearly equal length between them; the bar mesh is uniform over [0, l].
-Default element counts come from the convergence study in benchmarks/bench_full.py
-(table in models/__init__.py): the body's first three free-free bending frequencies within
-0.004 % of the closed form, and the bending frequencies with the bars attached converged to
-better than 0.05 %.
+Default element counts come from the convergence study of benchmarks/bench_full.py and the
+mesh study of the harness (docs/model.md §3.8 gives the measured errors).
 """
 
 from __future__ import annotations

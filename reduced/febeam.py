@@ -17,8 +17,8 @@ from carriage.validate import integer, non_negative, positive
 from .basis import MatrixBasis
 
 DEFAULT_MAX_ELEMENT = 0.5
-"""[m] of the "fe" basis and of the truncation-free reference: the body's first ten free-free
-frequencies within 1e-5 of the closed form (tests/test_enriched.py)."""
+"""[m] of the "fe" basis, the truncation-free reference (its convergence: docs/model.md §2.9,
+tests/test_enriched.py)."""
 
 
 def mesh(length: float, breakpoints=(), max_element: float = 0.25) -> np.ndarray:
