@@ -65,6 +65,28 @@ filter's period at the lowest speed in 12 steps (not 24) and a peak's half-power
 accuracy is measured in docs/model.md §6.1 (tests/test_ride_fast.py keeps it true)."""
 
 
+def lowest_speed_kmh(axle_spread_m: float, band_hz=(0.5, 100.0), grid: str = "default") -> float:
+    """The lowest positive speed [km/h] whose integration grid fits MAX_GRID points: the base
+    step V/(Δs · points_per_period) of :func:`frequency_grid` (Δs: the axles' spread [m]) must
+    cover the band in fewer points (the peaks' refinement comes on top)."""
+    f_lo, f_hi = check_band(band_hz)
+    g = GRIDS[grid]
+    return 3.6 * (f_hi - f_lo) / (MAX_GRID - 1) * axle_spread_m * g["points_per_period"]
+
+
+def check_speeds(speeds_kmh, axle_spread_m: float, option: str = "--speeds", band_hz=(0.5, 100.0),
+                 grid: str = "default") -> None:
+    """ValueError, before any model is built, for a positive speed too low for the integration
+    grid of the band (:func:`lowest_speed_kmh`)."""
+    v = np.asarray(speeds_kmh, dtype=float)
+    low = lowest_speed_kmh(axle_spread_m, band_hz, grid)
+    bad = v[(v > 0) & (v < low)]
+    if bad.size:
+        raise ValueError(f"{option}: {float(bad.min()):g} km/h is too slow for the ride integral over "
+                         f"{band_hz[0]:g}–{band_hz[1]:g} Hz: the wheelbase filter's period at that speed would need more "
+                         f"than {MAX_GRID} frequency points; a positive speed must be at least {low:.3g} km/h (or 0)")
+
+
 def frequency_grid(model: LinearModel, band_hz, speeds_kmh, *, points_per_width: int = 48,
                    points_per_period: int = 24, max_step_hz: float = 0.02,
                    paired: bool = False) -> np.ndarray:

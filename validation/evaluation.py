@@ -64,18 +64,18 @@ def metric_grid() -> np.ndarray:
     return np.linspace(*METRIC_BAND_HZ, METRIC_POINTS)
 
 
-def check_track(track: TrackSpectrum, speeds_kmh, who: str) -> None:
-    """ValueError unless ``track`` covers the wavenumbers 2π f / V of the ride band
-    (:data:`RIDE_BAND_HZ`) at every speed V > 0 of ``speeds_kmh`` that ``who`` (a study, a
-    command) evaluates ride values at."""
+def check_track(track: TrackSpectrum, speeds_kmh, who: str, band_hz=RIDE_BAND_HZ) -> None:
+    """ValueError unless ``track`` covers the wavenumbers 2π f / V of the band ``band_hz``
+    (default the ride band :data:`RIDE_BAND_HZ`) at every speed V > 0 of ``speeds_kmh`` that
+    ``who`` (a study, a command) evaluates ride values at."""
     v = np.asarray([x for x in speeds_kmh if x > 0], float)
     if v.size == 0:
         return
     lo, hi = track.band
-    need = (2 * np.pi * RIDE_BAND_HZ[0] / (v.max() / 3.6), 2 * np.pi * RIDE_BAND_HZ[1] / (v.min() / 3.6))
+    need = (2 * np.pi * band_hz[0] / (v.max() / 3.6), 2 * np.pi * band_hz[1] / (v.min() / 3.6))
     if need[0] < lo * (1 - 1e-12) or need[1] > hi * (1 + 1e-12):
         raise ValueError(f"--track {track.name}: its table covers {lo:.4g}–{hi:.4g} rad/m, but {who} needs "
-                         f"{need[0]:.4g}–{need[1]:.4g} rad/m ({RIDE_BAND_HZ[0]:g}–{RIDE_BAND_HZ[1]:g} Hz at "
+                         f"{need[0]:.4g}–{need[1]:.4g} rad/m ({band_hz[0]:g}–{band_hz[1]:g} Hz at "
                          f"{v.min():g}–{v.max():g} km/h): extend the table"
                          + (", or leave the study out with --only" if who.startswith("study") else ""))
 

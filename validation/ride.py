@@ -21,9 +21,10 @@ from carriage.cli import (add_track_argument, add_vehicle_arguments, parse_inter
                           track_from_args, vehicle_from_args)
 from carriage.limits import MAX_FREQUENCY_HZ, MAX_SPEED_KMH, MAX_SPEEDS
 from carriage.linear import POINTS
-from carriage.ride import spectral_ride
+from carriage.ride import check_speeds, spectral_ride
 from reduced.bases import BASES
 
+from .evaluation import check_track
 from .registry import FULL, ModelSpec, build
 
 
@@ -79,7 +80,10 @@ def main(argv=None) -> int:
     speeds = parse_speeds(args.speeds)
     band = check_band(args.band)
     track = track_from_args(args)
-    model = build_model(args)
+    vehicle = vehicle_from_args(args)
+    check_speeds(speeds, float(np.ptp(vehicle.carriage.axle_offsets)), band_hz=band)
+    check_track(track, speeds, "validation.ride", band)
+    model = build(model_spec(args), vehicle)
     r = spectral_ride(model, args.point, speeds, band_hz=band, track=track, standard=args.standard)
     recs = r.as_records(0)
     if args.json:

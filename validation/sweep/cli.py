@@ -19,6 +19,8 @@ import hashlib
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from carriage.cli import add_track_argument, positive_int, run
 from carriage.ride import GRIDS
 from carriage.track import track_spectrum
@@ -27,7 +29,9 @@ from carriage.validate import read_text
 from . import engine
 from .report import render
 from .point import check_models, evaluate, make_tasks
-from .spec import (SAMPLES, Spec, check_points, code_version, default_vehicle_text, load_points_csv, load_spec,
+from carriage.ride import check_speeds
+
+from .spec import (VehicleBuilder, SAMPLES, Spec, check_points, code_version, default_vehicle_text, load_points_csv, load_spec,
                    parse_param)
 from .store import Store
 from .uses import check_keys
@@ -114,6 +118,8 @@ def prepare(args):
         import math
 
         spectrum.psd([2 * math.pi * 0.5 / (pos.max() / 3.6), 2 * math.pi * 100.0 / (pos.min() / 3.6)])
+    plain = VehicleBuilder(vehicle_text, source).vehicle({})
+    check_speeds(speeds, float(np.ptp(plain.carriage.axle_offsets)), grid=args.grid)
     if "full-time" in models and not pos.size == speeds.size:
         raise ValueError("--speeds: full-time needs speeds > 0 km/h (a track realisation is run at each)")
     spec = _spec(args)
