@@ -6,6 +6,7 @@ serially in this study's process), drawn as trust maps with the 0.5 / 1 / 5 % co
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -97,6 +98,9 @@ def tables(d: TrustData) -> list:
 def findings(d: TrustData) -> list:
     out = [f"{len(d.failed)} kinds of failed rows: " + "; ".join(d.failed)[:300]] if d.failed else []
     for t in d.trust:
+        if not t.points or not all(math.isfinite(x) for x in t.worst.values()):
+            out.append(f"{t.model}: no bar design computed against the full model (see the failed rows).")
+            continue
         out.append(f"Over {len(d.points)} bar designs, {t.model}: body bending 1 within {100 * t.worst['body_bending']:.2f} "
                    f"%, FRF norm within {100 * t.worst['frf_norm']:.2f} %, comfort index within "
                    f"{100 * t.worst['comfort']:.2f} % of the full model.")
