@@ -179,12 +179,13 @@ def test_all_done_starts_no_cluster(tmp_path):
 def test_unreachable_scheduler_is_a_clear_error(tmp_path, monkeypatch):
     assert dask_engine.CONNECT_TIMEOUT_S <= 10.0  # "within a few seconds"
     monkeypatch.setattr(dask_engine, "CONNECT_TIMEOUT_S", 1.0)
-    address = f"tcp://127.0.0.1:{free_port()}"  # nothing listens there
+    port = free_port()
+    address = f"tcp://127.0.0.1:{port}"  # nothing listens there
     t0 = time.perf_counter()
     with pytest.raises(ValueError) as err:
         run_dask(points(3), evaluate, PartStore(tmp_path), scheduler=address, progress=False)
     assert time.perf_counter() - t0 < 4.0  # 1 s timeout + margin for a loaded machine
-    assert str(err.value) == f"scheduler {address}: not reachable within 1 s"
+    assert str(err.value) == f"scheduler {address}: connection refused for 1 s (nothing listens at 127.0.0.1 port {port})"
 
 
 # ---------------------------------------------------------------------------------------------

@@ -14,7 +14,6 @@ files written so far intact.
 from __future__ import annotations
 
 import argparse
-import os
 import hashlib
 import sys
 from pathlib import Path
@@ -26,6 +25,8 @@ from carriage.track import track_spectrum
 from carriage.validate import array
 
 from . import engine
+from .dask_engine import check_workers, max_workers
+from .dask_probe import probe_scheduler
 from .report import render
 from .point import check_models, evaluate, make_tasks
 from .spec import (SAMPLES, Spec, check_points, code_version, default_vehicle_text, load_points_csv, load_spec,
@@ -57,10 +58,11 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--csv", action="store_true", help="also write DIR/results.csv")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--workers", type=positive_int("--workers"), default=None,
-                   help="worker processes of the Dask LocalCluster the sweep starts (default: the number of CPUs)")
+                   help="worker processes of the Dask LocalCluster the sweep starts, 1 to the number of CPUs "
+                        "(the default)")
     g.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="run on an existing Dask cluster, e.g. tcp://host:8786 (a `dask scheduler` with "
-                        "`dask worker`s, dask-jobqueue, Kubernetes)")
+                        "`dask worker`s, dask-jobqueue, Kubernetes); tls://host:port with Dask's TLS configuration")
     g.add_argument("--serial", action="store_true", help="no Dask: evaluate the points one by one in this process")
     p.add_argument("--chunk", type=positive_int("--chunk"), default=None,
                    help=f"points per part file (default: serial {engine.DEFAULT_CHUNK}; Dask: chosen from the "
@@ -134,12 +136,15 @@ def prepare(args):
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
+    check_workers(args.workers, "--workers")
+    if args.scheduler is not None:  # before anything is written to --out
+        probe_scheduler(args.scheduler, name="--scheduler")
     tasks, store = prepare(args)
     if args.serial:
         workers = scheduler = None
     else:  # Dask: a LocalCluster by default, or the cluster at --scheduler
         scheduler = args.scheduler
-        workers = None if scheduler is not None else (args.workers or os.cpu_count() or 1)
+        workers = None if scheduler is not None else (args.workers or max_workers())
     counts = engine.run(tasks, evaluate, store, workers=workers, scheduler=scheduler, chunk=args.chunk,
                         progress=not args.quiet)
     df = store.finish(counts, csv=args.csv)

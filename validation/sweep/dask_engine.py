@@ -6,16 +6,24 @@ evaluated by ``evaluate(task) -> list[dict]`` and its rows are written by
 ``store.write(rows, name)``, one complete part per chunk, in the client process only.
 
 Cluster. ``scheduler=None`` starts a ``distributed.LocalCluster`` of ``workers`` (default
-``os.cpu_count()``) single-threaded worker processes and closes it at the end;
-``scheduler="tcp://host:port"`` uses an existing cluster (its workers must be able to import
-this project: start them from the project root or with it on ``PYTHONPATH``). An unreachable
-scheduler is a ValueError after ``CONNECT_TIMEOUT_S``. Worker processes of the local cluster
-get one BLAS thread (``BLAS_ENV`` is set before they spawn: the models are small, and threaded
-BLAS on shared cores slows them down) and :data:`QUIET_CONFIG`: no statistical profiler (it
-samples the task thread every 10 ms, taking the GIL from it) and fewer periodic checks. Dask's
-default configuration gives ``dask worker`` processes one BLAS thread; the same settings reach
-them through their environment (docs/sweep.md: ``DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False``
-and the like).
+:func:`max_workers`, the CPUs this process may use; more are refused: a worker is a
+single-threaded process, and more of them than CPUs only share the same CPUs) single-threaded
+worker processes and closes it at the end. ``scheduler="tcp://host:port"`` (or ``tls://`` with
+Dask's TLS configuration) uses an existing cluster, once :func:`.dask_probe.probe_scheduler` has
+found a Dask scheduler there within ``CONNECT_TIMEOUT_S`` (a ValueError says what answers
+instead); it must have a worker within ``WORKERS_TIMEOUT_S``. Worker processes of the local
+cluster get one BLAS thread (``BLAS_ENV`` is set, only while they spawn: the models are small,
+and threaded BLAS on shared cores slows them down) and :data:`QUIET_CONFIG`: no statistical
+profiler (it samples the task thread every 10 ms, taking the GIL from it) and fewer periodic
+checks. Dask's default configuration gives ``dask worker`` processes one BLAS thread; the same
+settings reach them through their environment (docs/sweep.md).
+
+Code identity. Every chunk carries the client's ``identity()`` (default
+:func:`validation.sweep.spec.code_version`, the hash of the code that computes a point, under
+which the rows are stored); the worker computes its own before it evaluates anything and refuses
+the chunk if they differ (:class:`CodeMismatch`), so a worker started from another checkout,
+present at the start or joining later, computes no point. The client then stops the sweep with a
+ValueError naming the worker; nothing of that chunk is written.
 
 Chunks (the rule, when ``chunk`` is not given): a chunk of ``ceil(remaining / (4 workers))``
 points, so that there are at least ~4 chunks per worker and the last ones are small (the
@@ -31,32 +39,38 @@ chunk (``KilledWorker``), its points become suspects: Dask blames every chunk th
 dying worker, including one only queued there, so a suspect is retried alone, one point with
 nothing else of the sweep in flight. A suspect that completes is written as usual; one whose
 worker dies again while it is alone is the point that kills workers, and is recorded as failed
-(an "error" row). The others are computed. Dask's task ``retries`` are not used: an exception in ``evaluate`` becomes that
-point's error row on the worker, and any other failure of a chunk (e.g. ``evaluate`` not
-importable on the workers) would fail every chunk the same way, so it stops the sweep with a
-RuntimeError and nothing of that chunk is written (it stays to do). A point is written at most
-once: the client keeps the keys it wrote and drops any row of a key already written.
+(an "error" row). The others are computed. Dask's task ``retries`` are not used: an exception in
+``evaluate`` becomes that point's error row on the worker, and any other failure of a chunk
+(e.g. ``evaluate`` not importable on the workers) would fail every chunk the same way, so it
+stops the sweep with a RuntimeError and nothing of that chunk is written (it stays to do). A
+point is written at most once: the client keeps the keys it wrote and drops any row of a key
+already written. A point failed when :func:`validation.sweep.engine.failed` says so.
 
-Ctrl-C in the client cancels the chunks in flight, closes the cluster and re-raises; the parts
-written so far are complete (``store.write`` writes atomically) and a rerun computes only the
-rest.
+Ctrl-C in the client, at any stage, cancels the chunks in flight, closes the cluster within
+``INTERRUPT_CLOSE_S`` and re-raises; the parts written so far are complete (``store.write``
+writes atomically) and a rerun computes only the rest.
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import logging
 import math
 import os
-import re
 import sys
 import time
 import uuid
 from collections.abc import Callable, Sequence
 from typing import Any
 
-CONNECT_TIMEOUT_S = 5.0  # an unreachable scheduler is refused after this long [s]
+from .dask_probe import CONNECT_TIMEOUT_S, parse_address, probe_scheduler
+from .engine import failed
+
 WORKERS_TIMEOUT_S = 30.0  # a reachable scheduler must have a worker within this long [s]
+CLOSE_TIMEOUT_S = 10.0  # closing the client (and a local cluster) after a sweep [s]
+INTERRUPT_CLOSE_S = 1.0  # the same after Ctrl-C or an error: the parts are complete already [s]
+LOCAL_START_TIMEOUT_S = 120.0  # the local cluster's workers must have started within this long [s]
 MAX_CHUNK_S = 10.0  # a chunk holds at most this much estimated work [s]
 MIN_CHUNK_S = 0.5  # and, while every worker still gets its share, at least this much: a chunk costs
 # ~15 ms of scheduling and transfer (measured: 400 cheap points, one chunk vs 21), so ≤ 3 % of 0.5 s
@@ -65,7 +79,32 @@ IN_FLIGHT_PER_WORKER = 2  # chunks submitted ahead per worker
 BLAS_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
             "VECLIB_MAXIMUM_THREADS": "1", "NUMEXPR_NUM_THREADS": "1"}
 
-_ADDRESS = re.compile(r"^(tcp|tls)://\S+:\d{1,5}$")
+__all__ = ["run_dask", "chunk_size", "chunk_name", "evaluate_chunk", "CodeMismatch", "max_workers",
+           "check_workers", "local_cluster", "open_cluster", "close_cluster", "QUIET_CONFIG"]
+
+
+def max_workers() -> int:
+    """The CPUs this process may run on (its affinity mask where the OS keeps one, else
+    ``os.cpu_count()``): the most worker processes a local cluster may have."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
+
+
+def check_workers(value, name: str = "workers") -> int | None:
+    """``value`` if it is None or a whole number in [1, :func:`max_workers`]; ValueError naming
+    ``name`` (e.g. "--workers") and the allowed range otherwise."""
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        raise ValueError(f"{name} = {value!r}: must be a whole number ≥ 1 (or None for the default)")
+    top = max_workers()
+    if value > top:
+        raise ValueError(f"{name} = {value}: must be 1 to {top}, the CPUs this process may use: a worker is "
+                         "a single-threaded process computing one point at a time, and more of them than "
+                         "CPUs only share the same CPUs, adding processes, memory and start-up time")
+    return value
 
 
 def chunk_size(remaining: int, workers: int, seconds_per_point: float | None = None) -> int:
@@ -92,9 +131,30 @@ def _error_row(key: str, message: str) -> dict:
     return {"point_key": key, "error": message}
 
 
-def evaluate_chunk(evaluate: Callable[[Any], list], tasks: Sequence[Any]) -> list[tuple[str, list, float]]:
+class CodeMismatch(Exception):
+    """A worker's evaluation code is not the client's (raised on the worker before any point)."""
+
+
+def _worker_name() -> str:
+    from distributed import get_worker
+
+    try:
+        return f"worker {get_worker().address}"
+    except ValueError:  # not in a worker (a direct call)
+        return f"process {os.getpid()}"
+
+
+def evaluate_chunk(evaluate: Callable[[Any], list], tasks: Sequence[Any], expected: str | None = None,
+                   identity: Callable[[], str] | None = None) -> list[tuple[str, list, float]]:
     """Run on a worker: ``[(key, rows, seconds)]`` for each task; an exception of ``evaluate``
-    or a result that is not a non-empty list of dicts becomes the error row of that point."""
+    or a result that is not a non-empty list of dicts becomes the error row of that point.
+    With ``expected``, first :class:`CodeMismatch` unless ``identity()`` here equals it."""
+    if expected is not None:
+        found = identity()
+        if found != expected:
+            raise CodeMismatch(f"{_worker_name()} runs other evaluation code than the client: "
+                               f"{identity.__module__}.{identity.__qualname__}() is {found!r} there, "
+                               f"{expected!r} here; start the worker from the client's checkout")
     out = []
     for task in tasks:
         t0 = time.perf_counter()
@@ -109,25 +169,16 @@ def evaluate_chunk(evaluate: Callable[[Any], list], tasks: Sequence[Any]) -> lis
     return out
 
 
-def _failed(rows: list[dict]) -> bool:
-    """A point failed when one of its rows has an "error" value (not None, "" or NaN)."""
-    def is_error(v):
-        return v is not None and v != "" and not (isinstance(v, float) and math.isnan(v))
-    return any(is_error(r.get("error")) for r in rows)
-
-
 def _check(tasks, workers, scheduler, chunk) -> list:
     tasks = list(tasks)
-    for name, value in (("workers", workers), ("chunk", chunk)):
-        if value is not None and (isinstance(value, bool) or not isinstance(value, int) or value < 1):
-            raise ValueError(f"{name} = {value!r}: must be a whole number ≥ 1 (or None for the default)")
+    if chunk is not None and (isinstance(chunk, bool) or not isinstance(chunk, int) or chunk < 1):
+        raise ValueError(f"chunk = {chunk!r}: must be a whole number ≥ 1 (or None for the default)")
     if scheduler is not None:
-        if not isinstance(scheduler, str) or not _ADDRESS.match(scheduler):
-            raise ValueError(f"scheduler = {scheduler!r}: must be a Dask scheduler address "
-                             "'tcp://host:port' (or None for a local cluster)")
+        parse_address(scheduler)
         if workers is not None:
             raise ValueError(f"workers = {workers}: applies to a local cluster only; the cluster at "
                              f"{scheduler} has its own workers (leave workers unset)")
+    check_workers(workers)
     seen = set()
     for t in tasks:
         key = getattr(t, "key", None)
@@ -151,9 +202,12 @@ loop takes the GIL from the thread computing a point: with Dask's defaults a wor
 
 
 def local_cluster(n: int):
-    """A LocalCluster of ``n`` single-threaded worker processes with one BLAS thread each and the
-    :data:`QUIET_CONFIG` (see the module docstring)."""
+    """A LocalCluster of ``n`` single-threaded worker processes with one BLAS thread each, the
+    :data:`QUIET_CONFIG`, and SIGINT blocked (see :func:`_block_sigint`); within
+    ``LOCAL_START_TIMEOUT_S`` or a RuntimeError."""
     import dask
+    from multiprocessing import resource_tracker
+
     from distributed import LocalCluster
 
     # The nanny takes the BLAS variables from the client's environment before the configuration,
@@ -161,10 +215,23 @@ def local_cluster(n: int):
     environ = dict(dask.config.get("distributed.nanny.pre-spawn-environ", {}) or {})
     saved = {k: os.environ.get(k) for k in BLAS_ENV}
     os.environ.update(BLAS_ENV)
+    # Started from here: started by the thread spawning the first worker, it would unblock SIGINT there.
+    resource_tracker.ensure_running()
     try:
         with dask.config.set({"distributed.nanny.pre-spawn-environ": {**environ, **BLAS_ENV}, **QUIET_CONFIG}):
-            return LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                                silence_logs=logging.ERROR)
+            cluster = LocalCluster(n_workers=0, threads_per_worker=1, processes=True, dashboard_address=None,
+                                   silence_logs=logging.ERROR)
+            try:
+                cluster.sync(_block_sigint)
+                cluster.scale(n)
+                cluster.wait_for_workers(n, timeout=LOCAL_START_TIMEOUT_S)
+            except BaseException as exc:
+                close_cluster(None, cluster, interrupted=True)
+                if isinstance(exc, TimeoutError):
+                    raise RuntimeError(f"the local cluster's {n} workers did not start within "
+                                       f"{LOCAL_START_TIMEOUT_S:g} s") from exc
+                raise
+            return cluster
     finally:
         for k, v in saved.items():
             if v is None:
@@ -173,19 +240,35 @@ def local_cluster(n: int):
                 os.environ[k] = v
 
 
-def _open(workers, scheduler):
-    """(client, cluster or None, number of worker threads)."""
+async def _block_sigint() -> None:
+    """Block SIGINT in the cluster's event-loop thread, and so in the threads it starts and the
+    worker processes they spawn (a signal mask is inherited): a Ctrl-C at the terminal, sent to
+    every process of the foreground group, reaches the client alone, which closes the workers,
+    instead of ending each worker with a traceback. (Python handles signals in its main thread
+    only, so the loop thread loses nothing.)"""
+    import signal
+
+    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+
+
+def open_cluster(workers: int | None = None, scheduler: str | None = None):
+    """(client, local cluster or None, worker threads): a LocalCluster of ``workers`` processes
+    (default :func:`max_workers`), or the cluster at ``scheduler`` once
+    :func:`.dask_probe.probe_scheduler` has found its scheduler and it has a worker.
+    ValueError for a scheduler that is not one, or has no worker in time."""
     from distributed import Client
 
     if scheduler is None:
-        n = workers or os.cpu_count() or 1
+        n = workers or max_workers()
         cluster = local_cluster(n)
         try:
             client = Client(cluster, set_as_default=False)
         except BaseException:
-            cluster.close()
+            with contextlib.suppress(Exception):
+                cluster.close(timeout=INTERRUPT_CLOSE_S)
             raise
         return client, cluster, n
+    probe_scheduler(scheduler, timeout=CONNECT_TIMEOUT_S)
     try:
         client = Client(scheduler, timeout=CONNECT_TIMEOUT_S, set_as_default=False)
     except (OSError, TimeoutError):
@@ -193,28 +276,196 @@ def _open(workers, scheduler):
     try:
         client.wait_for_workers(1, timeout=WORKERS_TIMEOUT_S)
     except (OSError, TimeoutError):
-        client.close()
+        close_cluster(client, None, interrupted=True)
         raise ValueError(f"scheduler {scheduler}: no worker joined within {WORKERS_TIMEOUT_S:g} s") from None
     except BaseException:
-        client.close()
+        close_cluster(client, None, interrupted=True)
         raise
-    return client, None, _threads(client)
+    return client, None, threads(client)
 
 
-def _threads(client) -> int:
+def close_cluster(client, cluster, *, interrupted: bool) -> None:
+    """Close the client (if any), then the local cluster (if any), each within ``CLOSE_TIMEOUT_S``.
+
+    When the sweep was interrupted or failed, or the close itself is (Ctrl-C while closing):
+    within ``INTERRUPT_CLOSE_S`` in all, the local worker processes killed rather than waited for
+    (a Nanny waits 4 s for a worker busy with a point, and for a starting worker to be up), and
+    any failure let go, so that the exception on its way out is the one the caller sees. A local
+    cluster still not closed then is left to end with this process (its worker processes watch it
+    and exit with it), and Dask's exit hook is told not to wait 10 s more for it."""
+    if not interrupted:
+        try:
+            if client is not None:
+                client.close(timeout=CLOSE_TIMEOUT_S)
+            if cluster is not None:
+                cluster.close(timeout=CLOSE_TIMEOUT_S)
+            return
+        except BaseException:
+            close_cluster(client, cluster, interrupted=True)
+            raise
+    deadline = time.monotonic() + INTERRUPT_CLOSE_S
+
+    def left() -> float:
+        return max(0.1, deadline - time.monotonic())
+
+    try:
+        if client is not None:
+            with contextlib.suppress(Exception):
+                client.close(timeout=left())
+        if cluster is not None:
+            with _quiet_logs():  # a worker stopped while it starts logs an error
+                with contextlib.suppress(Exception):
+                    cluster.sync(_stop_workers, list(cluster.workers.values()), left() / 2,
+                                 callback_timeout=left())
+                with contextlib.suppress(Exception):
+                    cluster.close(timeout=left())
+    finally:
+        if cluster is not None and getattr(cluster.status, "name", "") != "closed":
+            cluster.shutdown_on_close = False  # distributed.deploy.spec.close_clusters skips it at exit
+
+
+@contextlib.contextmanager
+def _quiet_logs():
+    """Only critical messages from Dask's and Tornado's loggers, for the duration."""
+    loggers = [logging.getLogger(name) for name in ("distributed", "tornado.application")]
+    levels = [lg.level for lg in loggers]
+    for lg in loggers:
+        lg.setLevel(logging.CRITICAL)
+    try:
+        yield
+    finally:
+        for lg, level in zip(loggers, levels):
+            lg.setLevel(level)
+
+
+async def _stop_workers(nannies: list, timeout: float) -> None:
+    """Close the local cluster's nannies, each killing its worker process after 0.8 ``timeout``."""
+    import asyncio
+
+    await asyncio.gather(*(n.close(timeout=timeout) for n in nannies), return_exceptions=True)
+
+
+def threads(client) -> int:
+    """Worker threads of the client's cluster now (at least 1)."""
     return max(1, sum(client.nthreads().values()))
+
+
+class _Sweep:
+    """One sweep on a client's cluster: the submission policy (:meth:`fill`), the result handling
+    (:meth:`collect`, :meth:`write`) and the resilience to KilledWorker (:meth:`killed`); the
+    module docstring gives the rules."""
+
+    def __init__(self, client, evaluate, store, *, workers: int, grows: bool, chunk: int | None,
+                 identity: Callable[[], str], counts: dict, bar):
+        from distributed import as_completed
+
+        self.client, self.evaluate, self.store, self.bar = client, evaluate, store, bar
+        self.workers, self.grows, self.chunk, self.counts = workers, grows, chunk, counts
+        self.identity, self.expected = identity, identity()
+        self.pending: list = []  # popped from the end
+        self.suspects: list = []  # points of chunks Dask gave up on, each retried alone
+        self.in_flight: dict = {}  # future -> (name, tasks, retried alone)
+        self.written: set[str] = set()
+        self.cost = [0.0, 0]  # seconds, points measured on the workers
+        self.token, self.serial = uuid.uuid4().hex[:8], 0
+        self.futures = as_completed(loop=client.loop)
+
+    def run(self, todo: list) -> None:
+        """Evaluate and write ``todo``; on any exception (Ctrl-C too) cancel what is in flight."""
+        self.pending = list(reversed(todo))
+        try:
+            self.fill()
+            for future in self.futures:
+                name, part, alone = self.in_flight.pop(future)
+                self.write(name, self.collect(future, name, part, alone))
+                if self.grows:
+                    self.workers = threads(self.client)  # an external cluster may grow or shrink
+                self.fill()
+        except BaseException:
+            if self.in_flight:
+                with contextlib.suppress(Exception):
+                    self.client.cancel(list(self.in_flight), force=True)
+            raise
+
+    def submit(self, part: list, alone: bool) -> None:
+        name = chunk_name([t.key for t in part])
+        self.serial += 1
+        future = self.client.submit(evaluate_chunk, self.evaluate, part, self.expected, self.identity,
+                                    key=f"sweep-{name}-{self.token}-{self.serial}", pure=False)
+        self.in_flight[future] = (name, part, alone)
+        self.futures.add(future)
+
+    def fill(self) -> None:
+        """The submission policy: suspects one at a time, alone; else chunks of :func:`chunk_size`
+        until ``IN_FLIGHT_PER_WORKER`` per worker are in flight."""
+        if self.suspects:  # one at a time, once the sweep's other chunks are done
+            if not self.in_flight:
+                self.submit([self.suspects.pop()], alone=True)
+            return
+        while self.pending and len(self.in_flight) < IN_FLIGHT_PER_WORKER * self.workers:
+            measured = self.cost[0] / self.cost[1] if self.cost[1] else None
+            size = self.chunk or chunk_size(len(self.pending), self.workers, measured)
+            self.submit([self.pending.pop() for _ in range(min(size, len(self.pending)))], alone=False)
+
+    def collect(self, future, name: str, part: list, alone: bool) -> list:
+        """The chunk's ``[(key, rows, seconds)]``; ValueError for a worker of other code,
+        RuntimeError for any other failure of the chunk (nothing of it is written)."""
+        from distributed.scheduler import KilledWorker
+
+        try:
+            return future.result()
+        except KilledWorker as exc:
+            return self.killed(part, alone, exc)
+        except CodeMismatch as exc:
+            raise ValueError(f"{exc}: the sweep is refused (nothing of chunk {name} was written)") from None
+        except Exception as exc:
+            raise RuntimeError(f"sweep chunk {name} failed on the cluster ({type(exc).__name__}: "
+                               f"{exc}); nothing of it was written") from exc
+        finally:
+            future.release()
+
+    def killed(self, part: list, alone: bool, exc) -> list:
+        """The resilience: a chunk Dask gave up on is retried a point at a time, alone; a point
+        whose worker died while it was alone is recorded as failed."""
+        if alone:
+            key = part[0].key
+            return [(key, [_error_row(key, f"the worker process died evaluating this point alone ({exc})")], 0.0)]
+        self.suspects.extend(reversed(part))
+        return []
+
+    def write(self, name: str, results: list) -> None:
+        """One part of the chunk's points not written before; the counts, costs and progress."""
+        results = [r for r in results if r[0] not in self.written]
+        if not results:
+            return
+        self.store.write([row for _, rows, _ in results for row in rows], name)
+        n_failed = sum(failed(rows) for _, rows, _ in results)
+        self.written.update(key for key, _, _ in results)
+        self.cost[0] += sum(s for _, _, s in results)
+        self.cost[1] += len(results)
+        self.counts["computed"] += len(results)
+        self.counts["failed"] += n_failed
+        self.bar.update(len(results))
+        if n_failed:
+            self.bar.set_postfix(failed=self.counts["failed"])
+
+
+def _code_version() -> Callable[[], str]:
+    from .spec import code_version
+
+    return code_version
 
 
 def run_dask(tasks: Sequence[Any], evaluate: Callable[[Any], list[dict]], store, *,
              workers: int | None = None, scheduler: str | None = None, chunk: int | None = None,
-             progress: bool = True) -> dict:
+             progress: bool = True, identity: Callable[[], str] | None = None) -> dict:
     """Evaluate the tasks not yet stored on a Dask cluster, writing one part per chunk.
 
-    Returns {"total", "done_before", "computed", "failed", "seconds" [s], "workers"}
-    ("workers": worker threads at the start; "failed": points written with an error).
+    ``identity``: a function importable on the workers that names the code evaluating a point
+    (default :func:`validation.sweep.spec.code_version`); a worker where it differs from the
+    client's is refused. Returns {"total", "done_before", "computed", "failed", "seconds" [s],
+    "workers"} ("workers": worker threads at the start; "failed": points written with an error).
     """
-    from distributed import as_completed
-    from distributed.scheduler import KilledWorker
     from tqdm import tqdm
 
     tasks = _check(tasks, workers, scheduler, chunk)
@@ -223,84 +474,17 @@ def run_dask(tasks: Sequence[Any], evaluate: Callable[[Any], list[dict]], store,
     todo = [t for t in tasks if t.key not in done]
     counts = {"total": len(tasks), "done_before": len(tasks) - len(todo), "computed": 0, "failed": 0,
               "seconds": 0.0, "workers": 0}
-    if not todo:
-        counts["seconds"] = time.perf_counter() - t_start
-        return counts
-
-    client, cluster, n_workers = _open(workers, scheduler)
-    counts["workers"] = n_workers
-    token = uuid.uuid4().hex[:8]
-    pending = list(reversed(todo))  # popped from the end
-    suspects: list = []  # points of chunks Dask gave up on, each retried alone
-    in_flight: dict = {}  # future -> (name, tasks, retried alone)
-    written: set[str] = set()
-    cost = [0.0, 0]  # seconds, points measured on the workers
-    serial = [0]
-    bar = tqdm(total=len(tasks), initial=counts["done_before"], unit="pt", file=sys.stderr,
-               disable=not progress, desc="sweep", dynamic_ncols=True)
-    bar.set_postfix(failed=0)
-    futures = as_completed(loop=client.loop)
-
-    def submit(part: list, alone: bool) -> None:
-        name = chunk_name([t.key for t in part])
-        serial[0] += 1
-        future = client.submit(evaluate_chunk, evaluate, part, key=f"sweep-{name}-{token}-{serial[0]}",
-                               pure=False)
-        in_flight[future] = (name, part, alone)
-        futures.add(future)
-
-    def fill() -> None:
-        if suspects:  # one at a time, once the sweep's other chunks are done
-            if not in_flight:
-                submit([suspects.pop()], alone=True)
-            return
-        while pending and len(in_flight) < IN_FLIGHT_PER_WORKER * n_workers:
-            size = chunk or chunk_size(len(pending), n_workers, cost[0] / cost[1] if cost[1] else None)
-            submit([pending.pop() for _ in range(min(size, len(pending)))], alone=False)
-
-    try:
-        fill()
-        for future in futures:
-            name, part, alone = in_flight.pop(future)
-            try:
-                results = future.result()
-            except KilledWorker as exc:
-                if alone:
-                    results = [(part[0].key, [_error_row(part[0].key, f"the worker process died evaluating "
-                                                         f"this point alone ({exc})")], 0.0)]
-                else:
-                    suspects.extend(reversed(part))
-                    results = []
-            except Exception as exc:
-                raise RuntimeError(f"sweep chunk {name} failed on the cluster ({type(exc).__name__}: "
-                                   f"{exc}); nothing of it was written") from exc
-            finally:
-                future.release()
-            results = [r for r in results if r[0] not in written]
-            if results:
-                store.write([row for _, rows, _ in results for row in rows], name)
-                failed = sum(_failed(rows) for _, rows, _ in results)
-                written.update(key for key, _, _ in results)
-                cost[0] += sum(s for _, _, s in results)
-                cost[1] += len(results)
-                counts["computed"] += len(results)
-                counts["failed"] += failed
-                bar.update(len(results))
-                if failed:
-                    bar.set_postfix(failed=counts["failed"])
-            if scheduler is not None:
-                n_workers = _threads(client)  # an external cluster may grow or shrink
-            fill()
-    except BaseException:
-        if in_flight:
-            client.cancel(list(in_flight), force=True)
-        raise
-    finally:
-        bar.close()
+    if todo:
+        client, cluster, counts["workers"] = open_cluster(workers, scheduler)
+        finished = False
         try:
-            client.close(timeout=10)
+            with tqdm(total=len(tasks), initial=counts["done_before"], unit="pt", file=sys.stderr,
+                      disable=not progress, desc="sweep", dynamic_ncols=True) as bar:
+                bar.set_postfix(failed=0)
+                _Sweep(client, evaluate, store, workers=counts["workers"], grows=scheduler is not None,
+                       chunk=chunk, identity=identity or _code_version(), counts=counts, bar=bar).run(todo)
+            finished = True
         finally:
-            if cluster is not None:
-                cluster.close(timeout=10)
+            close_cluster(client, cluster, interrupted=not finished)
     counts["seconds"] = time.perf_counter() - t_start
     return counts

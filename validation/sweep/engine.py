@@ -2,11 +2,12 @@
 
 ``run(tasks, evaluate, store, *, workers=None, scheduler=None, chunk=None, progress=True)`` is
 the contract a distributed engine (validation/sweep/dask_engine.py's ``run_dask``) meets too:
-the same tasks, evaluate and store, the same counts returned.
+the same tasks, evaluate and store, the same counts returned, the same :func:`failed`.
 """
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 
@@ -15,8 +16,13 @@ DEFAULT_CHUNK = 8
 
 
 def failed(rows: list[dict]) -> bool:
-    """A point failed when any of its rows carries an error."""
-    return any(r.get("error") for r in rows)
+    """A point failed when one of its rows has an "error" value other than None, "" or NaN (the
+    nulls a row may carry: point.py writes None, a table read back through pandas NaN); both
+    engines count failures with this."""
+    def is_error(v) -> bool:
+        return v is not None and not (isinstance(v, str) and v == "") and not (isinstance(v, float) and math.isnan(v))
+
+    return any(is_error(r.get("error")) for r in rows)
 
 
 def run(tasks, evaluate, store, *, workers=None, scheduler=None, chunk=None, progress=True) -> dict:
