@@ -315,8 +315,7 @@ def close_cluster(client, cluster, *, interrupted: bool) -> None:
         if cluster is not None:
             with _quiet_logs():  # a worker stopped while it starts logs an error
                 with contextlib.suppress(Exception):
-                    cluster.sync(_stop_workers, list(cluster.workers.values()), left() / 2,
-                                 callback_timeout=left())
+                    cluster.sync(_kill_workers, list(cluster.workers.values()), callback_timeout=left())
                 with contextlib.suppress(Exception):
                     cluster.close(timeout=left())
     finally:
@@ -338,11 +337,16 @@ def _quiet_logs():
             lg.setLevel(level)
 
 
-async def _stop_workers(nannies: list, timeout: float) -> None:
-    """Close the local cluster's nannies, each killing its worker process after 0.8 ``timeout``."""
+KILL_GRACE_S = 0.05  # Nanny.close(timeout): the worker process is killed after 0.8 of it [s]
+
+
+async def _kill_workers(nannies: list) -> None:
+    """Close the local cluster's nannies (so that none starts its worker again), each killing its
+    worker process at once: before the scheduler closes, so that no worker logs the lost
+    scheduler, and without waiting for the point it computes."""
     import asyncio
 
-    await asyncio.gather(*(n.close(timeout=timeout) for n in nannies), return_exceptions=True)
+    await asyncio.gather(*(n.close(timeout=KILL_GRACE_S) for n in nannies), return_exceptions=True)
 
 
 def threads(client) -> int:
@@ -417,7 +421,7 @@ class _Sweep:
         except KilledWorker as exc:
             return self.killed(part, alone, exc)
         except CodeMismatch as exc:
-            raise ValueError(f"{exc}: the sweep is refused (nothing of chunk {name} was written)") from None
+            raise ValueError(f"{exc}; the sweep is refused, and nothing of that chunk ({name}) was written") from None
         except Exception as exc:
             raise RuntimeError(f"sweep chunk {name} failed on the cluster ({type(exc).__name__}: "
                                f"{exc}); nothing of it was written") from exc
