@@ -286,6 +286,16 @@ def test_worker_of_other_code_refuses_before_evaluating():
     assert [k for k, _, _ in evaluate_chunk(spy, points(2), "other", other_code)] == ["p000", "p001"]
 
 
+def test_importing_the_engines_changes_no_environment():
+    code = ("import os, sys; before = dict(os.environ); "
+            "import validation.sweep.engine, validation.sweep.dask_engine, validation.sweep.dask_probe; "
+            "sys.exit(0 if dict(os.environ) == before else 1)")
+    env = {k: os.environ[k] for k in ("PATH", "HOME") if k in os.environ}  # not this process's (the
+    # engines are imported here already)
+    p = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env={**env, "PYTHONPATH": str(ROOT)})
+    assert p.returncode == 0
+
+
 # ---------------------------------------------------------------------------------------------
 # slow: real schedulers, workers and dashboards
 
@@ -469,6 +479,35 @@ def test_a_worker_of_another_checkout_joining_later_computes_nothing(tmp_path):
     written = {r["point_key"] for r in rows}
     expected = serial([Point(t.key, t.bar_length) for t in tasks if t.key in written])
     assert as_set(rows, drop=("blas",)) == as_set(expected, drop=("blas",))  # all from the good worker
+
+
+def busy(seconds: float) -> float:
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < seconds:
+        pass
+    return seconds
+
+
+@pytest.mark.slow
+def test_interrupted_close_kills_the_local_workers_at_once():
+    """After Ctrl-C the local cluster is closed within INTERRUPT_CLOSE_S, its worker processes
+    gone, even while one is busy with a long point (Dask's own close waits 4 s for it)."""
+    import psutil
+    from distributed import Client
+
+    cluster = dask_engine.local_cluster(1)
+    client = Client(cluster, set_as_default=False)
+    pid = next(iter(client.run(os.getpid).values()))
+    future = client.submit(busy, 30.0, pure=False)
+    while not client.processing() or not any(client.processing().values()):
+        time.sleep(0.05)
+    t0 = time.monotonic()
+    dask_engine.close_cluster(client, cluster, interrupted=True)
+    elapsed = time.monotonic() - t0
+    del future
+    assert elapsed < dask_engine.INTERRUPT_CLOSE_S + MARGIN_S
+    assert cluster.status.name == "closed"
+    assert not psutil.pid_exists(pid) or psutil.Process(pid).status() == psutil.STATUS_ZOMBIE
 
 
 # ---------------------------------------------------------------------------------------------

@@ -309,11 +309,13 @@ def close_cluster(client, cluster, *, interrupted: bool) -> None:
         return max(0.1, deadline - time.monotonic())
 
     try:
-        if client is not None:
-            with contextlib.suppress(Exception):
-                client.close(timeout=left())
-        if cluster is not None:
-            with _quiet_logs():  # a worker stopped while it starts logs an error
+        # quiet: a worker killed while it starts logs an error, and so does Dask's sync() when it
+        # was interrupted before its coroutine began (a NameError in its cancel callback)
+        with _quiet_logs():
+            if client is not None:
+                with contextlib.suppress(Exception):
+                    client.close(timeout=left())
+            if cluster is not None:
                 with contextlib.suppress(Exception):
                     cluster.sync(_kill_workers, list(cluster.workers.values()), callback_timeout=left())
                 with contextlib.suppress(Exception):
