@@ -367,7 +367,8 @@ def project_copy(folder: Path, differs: bool) -> Path:
         point = folder / "validation" / "sweep" / "point.py"
         text = point.read_text()
         assert "def evaluate(" in text
-        point.write_text(text + "\n\n_evaluate = evaluate\n\n\ndef evaluate(task):  # a checkout with other point code\n"
+        point.write_text(text + "\n\n_evaluate = evaluate\n\n\n"
+                         "def evaluate(task):  # a checkout with other point code\n"
                          "    rows = _evaluate(task)\n    for r in rows:\n"
                          "        if r.get('body_bending_hz') is not None:\n"
                          "            r['body_bending_hz'] *= 1.01\n    return rows\n")
@@ -558,7 +559,8 @@ def test_ctrl_c_ends_the_sweep_within_seconds_at_every_stage(tmp_path, stage, de
     with fake_server(silent) as quiet, LocalCluster(n_workers=0, processes=False, protocol="tcp://", host="127.0.0.1",
                                                     dashboard_address=None) as empty:
         scheduler = {"probing": quiet, "waiting": empty.scheduler_address}.get(stage, "")
-        code = (f"import sys; sys.path[:0] = [{str(ROOT)!r}, {str(ROOT / 'tests')!r}]; import test_sweep_dask_guards as t; "
+        code = (f"import sys; sys.path[:0] = [{str(ROOT)!r}, {str(ROOT / 'tests')!r}]; "
+                "import test_sweep_dask_guards as t; "
                 f"sys.exit(t._stage_child({stage!r}, {str(tmp_path)!r}, {scheduler!r}))")
         child = subprocess.Popen([sys.executable, "-c", code], cwd=ROOT, stdout=subprocess.PIPE,
                                  stderr=subprocess.PIPE, text=True, start_new_session=True,

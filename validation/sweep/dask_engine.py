@@ -264,8 +264,7 @@ def open_cluster(workers: int | None = None, scheduler: str | None = None):
         try:
             client = Client(cluster, set_as_default=False)
         except BaseException:
-            with contextlib.suppress(Exception):
-                cluster.close(timeout=INTERRUPT_CLOSE_S)
+            close_cluster(None, cluster, interrupted=True)
             raise
         return client, cluster, n
     probe_scheduler(scheduler, timeout=CONNECT_TIMEOUT_S)
