@@ -31,7 +31,7 @@ import numpy as np
 import pytest
 
 from test_sweep_dask import PartStore, Point, as_set, evaluate, free_port, points, serial
-from validation.sweep import dask_engine, engine
+from validation.sweep import dask_engine, engine, outcome
 from validation.sweep.cli import cli
 from validation.sweep.dask_engine import CodeMismatch, check_workers, evaluate_chunk, max_workers, run_dask
 from validation.sweep.dask_probe import HTTP_PROBE_S, probe_scheduler
@@ -243,7 +243,7 @@ def test_cli_refuses_too_many_workers_before_any_work(tmp_path, capsys, monkeypa
 ])
 def test_a_failed_point_is_one_with_a_non_null_error(rows, failed):
     assert engine.failed(rows) is failed
-    assert dask_engine.failed is engine.failed  # the Dask engine counts with the same function
+    assert dask_engine.failed is engine.failed is outcome.failed  # both engines count with one function
 
 
 def nan_error(p: Point) -> list[dict]:

@@ -44,7 +44,7 @@ worker dies again while it is alone is the point that kills workers, and is reco
 (e.g. ``evaluate`` not importable on the workers) would fail every chunk the same way, so it
 stops the sweep with a RuntimeError and nothing of that chunk is written (it stays to do). A
 point is written at most once: the client keeps the keys it wrote and drops any row of a key
-already written. A point failed when :func:`validation.sweep.engine.failed` says so.
+already written. A point failed when :func:`validation.sweep.outcome.failed` says so.
 
 Ctrl-C in the client, at any stage, cancels the chunks in flight, closes the cluster within
 ``INTERRUPT_CLOSE_S`` and re-raises; the parts written so far are complete (``store.write``
@@ -65,7 +65,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from .dask_probe import CONNECT_TIMEOUT_S, parse_address, probe_scheduler
-from .engine import failed
+from .outcome import failed
 
 WORKERS_TIMEOUT_S = 30.0  # a reachable scheduler must have a worker within this long [s]
 CLOSE_TIMEOUT_S = 10.0  # closing the client (and a local cluster) after a sweep [s]

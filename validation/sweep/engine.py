@@ -7,22 +7,15 @@ the same tasks, evaluate and store, the same counts returned, the same :func:`fa
 
 from __future__ import annotations
 
-import math
 import sys
 import time
+
+from .outcome import failed
 
 DEFAULT_CHUNK = 8
 """Points per part file (a Ctrl-C loses at most the point being evaluated)."""
 
-
-def failed(rows: list[dict]) -> bool:
-    """A point failed when one of its rows has an "error" value other than None, "" or NaN (the
-    nulls a row may carry: point.py writes None, a table read back through pandas NaN); both
-    engines count failures with this."""
-    def is_error(v) -> bool:
-        return v is not None and not (isinstance(v, str) and v == "") and not (isinstance(v, float) and math.isnan(v))
-
-    return any(is_error(r.get("error")) for r in rows)
+__all__ = ["run", "failed", "DEFAULT_CHUNK"]
 
 
 def run(tasks, evaluate, store, *, workers=None, scheduler=None, chunk=None, progress=True) -> dict:
