@@ -14,7 +14,6 @@ files written so far intact.
 from __future__ import annotations
 
 import argparse
-import os
 import hashlib
 import sys
 from pathlib import Path
@@ -22,15 +21,16 @@ from pathlib import Path
 import numpy as np
 
 from carriage.cli import add_track_argument, positive_int, run
-from carriage.ride import GRIDS
+from carriage.ride import GRIDS, check_speeds
 from carriage.track import track_spectrum
 from carriage.validate import read_text
 
 from . import engine
+from .dask_engine import check_workers, max_workers
+from .dask_probe import probe_scheduler
+from .outcome import failed
 from .report import render
 from .point import check_models, evaluate, make_tasks
-from carriage.ride import check_speeds
-
 from .spec import (VehicleBuilder, SAMPLES, Spec, check_points, code_version, default_vehicle_text, load_points_csv, load_spec,
                    parse_param)
 from .store import Store
@@ -64,10 +64,11 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--csv", action="store_true", help="also write DIR/results.csv")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--workers", type=positive_int("--workers"), default=None,
-                   help="worker processes of the Dask LocalCluster the sweep starts (default: the number of CPUs)")
+                   help="worker processes of the Dask LocalCluster the sweep starts, 1 to the number of CPUs "
+                        "(the default)")
     g.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="run on an existing Dask cluster, e.g. tcp://host:8786 (a `dask scheduler` with "
-                        "`dask worker`s, dask-jobqueue, Kubernetes)")
+                        "`dask worker`s, dask-jobqueue, Kubernetes); tls://host:port with Dask's TLS configuration")
     g.add_argument("--serial", action="store_true", help="no Dask: evaluate the points one by one in this process")
     p.add_argument("--chunk", type=positive_int("--chunk"), default=None,
                    help=f"points per part file (default: serial {engine.DEFAULT_CHUNK}; Dask: chosen from the "
@@ -145,19 +146,22 @@ def prepare(args):
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
+    check_workers(args.workers, "--workers")
+    if args.scheduler is not None:  # before anything is written to --out
+        probe_scheduler(args.scheduler, name="--scheduler")
     tasks, store = prepare(args)
     if args.serial:
         workers = scheduler = None
     else:  # Dask: a LocalCluster by default, or the cluster at --scheduler
         scheduler = args.scheduler
-        workers = None if scheduler is not None else (args.workers or os.cpu_count() or 1)
+        workers = None if scheduler is not None else (args.workers or max_workers())
     with output.lock(store.out, "sweep"):
         counts = engine.run(tasks, evaluate, store, workers=workers, scheduler=scheduler, chunk=args.chunk,
                             progress=not args.quiet)
         df = store.finish(counts, csv=args.csv)
         page = render(df, store.out, {"vehicle": args.vehicle or "vehicles/paper.toml", "track": args.track,
                                       "models": args.models, "speeds [km/h]": args.speeds})
-    failed_total = int(df.loc[df["error"].notna(), "point_key"].nunique()) if len(df) else 0
+    failed_total = sum(failed(g.to_dict("records")) for _, g in df.groupby("point_key")) if len(df) else 0
     print(f"{counts['total']} points ({len(df)} rows): {counts['computed']} computed, {counts['done_before']} "
           f"done before, {failed_total} failed; {counts['seconds']:.1f} s; results in "
           f"{store.out / 'results.parquet'}, maps in {page}")

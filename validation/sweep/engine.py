@@ -2,7 +2,7 @@
 
 ``run(tasks, evaluate, store, *, workers=None, scheduler=None, chunk=None, progress=True)`` is
 the contract a distributed engine (validation/sweep/dask_engine.py's ``run_dask``) meets too:
-the same tasks, evaluate and store, the same counts returned.
+the same tasks, evaluate and store, the same counts returned, the same :func:`failed`.
 """
 
 from __future__ import annotations
@@ -10,13 +10,12 @@ from __future__ import annotations
 import sys
 import time
 
+from .outcome import failed
+
 DEFAULT_CHUNK = 8
 """Points per part file (a Ctrl-C loses at most the point being evaluated)."""
 
-
-def failed(rows: list[dict]) -> bool:
-    """A point failed when any of its rows carries an error."""
-    return any(r.get("error") for r in rows)
+__all__ = ["run", "failed", "DEFAULT_CHUNK"]
 
 
 def run(tasks, evaluate, store, *, workers=None, scheduler=None, chunk=None, progress=True) -> dict:
