@@ -62,10 +62,41 @@ def test_design_rule_boundary_and_pareto():
         maps.design_maps(tab, 150.0)
 
 
-def test_render_page_and_trust_section(tmp_path):
-    path = report.render(synthetic(), tmp_path, {"vehicle": "synthetic"})
-    text = path.read_text()
-    assert text.count("data:image/png;base64,") == len(list((tmp_path / "figures").glob("*.png"))) >= 4
-    assert "<script" not in text and "src='figures" not in text  # self-contained
+def test_trust_section_for_the_main_report():
     html_, figs = report.trust_section(synthetic())
     assert "enriched" in html_ and figs and all(b[:8] == b"\x89PNG\r\n\x1a\n" for _, b in figs)
+    assert html_.count("<tr>") == 1 + 2  # the header, then one row per model and quantity
+
+
+def test_trust_table_one_row_per_model_and_quantity():
+    """Worst, median and the shares within 0.5 / 1 / 5 % of the per-point worst |error|, from the
+    formula: comfort error 0.01 (l − 4)/4 at 200 km/h over 9 lengths × 6 diameters (median
+    0.005: the 5th length), body bending 0.001 everywhere; kz swept too, which must not repeat a
+    row per pair of parameters."""
+    tab = synthetic()
+    tab["kz"] = np.where(tab.index % 2, 1e8, 1e9)  # a third swept parameter
+    rows = maps.trust_table(tab)
+    assert [(r["model"], r["quantity"]) for r in rows] == [("enriched", "body bending frequency"),
+                                                          ("enriched", "comfort index")]
+    bb, c = rows
+    assert bb["points"] == c["points"] == L.size * D.size  # the failed point left out
+    assert bb["worst"] == pytest.approx(0.001) and bb["median"] == pytest.approx(0.001)
+    assert bb["within"] == {"0.005": 1.0, "0.01": 1.0, "0.05": 1.0}
+    assert c["worst"] == pytest.approx(0.01) and c["median"] == pytest.approx(0.005)
+    assert c["within"]["0.005"] == pytest.approx(5 / 9) and c["within"]["0.01"] == 1.0
+
+
+def test_contours_take_no_infinite_point():
+    """K = inf in a points file made the triangulation fail (qhull) after every point was
+    computed: the infinite point is left out, the others give the same line."""
+    x, y = np.array([0.0, 1.0, 0.0, 1.0, 0.5]), np.array([0.0, 0.0, 1.0, 1.0, 0.5])
+    z = x  # the level line x = 0.25
+    clean = maps.contour_segments(x, y, z, 0.25)
+    assert clean and np.allclose(np.array(clean).reshape(-1, 2)[:, 0], 0.25)
+    with_inf = maps.contour_segments(np.append(x, np.inf), np.append(y, 0.3), np.append(z, 0.7), 0.25)
+    assert with_inf == clean
+    assert maps.contour_segments([1.0, 2.0, 3.0], [1.0, 2.0, 3.0], [0.0, 1.0, 2.0], 0.5) == []  # on one line
+    t = synthetic()
+    t.loc[t.index % 3 == 0, "K"] = 5.0  # K swept, inf and finite: every pair with K drawn
+    assert {(m["x"], m["y"]) for m in maps.trust_maps(t)} == {("bar_length", "bar_diameter"), ("bar_length", "K"),
+                                                              ("bar_diameter", "K")}

@@ -4,11 +4,12 @@
         (--spec FILE | --param NAME=LO:HI:STEP|NAME=LO:HI[:RATIO]:log|NAME=a,b,c ... | --points CSV)
         [--sample grid|sobol|halton|lhs --n N --seed S]
         --models modal-1,enriched,full --speeds 50:250:50 [--grid default|fast] --out DIR [--csv]
-        [--workers N | --scheduler ADDRESS | --serial] [--chunk N]
+        [--workers N | --scheduler ADDRESS | --serial] [--chunk N] [--retry-failed]
 
 Every argument, and the vehicle of every point, is checked before any work (exit 2 naming what
-is wrong); a rerun computes only the points missing from DIR; Ctrl-C exits 130 with the part
-files written so far intact.
+is wrong); a rerun computes only the points missing from DIR (and, with --retry-failed, those
+that failed); Ctrl-C exits 130 with the part files written so far intact. Without an engine
+option a small sweep is computed in this process (:func:`choose_engine`).
 """
 
 from __future__ import annotations
@@ -29,7 +30,6 @@ from . import engine
 from .dask_engine import check_workers, max_workers
 from .dask_probe import probe_scheduler
 from .outcome import failed
-from .report import render
 from .point import check_models, evaluate, make_tasks
 from .spec import (VehicleBuilder, SAMPLES, Spec, check_points, code_version, default_vehicle_text, load_points_csv, load_spec,
                    parse_param)
@@ -73,6 +73,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--chunk", type=positive_int("--chunk"), default=None,
                    help=f"points per part file (default: serial {engine.DEFAULT_CHUNK}; Dask: chosen from the "
                         "points, the workers and the measured cost per point)")
+    p.add_argument("--retry-failed", action="store_true",
+                   help="compute again the points of DIR where a model failed (a rerun otherwise keeps them)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     return p
 
@@ -140,8 +142,53 @@ def prepare(args):
         "code_version": code_version(),
         "points": len(tasks),
     }
-    store = Store.open(args.out, manifest)
+    store = Store.open(args.out, manifest, retry_failed=args.retry_failed)
     return tasks, store
+
+
+SERIAL_WORK_S = 20.0
+"""Without an engine option, a sweep whose points would take at most this long one after the
+other [s] (estimated from the first point's time) is computed in this process: a LocalCluster
+costs seconds to start (its workers import the models), more than two workers save on such a
+sweep (docs/sweep.md, "Engines")."""
+
+
+PROBE_POINTS = 2
+"""Points computed in this process to estimate the cost of one (the second's time: the first
+carries one-time costs of the process)."""
+
+
+def choose_engine(args, tasks, store):
+    """(workers, scheduler, counts of the points computed here): --serial, --workers and
+    --scheduler as asked; without them, the first :data:`PROBE_POINTS` points missing from the
+    store are computed here, and the rest too (serially) when the last one's time × the points
+    left is at most :data:`SERIAL_WORK_S`, else on a LocalCluster of every CPU. With full-time (~11 s a speed a
+    point) straight on the LocalCluster; with one CPU serially."""
+    if args.serial:
+        return None, None, None
+    if args.scheduler is not None or args.workers is not None:
+        return args.workers, args.scheduler, None
+    if max_workers() < 2:  # one CPU: nothing to run in parallel
+        return None, None, None
+    if "full-time" in tasks[0].models:
+        return max_workers(), None, None
+    done = store.done_keys()
+    todo = [t for t in tasks if t.key not in done]
+    if len(todo) <= PROBE_POINTS:
+        return None, None, None
+    probes = [engine.run([t], evaluate, store, chunk=1, progress=False) for t in todo[:PROBE_POINTS]]
+    if probes[-1]["seconds"] * (len(todo) - PROBE_POINTS) <= SERIAL_WORK_S:
+        return None, None, probes
+    return max_workers(), None, probes
+
+
+def _merged(counts: dict, probes: list[dict] | None) -> dict:
+    """The counts of the whole run when its first points were computed apart (:func:`choose_engine`)."""
+    out = dict(counts)
+    for p in probes or ():
+        out.update(done_before=out["done_before"] - p["computed"], computed=out["computed"] + p["computed"],
+                   failed=out["failed"] + p["failed"], seconds=out["seconds"] + p["seconds"])
+    return out
 
 
 def main(argv=None) -> int:
@@ -150,21 +197,27 @@ def main(argv=None) -> int:
     if args.scheduler is not None:  # before anything is written to --out
         probe_scheduler(args.scheduler, name="--scheduler")
     tasks, store = prepare(args)
-    if args.serial:
-        workers = scheduler = None
-    else:  # Dask: a LocalCluster by default, or the cluster at --scheduler
-        scheduler = args.scheduler
-        workers = None if scheduler is not None else (args.workers or max_workers())
+    if store.retry:
+        print(f"note: {len(store.retry)} point{'s' if len(store.retry) > 1 else ''} that failed before computed "
+              "again (--retry-failed)", file=sys.stderr)
     with output.lock(store.out, "sweep"):
-        counts = engine.run(tasks, evaluate, store, workers=workers, scheduler=scheduler, chunk=args.chunk,
-                            progress=not args.quiet)
+        workers, scheduler, probes = choose_engine(args, tasks, store)
+        counts = _merged(engine.run(tasks, evaluate, store, workers=workers, scheduler=scheduler, chunk=args.chunk,
+                                    progress=not args.quiet), probes)
         df = store.finish(counts, csv=args.csv)
+        from .report import render
+
         page = render(df, store.out, {"vehicle": args.vehicle or "vehicles/paper.toml", "track": args.track,
-                                      "models": args.models, "speeds [km/h]": args.speeds})
+                                      "models": args.models, "speeds [km/h]": args.speeds, "grid": args.grid},
+                      manifest=store.manifest, vehicle=args.vehicle, track=args.track)
     failed_total = sum(failed(g.to_dict("records")) for _, g in df.groupby("point_key")) if len(df) else 0
+    kept = failed_total if not args.retry_failed else 0
     print(f"{counts['total']} points ({len(df)} rows): {counts['computed']} computed, {counts['done_before']} "
           f"done before, {failed_total} failed; {counts['seconds']:.1f} s; results in "
           f"{store.out / 'results.parquet'}, maps in {page}")
+    if kept and counts["done_before"]:
+        print("note: points that failed in an earlier run are kept as they are; --retry-failed computes them again",
+              file=sys.stderr)
     return 0
 
 

@@ -15,6 +15,8 @@ import io
 import json
 from pathlib import Path
 
+import numpy as np
+
 from carriage.atomic import write_bytes, write_json
 
 from .. import output
@@ -44,18 +46,22 @@ def _parquet_bytes(table) -> bytes:
 class Store:
     """The results folder of one sweep; :meth:`open` checks that it holds this sweep or nothing."""
 
-    def __init__(self, out, manifest: dict):
+    def __init__(self, out, manifest: dict, *, retry_failed: bool = False):
         self.out = Path(out)
         self.parts = self.out / "parts"
         self.manifest = dict(manifest)
         self.param_names = tuple(manifest["parameters"])
         self.schema = _schema(self.param_names)
+        self.retry = self.failed_keys() if retry_failed else set()
+        """Keys of failed points to compute again: not done, and their old rows dropped once the
+        new ones are written (:meth:`write_part`)."""
 
     @classmethod
-    def open(cls, out, manifest: dict) -> "Store":
+    def open(cls, out, manifest: dict, *, retry_failed: bool = False) -> "Store":
         """The store for ``manifest`` (JSON-able: at least the :data:`IDENTITY` entries) in ``out``;
         ValueError if ``out`` holds another sweep or is not a folder. Nothing is written here: a
-        run refused after this (e.g. by the engine) leaves the folder as it was."""
+        run refused after this (e.g. by the engine) leaves the folder as it was. ``retry_failed``:
+        the points that failed before count as not done (:attr:`retry`)."""
         out = output.check(out, COMMAND, owns=owns)
         old = out / "sweep.json"
         if old.exists():
@@ -67,7 +73,7 @@ class Store:
             if diff:
                 raise ValueError(f"--out {str(out)!r} holds the results of another sweep (different "
                                  f"{', '.join(diff)}): use another folder, or remove it")
-        return cls(out, manifest)
+        return cls(out, manifest, retry_failed=retry_failed)
 
     def _begin(self) -> None:
         """Before the first part is written: the folder, and sweep.json unless the folder has one
@@ -83,13 +89,45 @@ class Store:
         return sorted(self.parts.glob("*.parquet")) if self.parts.is_dir() else []
 
     def done_keys(self) -> set[str]:
-        """Point keys already on disk (only the point_key column of each part is read)."""
+        """Point keys already on disk (only the point_key column of each part is read), less those
+        to compute again (:attr:`retry`)."""
         import pyarrow.parquet as pq
 
         keys: set[str] = set()
         for f in self.part_files():
             keys.update(pq.read_table(f, columns=["point_key"]).column(0).to_pylist())
+        return keys - self.retry
+
+    def failed_keys(self) -> set[str]:
+        """Keys of the points on disk with a failed row (validation.sweep.outcome.failed: an error
+        other than null or "")."""
+        import pyarrow.parquet as pq
+
+        keys: set[str] = set()
+        for f in self.part_files():
+            t = pq.read_table(f, columns=["point_key", "error"])
+            keys.update(k for k, e in zip(t.column(0).to_pylist(), t.column(1).to_pylist()) if e)
         return keys
+
+    def _drop_retried(self, keys: set[str], new: Path) -> None:
+        """Remove the old rows of retried points ``keys`` from every part but ``new`` (each part
+        rewritten atomically, or removed when nothing is left in it)."""
+        import pyarrow.compute as pc
+        import pyarrow.parquet as pq
+
+        for f in self.part_files():
+            if f == new:
+                continue
+            t = pq.read_table(f)
+            old = pc.is_in(t.column("point_key"), value_set=_strings(sorted(keys)))
+            if not pc.any(old).as_py():
+                continue
+            kept = t.filter(pc.invert(old))
+            if kept.num_rows:
+                write_bytes(f, _parquet_bytes(kept))
+            else:
+                f.unlink()
+        self.retry -= keys
 
     # --- writing ----------------------------------------------------------------------------
     def write_part(self, rows: list[dict]) -> Path | None:
@@ -103,7 +141,11 @@ class Store:
         cols = {f.name: [r.get(f.name) for r in rows] for f in self.schema}
         table = pa.Table.from_pydict(cols, schema=self.schema)
         self._begin()
-        return write_bytes(self.parts / f"{name}.parquet", _parquet_bytes(table))
+        path = write_bytes(self.parts / f"{name}.parquet", _parquet_bytes(table))
+        retried = self.retry.intersection(keys)
+        if retried:
+            self._drop_retried(retried, path)
+        return path
 
     def write(self, rows: list[dict], name: str | None = None) -> Path | None:
         """The distributed engine's write: one part per chunk (named from its keys, as write_part)."""
@@ -119,6 +161,12 @@ class Store:
         self.manifest["counts"] = {**counts, "rows": int(len(df))}
         write_json(self.out / "sweep.json", self.manifest)
         return df
+
+
+def _strings(values):
+    import pyarrow as pa
+
+    return pa.array(values, pa.string())
 
 
 def _table(df, schema):
@@ -151,7 +199,12 @@ def load_parts(out, schema=None):
         return schema.empty_table().to_pandas() if schema is not None else pd.DataFrame()
     table = pa.concat_tables([pq.read_table(f) for f in files], promote_options="default")
     df = table.to_pandas()
-    return df.drop_duplicates(subset=["point_key", "model", "speed_kmh"], keep="last").reset_index(drop=True)
+    # a point written twice (a retried point whose old part was not yet rewritten): its computed
+    # rows before its failed ones
+    failed = df["error"].notna() & (df["error"].astype(str) != "")
+    order = np.argsort(~failed.to_numpy(), kind="stable")
+    df = df.iloc[order].drop_duplicates(subset=["point_key", "model", "speed_kmh"], keep="last")
+    return df.sort_index().reset_index(drop=True)
 
 
 def load(out):
