@@ -12,6 +12,7 @@ download cannot reach the internet here.
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import shutil
@@ -165,3 +166,167 @@ def test_the_checks_fail_on_a_broken_image_a_dangling_link_and_a_console_error(b
     assert any("deliberate error" in e for e in res["errors"]), res["errors"]
     with pytest.raises(AssertionError):
         _assert_clean(res, n_img, n_links + 1)
+
+
+# --- the sweep page ---------------------------------------------------------------------------------
+SWEEP_POINTS = "bar_length,bar_diameter,K\n5.28,0.17,5\n6.88,0.17,inf\n8.48,0.2,inf\n6.08,0.14,2\n"
+"""Four designs, two with the paper's rigid fastening K = ∞ (a points file with ∞ made the old
+page fail after every point was computed)."""
+
+
+@pytest.fixture(scope="module")
+def sweep_pages(tmp_path_factory):
+    """A real sweep of SWEEP_POINTS (modal-1 and full, 160 and 250 km/h, serial) and its page; and
+    the page of the same rows without the K = ∞ points: (table, page with ∞, page without)."""
+    import pandas as pd
+
+    from validation.sweep import report
+
+    base = tmp_path_factory.mktemp("sweep-page")
+    (base / "points.csv").write_text(SWEEP_POINTS, encoding="utf-8")
+    out = base / "sweep"
+    env = dict(os.environ, MPLBACKEND="Agg", PYTHONPATH=str(ROOT))
+    p = subprocess.run([sys.executable, "-m", "validation.sweep", "--points", str(base / "points.csv"), "--models",
+                        "modal-1,full", "--speeds", "160,250", "--grid", "fast", "--serial", "--quiet", "--out",
+                        str(out)], cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr[-3000:]
+    table = pd.read_parquet(out / "results.parquet")
+    finite = table[table["K"] < float("inf")]
+    plain = report.render(finite, base / "finite", manifest=json.loads((out / "sweep.json").read_text()))
+    return table, out / "sweep.html", plain
+
+
+_VIEW = """
+function view(name) { let found = null; for (const v of Bokeh.index) { if (v.model && v.model.name === name) found = v; }
+  return found; }
+function deep(root, sel, out) { for (const e of root.querySelectorAll('*')) { if (e.matches(sel)) out.push(e);
+  if (e.shadowRoot) deep(e.shadowRoot, sel, out); } return out; }
+"""
+
+_PLOTS = _VIEW + """
+const out = {};
+for (const name of arguments[0]) {
+  const v = view(name), el = document.getElementById(name);
+  const canvases = deep(el, 'canvas', []).filter(c => c.width > 0 && c.height > 0);
+  let painted = 0;
+  for (const c of canvases) { const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    for (let k = 0; k < d.length; k += 4 * 97) if (d[k + 3] && (d[k] < 200 || d[k + 1] < 200 || d[k + 2] < 200)) painted++; }
+  const n = v ? v.model.renderers.filter(r => r.data_source && r.data_source.data.i)
+                 .reduce((a, r) => a + r.data_source.data.i.length, 0) : -1;
+  out[name] = {points: n, canvases: canvases.length, painted: painted,
+               caption: document.getElementById(name + '-caption').textContent};
+}
+return out;
+"""
+
+_POINT_AT = _VIEW + """
+const v = view(arguments[0]), k = arguments[1];
+const r = v.model.renderers.find(r => r.data_source && r.data_source.data.i && r.data_source.data.i.includes(k));
+const d = r.data_source.data, j = d.i.indexOf(k);
+v.el.scrollIntoView({block: 'center'});
+const rect = v.el.getBoundingClientRect();
+return {x: rect.left + v.frame.x_scale.compute(d.x[j]), y: rect.top + v.frame.y_scale.compute(d.y[j]), xv: d.x[j]};
+"""
+
+_TIPS = _VIEW + "return deep(document, '.sweep-tip', []).filter(e => e.isConnected && e.offsetParent !== null)" \
+                ".map(e => e.textContent);"
+
+
+def _open_sweep(driver, page: Path) -> None:
+    driver.get_log("browser")
+    driver.get(page.resolve().as_uri())
+    WebDriverWait(driver, 60).until(lambda d: d.execute_script("return document.documentElement.dataset.drawnMs"))
+
+
+def _hover(driver, plot: str, k: int) -> str:
+    """Move the mouse onto point ``k`` (its index in the page's data) of ``plot``; the tooltip's text."""
+    from selenium.webdriver.common.actions.action_builder import ActionBuilder
+
+    at = driver.execute_script(_POINT_AT, plot, k)
+    action = ActionBuilder(driver)
+    action.pointer_action.move_to_location(int(round(at["x"])), int(round(at["y"])))
+    action.perform()
+    WebDriverWait(driver, 10).until(lambda d: d.execute_script(_TIPS))
+    return " ".join(driver.execute_script(_TIPS))
+
+
+def _check_sweep_page(driver, page: Path, table) -> dict:
+    """Every plot drawn (points in its data and pixels on its canvas), another quantity redraws
+    the explorer, a hovered point shows its values and command, the console stays clean."""
+    from selenium.webdriver.support.ui import Select
+
+    _open_sweep(driver, page)
+    data = json.loads(driver.execute_script("return document.getElementById('sweep-data').textContent"))
+    n = data["n_points"]
+    plots = driver.execute_script(_PLOTS, ["explorer-plot", "design-plot", "pareto-plot"])
+    for name, p in plots.items():
+        assert p["points"] == n and p["canvases"] >= 1 and p["painted"] > 20, (name, p)
+        assert p["caption"].startswith(f"{n} of {n} points drawn"), (name, p)
+    # another quantity: the explorer is drawn again with it
+    Select(driver.find_element("id", "explorer-y")).select_by_value("full|comfort_index")
+    WebDriverWait(driver, 20).until(lambda d: d.execute_script(
+        _VIEW + "const v = view('explorer-plot'); return v && v.model.left[0].axis_label.startsWith("
+                "'comfort index N, full')"))
+    assert driver.execute_script(_PLOTS, ["explorer-plot"])["explorer-plot"]["points"] == n
+    # hovering a point shows its design, its values and the command that opens it
+    k = 0
+    tip = _hover(driver, "explorer-plot", k)
+    row = table[(table["point_key"] == data["points"]["key"][k]) & (table["model"] == "full")
+                & (table["speed_kmh"] == 250.0)].iloc[0]
+    assert data["points"]["key"][k] in tip and data["points"]["command"][k] in tip, tip
+    assert f"bar_length [m]{row['bar_length']:g}" in tip and f"{row['comfort_index']:.5g}" in tip, tip
+    errors = [e["message"] for e in driver.get_log("browser") if e["level"] == "SEVERE"]
+    assert errors == [], errors
+    return data
+
+
+def test_sweep_page_draws_redraws_and_shows_a_point(browser, sweep_pages):
+    table, _, plain = sweep_pages
+    data = _check_sweep_page(browser, plain, table[table["K"] < float("inf")])
+    assert data["n_points"] == 2
+
+
+def test_sweep_page_with_infinite_points(browser, sweep_pages):
+    """K = ∞ drawn at a labelled edge of the axis, beyond every finite K, and said in the tooltip;
+    the Pareto front of the page is the one maps.pareto finds."""
+    from selenium.webdriver.support.ui import Select
+
+    from validation.sweep import maps
+
+    table, page, _ = sweep_pages
+    data = _check_sweep_page(browser, page, table)
+    assert data["n_points"] == 4
+    front = int(browser.execute_script("return document.getElementById('pareto-plot').dataset.front"))
+    assert front == sum(maps.pareto(table, 250.0)["front"])
+    Select(browser.find_element("id", "explorer-x")).select_by_value("param|K")
+    WebDriverWait(browser, 20).until(lambda d: d.execute_script(
+        _VIEW + "const v = view('explorer-plot'); return v && v.model.below[0].axis_label.startsWith('fastening ratio K')"))
+    k = data["columns"]["param|K"].index("inf")
+    labels = browser.execute_script(_VIEW + "return view('explorer-plot').model.center.filter(m => m.text !== undefined)"
+                                            ".map(m => m.text);")
+    assert "K = ∞" in labels, labels
+    at = browser.execute_script(_POINT_AT, "explorer-plot", k)
+    assert at["xv"] > max(v for v in data["columns"]["param|K"] if v != "inf")
+    tip = _hover(browser, "explorer-plot", k)
+    assert "K∞" in tip and data["points"]["key"][k] in tip, tip
+    assert not [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
+
+
+def test_the_command_of_a_point_opens_the_same_design(sweep_pages, tmp_path):
+    """The command the page shows for the rigid-fastening point, run as written: compare's full
+    model has the sweep row's body bending frequency (the same vehicle built the same way, so the
+    same number to the last digit)."""
+    import shlex
+
+    table, page, _ = sweep_pages
+    text = page.read_text(encoding="utf-8")
+    data = json.loads(re.search(r'<script type="application/json" id="sweep-data">(.*?)</script>', text, re.S).group(1))
+    k = data["columns"]["param|K"].index("inf")
+    argv = shlex.split(data["points"]["command"][k])
+    assert argv[:3] == ["python", "-m", "validation.compare"]
+    env = dict(os.environ, MPLBACKEND="Agg", PYTHONPATH=str(ROOT))
+    p = subprocess.run([sys.executable, *argv[1:]], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=900)
+    assert p.returncode == 0, p.stderr[-3000:]
+    doc = json.loads(next(tmp_path.glob("compare-*/compare.json")).read_text())
+    row = table[(table["point_key"] == data["points"]["key"][k]) & (table["model"] == "full")].iloc[0]
+    assert doc["headline"]["body_bending_hz"]["full"] == row["body_bending_hz"]

@@ -12,7 +12,7 @@ import math
 import re
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 import models.cli as mcli
@@ -295,3 +295,68 @@ def test_spec_files_with_wrong_types_and_huge_integers(data, tmp_path):
     assert isinstance(p.log, bool) and (p.n is None or type(p.n) is int)
     assert all(type(v) is float and math.isfinite(v) for v in (p.values or (p.lo, p.hi)))
     assert isinstance(s.n, (int, type(None))) and type(s.seed) is int and 0 <= s.seed < 2**32
+
+
+POINT_CELLS = {"bar_length": ["5.28", "6.88", "6,88", "inf", "∞", "1e400", "30", "5.280"],
+               "bar_diameter": ["0.17", "0.12", "−0.1", "inf"],
+               "K": ["5", "inf", "∞", "Infinity", "0.5", "−1", "nan"],
+               "kz": ["1e9", "1e8", "inf", "0"],
+               "fastening.longitudinal_ratio": ["5", "inf", "2"],
+               "body.bending_stiffness": ["3.158e9", "2.5e9", "inf", ""]}
+
+
+def _stub_evaluate(task):
+    """A point's rows without the models: finite values from its parameters; a point whose bar
+    length is 6.88 m fails in one model (as a singular model would)."""
+    rows = []
+    for m in task.models:
+        for v in task.speeds:
+            bad = m == task.models[-1] and task.params.get("bar_length") == 6.88
+            row = {k: None for k in ("body_bending_hz", "bar_bending_hz", "bar_mode_hz", "rms_acceleration",
+                                     "comfort_index", "bar_mass_kg", "body_bending_rel_error", "comfort_rel_error",
+                                     "frf_norm_rel_error")}
+            if not bad:
+                row.update(body_bending_hz=10.0 + len(task.key) % 3, bar_bending_hz=40.0, comfort_index=0.5 + v / 1000,
+                           bar_mass_kg=300.0, rms_acceleration=0.1)
+            rows.append({**task.params, **row, "point_key": task.key, "model": m, "speed_kmh": v, "seconds": 0.01,
+                         "error": "RuntimeError: singular (stub)" if bad else None})
+    return rows
+
+
+@settings(SETTINGS, max_examples=25)
+@given(data=st.data())
+def test_sweep_cli_points_files_give_a_page_or_a_message(data, tmp_path_factory, monkeypatch):
+    """Points files with ∞ (where it is allowed and where not), constant columns, duplicated rows
+    and columns, one row, a vehicle-file key, through the whole command (the points' models
+    replaced by a stub, one model failing at some points): exit 0 with sweep.html drawn from the
+    rows there are, or exit 2 with one line before anything is written."""
+    from carriage.cli import run
+    from validation.sweep import cli as sweep_cli
+
+    monkeypatch.setattr(sweep_cli, "evaluate", _stub_evaluate)
+    draw = data.draw
+    cols = draw(st.lists(st.sampled_from(list(POINT_CELLS)), min_size=1, max_size=3))  # a column twice: refused
+    rows = [[draw(st.sampled_from(POINT_CELLS[c])) for c in cols] for _ in range(draw(st.integers(1, 4)))]
+    if draw(st.booleans()):  # a constant column
+        rows = [[rows[0][0]] + r[1:] for r in rows]
+    if draw(st.booleans()):  # a row twice
+        rows.append(list(rows[0]))
+    tmp = tmp_path_factory.mktemp("points")
+    f = tmp / "p.csv"
+    f.write_text("\n".join([",".join(cols)] + [",".join(f'"{c}"' if "," in c else c for c in r) for r in rows]) + "\n",
+                 encoding="utf-8")
+    out = tmp / "o"
+    argv = ["--points", str(f), "--models", "modal-1,enriched", "--speeds", "160,250", "--out", str(out), "--quiet"]
+    code, stdout, err = call(lambda a: run(sweep_cli.main, a), argv)
+    check(code, stdout, err)
+    event(f"exit {code}")
+    if code == 2:
+        assert not out.exists()
+        return
+    page = (out / "sweep.html").read_text(encoding="utf-8")
+    doc = json.loads(re.search(r'<script type="application/json" id="sweep-data">(.*?)</script>', page, re.S).group(1))
+    value = {"5.280": 5.28, "∞": math.inf, "Infinity": math.inf, "inf": math.inf, "−1": -1.0, "−0.1": -0.1}
+    distinct = {tuple(value.get(c, None) or float(c) for c in r) for r in rows}  # 5.28 and 5.280: one point
+    assert doc["n_points"] == len(distinct)
+    assert ("given twice, taken once" in err) == (len(distinct) < len(rows))
+    assert doc["n_failed"] == sum(v == 6.88 for v in doc["columns"].get("param|bar_length", []))
