@@ -309,6 +309,8 @@
         front.sort((a, b) => X[a] - X[b]);
         fig.line({x: front.map((i) => X[i]), y: front.map((i) => Y[i]), line_color: "#1f77b4", line_width: 2,
                   legend_label: "Pareto front (" + front.length + " designs)"});
+        fig.scatter({x: front.map((i) => X[i]), y: front.map((i) => Y[i]), size: 12, marker: "circle",
+                     fill_alpha: 0, line_color: "#1f77b4", line_width: 1.5});
         $("pareto-plot").dataset.front = String(front.length);
         return front.length + " designs on the front (none lighter and more comfortable at once)";
       }});
