@@ -20,6 +20,7 @@ font-size:.9em}.controls label,.pickers label{margin-right:1em;white-space:nowra
 #selected{margin-top:.3em}#selected input{font-family:monospace;font-size:.85em;max-width:100%}
 table.meta th{text-align:left;background:none;border:none;padding-right:1em}table.meta td{text-align:left;border:none}
 tr.estimate td{font-style:italic}td.message{text-align:left;font-size:.85em}ul.notes{font-size:.9em}
+h2,h3{scroll-margin-top:8em}
 """
 SECTIONS = (("explorer", "Any quantity against any other"), ("trust", "Trust: each model's error"),
             ("estimates", "Estimated errors against the actual ones"), ("design", "Design map"),
