@@ -51,6 +51,8 @@ constraint in the full model).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import Callable, NamedTuple
 
 import numpy as np
 
@@ -132,12 +134,14 @@ def basis_eigenvalue(*bases) -> float:
     return lam
 
 
-def fastening_limits(vehicle, inverse_mass=None, own_eigenvalue: float = 0.0) -> dict[str, float]:
+def fastening_limits(vehicle, inverse_mass=None, own_eigenvalue: float = 0.0, omega2=None) -> dict[str, float]:
     """{"kz": largest kz [N/m], "K": largest finite K = kx/k} that the models resolve (module
     docstring), rounded down to two figures. inverse_mass: (t, r) of the discretisation, None: the
-    finest meshes accepted; own_eigenvalue: λ_own of a basis [rad²/s²]."""
+    finest meshes accepted; own_eigenvalue: λ_own of a basis [rad²/s²]; omega2: ω₀² [rad²/s²] if
+    known (None: computed)."""
     t, r = mesh_inverse_mass(vehicle) if inverse_mass is None else inverse_mass
-    lam_max = 2 * ROUND_OFF_TOLERANCE * _bounce_pitch_omega2(vehicle) / (ROUND_OFF_FACTOR * ROUND_OFF)
+    w2 = _bounce_pitch_omega2(vehicle) if omega2 is None else omega2
+    lam_max = 2 * ROUND_OFF_TOLERANCE * w2 / (ROUND_OFF_FACTOR * ROUND_OFF)
     lam_max = max(lam_max, own_eigenvalue)
     per_kz = 2.0 * t + 2.0 * vehicle.b**2 / 3.0 * r  # λ_f per unit kz: 2kz t + 2kθ r, kθ = kz b²/3
     return {"kz": _sig(lam_max / per_kz), "K": _sig(lam_max / (2.0 * vehicle.bars.k * t))}
@@ -149,21 +153,456 @@ def _sig(x: float) -> float:
     return math.floor(x / 10**e) * 10**e
 
 
-def check_fastening(vehicle, inverse_mass=None, own_eigenvalue: float = 0.0) -> None:
-    """ValueError unless the new ABB model's fastening kz and K are within what the models resolve
-    (:func:`fastening_limits`, arguments as there); other variants have no fastening."""
+def check_fastening(vehicle, inverse_mass=None, own_eigenvalue: float = 0.0, omega2=None) -> None:
+    """NumericRangeError (a ValueError) unless the new ABB model's fastening kz and K are within
+    what the models resolve (:func:`fastening_limits`, arguments as there); other variants have
+    no fastening."""
     if not vehicle.variant.has_bar_dofs:
         return
-    lim = fastening_limits(vehicle, inverse_mass, own_eigenvalue)
+    lim = fastening_limits(vehicle, inverse_mass, own_eigenvalue, omega2)
     kz_max, K_max = lim["kz"], lim["K"]
     f = vehicle.fastening
     if f.kz > kz_max:
-        raise ValueError(
-            f"fastening vertical stiffness kz = {f.kz!r} N/m is beyond what the models resolve: kz must be "
-            f"in (0, {kz_max:.2g}] N/m (at {kz_max:.2g} N/m the fastening is vertically rigid to 0.01 %; "
-            "larger values only add round-off, see carriage/limits.py)")
+        why = (f"at {kz_max:.2g} N/m the fastening is vertically rigid to 0.01 %; larger values only add "
+               "round-off, see carriage/limits.py")
+        raise NumericRangeError(
+            f"fastening vertical stiffness kz = {plain(f.kz)} N/m is beyond what the models resolve: kz must be "
+            f"in (0, {kz_max:.2g}] N/m ({why})", "kz", reason=why, value=f.kz, range=(0.0, kz_max))
     if math.isfinite(f.K) and f.K > K_max:
-        raise ValueError(
-            f"fastening stiffness ratio K = kx/k = {f.K!r} is beyond what the models resolve: K must be in "
-            f"(0, {K_max:.2g}] or inf; use K = inf for a longitudinally rigid fastening (the exact limit; "
-            f"K = {K_max:.2g} is within 0.02 % of it)")
+        why = (f"use K = inf for a longitudinally rigid fastening (the exact limit; K = {K_max:.2g} is within "
+               "0.02 % of it)")
+        raise NumericRangeError(
+            f"fastening stiffness ratio K = kx/k = {plain(f.K)} is beyond what the models resolve: K must be in "
+            f"(0, {K_max:.2g}] or inf; {why}", "K", reason=why, value=f.K, range=(0.0, K_max))
+
+
+# --- every vehicle key: the numerical range (docs/model.md §3.13) -----------------------------
+ELEMENT_BENDING = 8400.0
+"""λ_max ρ s⁴/EI of one Hermite-cubic beam element (free, consistent mass): the bound on the
+bending eigenvalues of any mesh whose shortest element is s (the element eigenvalue bound)."""
+ELEMENT_AXIAL = 90.0 + 2.0 * math.sqrt(1605.0)
+"""λ_max ρ s²/EA (= 170.12) of one ANCF cable element's axial motion (cubic Hermite in x)."""
+NODE_INVERSE_MASS = 16.0
+"""m_e (M_e⁻¹)_ww of a Hermite element at its node: the bound on the inverse mass a point spring
+on a mesh node sees (the bound of the element containing the node)."""
+NODE_INVERSE_ROTARY = 1200.0
+"""m_e s² (M_e⁻¹)_θθ of a Hermite element at its node (a point spring on a section rotation)."""
+EIGEN_FACTOR = 0.1
+"""C_e of the eigenvalue term ½ C_e ε Λ/ω₀² (docs/model.md §3.13: measured ≤ …)."""
+DAMPED_FACTOR = 5e-4
+"""C_d of the damping term C_d ε √Λ Γ/ω₀² (docs/model.md §3.13: measured ≤ …)."""
+RANGE_MESH = (24, 8)
+"""(body, bar) elements of the full model the vehicle's ranges assume: its default mesh
+(models.mesh.DEFAULT_BODY_ELEMENTS, DEFAULT_BAR_ELEMENTS; tests keep them equal). A finer mesh is
+checked when it is built (:func:`check_vehicle` with its nodes)."""
+FULL_MODEL_BODY_AXIAL_STIFFNESS = 1.0e13
+"""[N] models.builder.BODY_AXIAL_STIFFNESS, the full model's axially rigid body (tests keep them
+equal): its axial elements are among the model's stiffest parts."""
+_BETA1 = 4.730040744862704  # first root of cos βl cosh βl = 1
+
+
+class NumericRangeError(ValueError):
+    """A value outside the numerical range: ``field`` the parameter it names (a field, "kz", "K" or
+    a model option), ``value`` and ``range`` ((lo, hi), None: no value alone helps) in its units,
+    ``numbers`` (:func:`vehicle_numbers`) and ``resolution`` (:class:`Resolution`) it was found
+    with, ``mesh`` the full model's mesh (None: :data:`RANGE_MESH`), ``reason`` why."""
+
+    def __init__(self, message: str, field: str, numbers: dict | None = None, mesh=None, reason: str = "", *,
+                 value=None, range=None, resolution=None):
+        super().__init__(message)
+        self.field, self.numbers, self.mesh, self.reason = field, numbers, mesh, reason
+        self.value, self.range, self.resolution = value, range, resolution
+
+
+class Term(NamedTuple):
+    """One closed-form estimate: value [rad²/s² for eigenvalues, 1/s for damping rates], what it
+    is, the fields it depends on (the first is the one it is named after) and, for a damping
+    rate, the largest eigenvalue of the parts it acts on [rad²/s²]."""
+
+    value: float
+    name: str
+    fields: tuple[str, ...]
+    stiffness: float = 0.0
+
+
+def vehicle_numbers(vehicle) -> dict:
+    """The vehicle's numbers as one flat dict of Carriage/Bars/Fastening fields (SI, per spring)
+    plus ``variant``, ``table`` (tabulated first modes used) and ``Jc`` as used."""
+    c, b, f = vehicle.carriage, vehicle.bars, vehicle.fastening
+    def num(x):
+        return None if x is None else float(x)
+
+    p = {k: num(getattr(c, k)) for k in ("mc", "EcIc", "lc", "lc1", "lc2", "mb", "Jb", "ab", "hc", "hb", "kzc", "czc",
+                                         "kxc", "cxc", "kzb", "czb", "mmc", "kmc", "cmc", "zeta")}
+    p.update(Jc=float(vehicle.Jc), variant=vehicle.variant.value, table=vehicle.modal_values == "table",
+             kz=float(f.kz), K=float(f.K), bars=b is not None)
+    if b is not None:
+        p.update({f"bar_{k}": num(getattr(b, k)) for k in ("E", "d", "rho", "l1", "l2", "h", "mm", "km", "cm", "zeta")})
+    return p
+
+
+def _segments(p) -> tuple[list[float], list[tuple[str, str]]]:
+    """The body's attachment points (sorted and merged as models.mesh.body_breakpoints) and, per
+    segment between them, the fields of its two ends."""
+    pts = [(0.0, ""), (p["lc2"], "lc2"), (0.5 * p["lc"], "lc"), (p["lc1"], "lc1"), (p["lc"], "lc")]
+    if p["bars"]:
+        pts += [(p["bar_l2"], "bar_l2"), (p["bar_l1"], "bar_l1")]
+    pts.sort(key=lambda t: t[0])
+    keep = [pts[0]]
+    for x, name in pts[1:]:
+        if x - keep[-1][0] > 1e-9 * p["lc"]:
+            keep.append((x, name))
+    return [t[0] for t in keep], [(keep[i][1], keep[i + 1][1]) for i in range(len(keep) - 1)]
+
+
+def _shortest_body_element(p, n: int):
+    """(s [m], fields): a lower bound of the full model's shortest body element on models.mesh's
+    graded mesh of n elements — a segment L between attachment points gets at most ⌊n L/lc⌋ + 1
+    of them —, and the fields of the segment's ends where one element spans it."""
+    x, ends = _segments(p)
+    best = (math.inf, ())
+    for (a, b), e in zip(zip(x[:-1], x[1:]), ends):
+        L = b - a
+        s = L / (math.floor(n * L / p["lc"]) + 1.0)
+        if s < best[0]:
+            best = (s, tuple(f for f in e if f) if L < p["lc"] / n else ())
+    return best
+
+
+def _eta(c_table, k_table, zeta, p1_squared):
+    """Kelvin–Voigt factor η [s] as Vehicle.body_eta/bar_eta: c/k of the table, or 2ζ/p1."""
+    return c_table / k_table if c_table is not None else 2.0 * zeta / math.sqrt(p1_squared)
+
+
+def _value(f) -> float:
+    """f() as a float; inf where it overflows, divides by zero or has no real value."""
+    try:
+        v = float(f())
+    except (ArithmeticError, ValueError):
+        return math.inf
+    return v if v == v else math.inf
+
+
+def spectrum(p: dict, mesh=None, body_axial_stiffness: float = FULL_MODEL_BODY_AXIAL_STIFFNESS):
+    """(stiff, damping, low): lists of :class:`Term` — closed-form bounds of the eigenvalues the
+    models carry [rad²/s²] and of their damping rates [1/s] (the full model on ``mesh``, (body,
+    bar) element counts; None: :data:`RANGE_MESH`), and the closed forms of the lowest modes the
+    harness reports [rad²/s²] (docs/model.md §3.13). ``p``: :func:`vehicle_numbers`."""
+    nb, nr = RANGE_MESH if mesh is None else mesh
+    g = p
+    V = _value
+    ks = V(lambda: 1.0 / (1.0 / (2 * g["kzc"]) + 1.0 / (4 * g["kzb"])))  # one bogie: secondary, primary in series
+    rho = V(lambda: g["mc"] / g["lc"])
+    p1c = V(lambda: g["kmc"] / g["mmc"] if g["table"] else (_BETA1 / g["lc"]) ** 4 * g["EcIc"] / rho)
+    mass, inertia = g["mc"], g["Jc"]
+    if p["bars"] and p["variant"] == "abb":  # the bar pair moves with the body in bounce and pitch
+        l, off = g["bar_l1"] - g["bar_l2"], 0.5 * (g["bar_l1"] + g["bar_l2"] - g["lc1"] - g["lc2"])
+        m_bars = V(lambda: 2 * g["bar_rho"] * l)
+        mass, inertia = V(lambda: mass + m_bars), V(lambda: inertia + m_bars * (off * off + l * l / 12 + g["bar_h"] ** 2))
+    low = [Term(V(lambda: 2 * ks / mass), "body bounce", ("mc", "kzc", "kzb", "bar_rho")),
+           Term(V(lambda: 2 * ks * (0.5 * (g["lc1"] - g["lc2"])) ** 2 / inertia), "body pitch",
+                ("Jc", "kzc", "kzb", "bar_rho")),
+           Term(V(lambda: (2 * g["kzc"] + 4 * g["kzb"]) / g["mb"]), "bogie bounce", ("mb", "kzb", "kzc")),
+           Term(V(lambda: (4 * g["kzb"] * g["ab"] * g["ab"] + 2 * g["kxc"] * g["hb"] * g["hb"]) / g["Jb"]),
+                "bogie pitch", ("Jb", "ab", "kzb")),
+           Term(p1c, "body bending 1", ("kmc", "mmc") if g["table"] else ("EcIc", "mc", "lc"))]
+    s, near = _shortest_body_element(p, nb)
+    w = V(lambda: NODE_INVERSE_MASS / (rho * s))  # a body node's inverse mass [1/kg]
+    r = V(lambda: NODE_INVERSE_ROTARY / (rho * s * s * s))  # and inverse rotary inertia [1/(kg m²)]
+    bend = V(lambda: ELEMENT_BENDING * g["EcIc"] / (rho * s * s * s * s))
+    rod = V(lambda: w + r * g["hc"] * g["hc"] + g["hb"] * g["hb"] / g["Jb"])
+    axial = V(lambda: ELEMENT_AXIAL * body_axial_stiffness / (rho * s * s))
+    secondary = V(lambda: 2 * g["kzc"] * (w + 1.0 / g["mb"]))
+    rods = V(lambda: 2 * g["kxc"] * rod)
+    stiff = [*low,
+             Term(bend, "body bending elements", near + ("EcIc", "mc", "lc")),
+             Term(axial, "body axial elements", near + ("mc", "lc")),
+             Term(secondary, "secondary springs", ("kzc",)),
+             Term(rods, "traction rods", ("kxc", "hc", "hb"))]
+    eta_c = V(lambda: _eta(g["cmc"], g["kmc"], g["zeta"], p1c))
+    bogie = max(low[2].value, low[3].value)
+    damp = [Term(V(lambda: eta_c * bend), "body structural damping",
+                 ("cmc" if g["cmc"] is not None else "zeta", "EcIc") + near, bend),
+            Term(V(lambda: 2 * g["czc"] * (w + 1.0 / g["mb"])), "secondary dampers", ("czc",),
+                 max(bend, secondary, bogie)),
+            Term(V(lambda: 4 * g["czb"] * max(1.0 / g["mb"], g["ab"] * g["ab"] / g["Jb"])), "primary dampers", ("czb",),
+                 bogie),
+            Term(V(lambda: 2 * g["cxc"] * rod), "traction-rod dampers", ("cxc", "hc", "hb"),
+                 max(bend, axial, rods, bogie))]
+    if p["bars"] and p["variant"] != "none":
+        _bar_terms(g, nr, (w, r), stiff, damp)
+    if not (s > 0 and _geometry_valid(g)):  # a range's search stays where parameters.py accepts
+        stiff.append(Term(math.inf, "the geometry (docs/vehicle_file.md)", near or ("lc",)))
+    return stiff, damp, low
+
+
+def _geometry_valid(g) -> bool:
+    """The geometric rules of carriage.parameters: suspensions on the body, axles under it, bar
+    supports strictly between the suspensions."""
+    ok = 0 < g["lc2"] < g["lc1"] < g["lc"] and g["lc2"] - g["ab"] > 0 and g["lc1"] + g["ab"] < g["lc"]
+    ok = ok and 2 * g["ab"] < g["lc1"] - g["lc2"]
+    return ok and (not g["bars"] or g["lc2"] < g["bar_l2"] < g["bar_l1"] < g["lc1"])
+
+
+def _bar_terms(g, nr: int, inverse, stiff, damp) -> None:
+    """Append the bars' terms (either bar variant; nr bar elements) to stiff and damp."""
+    V = _value
+    w, r = inverse
+    l = g["bar_l1"] - g["bar_l2"]
+    EA = V(lambda: g["bar_E"] * math.pi * g["bar_d"] * g["bar_d"] / 4.0)
+    if g["variant"] == "spring":  # a spring 2k between the supports' lower ends, h below the axis
+        stiff.append(Term(V(lambda: 2 * EA / l * 2 * (w + r * g["bar_h"] * g["bar_h"])), "ABB spring",
+                          ("bar_E", "bar_d", "bar_h")))
+        return
+    EI = V(lambda: EA * g["bar_d"] * g["bar_d"] / 16.0)
+    rho, s = g["bar_rho"], l / nr
+    p1 = V(lambda: g["bar_km"] / g["bar_mm"] if g["table"] else (_BETA1 / l) ** 4 * EI / rho)
+    bend = V(lambda: ELEMENT_BENDING * EI / (rho * s * s * s * s))
+    stiff += [Term(bend, "bar bending elements", ("bar_E", "bar_d", "bar_l1", "bar_l2", "bar_rho")),
+              Term(V(lambda: ELEMENT_AXIAL * EA / (rho * s * s)), "bar axial elements", ("bar_E", "bar_rho", "bar_d"))]
+    if g["table"]:
+        stiff.append(Term(p1, "bar bending 1 (table)", ("bar_km", "bar_mm")))
+    if math.isinf(g["K"]):  # bar ends tied to the supports: the end element's EA/s on a body node
+        stiff.append(Term(V(lambda: 2 * EA / s * (w + r * g["bar_h"] * g["bar_h"])), "bar ends on the supports",
+                          ("bar_h", "bar_E", "bar_d")))
+    eta = V(lambda: _eta(g["bar_cm"], g["bar_km"], g["bar_zeta"], p1))
+    damp.append(Term(V(lambda: eta * bend), "bar structural damping",
+                     ("bar_cm" if g["bar_cm"] is not None else "bar_zeta", "bar_E", "bar_d"), bend))
+
+
+FLOAT_RANGE = (1e-100, 1e100)
+"""The lowest reported mode (rad²/s²) must lie above the first, every eigenvalue and damping rate
+estimate below the second: any product of two of them — the models square frequencies and
+multiply matrices — then stays a normal double (1e±308)."""
+
+
+@dataclass(frozen=True)
+class Resolution:
+    """δ: the estimated relative round-off of the reported modes (:func:`resolution`); lam, gamma,
+    low: the largest eigenvalue, the largest damping rate and the lowest reported mode (Terms);
+    eigen, damped: the two parts of δ."""
+
+    delta: float
+    eigen: float
+    damped: float
+    lam: Term
+    gamma: Term
+    low: Term
+
+    @property
+    def dominant(self) -> Term:
+        """The term that sets δ: the lowest mode if it is outside FLOAT_RANGE, else the larger part's."""
+        if not FLOAT_RANGE[0] <= self.low.value:
+            return self.low
+        return self.lam if self.eigen >= self.damped else self.gamma
+
+    def reason(self) -> str:
+        """Why δ is too large, for a message."""
+        lo, hi = FLOAT_RANGE
+        if not math.isfinite(self.delta) or not lo <= self.low.value:
+            bad = self.lam  # resolution() puts the term out of range here
+            return (f"{bad.name} ({bad.value:.3g} in SI units) is outside the floating-point range the models "
+                    f"compute in, [{lo:g}, {hi:g}] (carriage/limits.py)")
+        f0 = math.sqrt(self.low.value) / (2 * math.pi)
+        return (f"its full model ({RANGE_MESH[0]}+{RANGE_MESH[1]} elements) carries eigenvalues up to "
+                f"{self.lam.value:.3g} rad²/s² ({self.lam.name}) and damping rates of {self.gamma.value:.3g} 1/s "
+                f"({self.gamma.name}, on eigenvalues up to {self.gamma.stiffness:.3g} rad²/s²) against its lowest "
+                f"reported mode, {self.low.name} at ~{f0:.3g} Hz: the "
+                f"eigen-solutions' round-off would reach δf/f ≈ {self.delta:.2g} > {ROUND_OFF_TOLERANCE:g} "
+                "(carriage/limits.py, docs/model.md §3.13)")
+
+
+def resolution(p: dict, mesh=None, body_axial_stiffness: float = FULL_MODEL_BODY_AXIAL_STIFFNESS) -> Resolution:
+    """δ = ½ C_e ε Λ/ω₀² + C_d ε max Γ_i √Λ_i/ω₀² of the vehicle ``p`` (:func:`vehicle_numbers`) on
+    ``mesh`` (:func:`spectrum`): Λ the largest eigenvalue, Γ_i a damping rate and Λ_i the largest
+    eigenvalue of the parts it acts on, ω₀² the lowest reported mode; inf if an estimate is not
+    finite or outside :data:`FLOAT_RANGE`."""
+    try:
+        stiff, damp, low = spectrum(p, mesh, body_axial_stiffness)
+    except (ArithmeticError, ValueError, TypeError):  # e.g. a geometry the mesh cannot represent
+        return Resolution(math.inf, math.inf, math.inf, Term(math.inf, "a term", ()), Term(0.0, "", ()),
+                          Term(0.0, "", ()))
+    lam = max(stiff, key=lambda t: _key(t.value))
+    gamma = max(damp, key=lambda t: _key(_product(t)))
+    w0 = min(low, key=lambda t: -_key(-t.value))  # a nan lowest mode is the one reported
+    lo, hi = FLOAT_RANGE
+    if not (lam.value <= hi and gamma.value <= hi and lo <= w0.value):  # nan fails too
+        bad = w0 if not lo <= w0.value else lam if not lam.value <= hi else gamma
+        return Resolution(math.inf, math.inf, 0.0, bad, gamma, w0)
+    w2 = float(w0.value)
+    eigen = 0.5 * EIGEN_FACTOR * ROUND_OFF * float(lam.value) / w2
+    damped = DAMPED_FACTOR * ROUND_OFF * _product(gamma) / w2
+    return Resolution(eigen + damped, eigen, damped, lam, gamma, w0)
+
+
+def _product(t: Term) -> float:
+    """Γ √Λ of a damping term [rad²/s²] (inf where it overflows)."""
+    return _value(lambda: t.value * math.sqrt(t.stiffness))
+
+
+def _key(v) -> float:
+    """Sort key that ranks nan above everything (a nan term must be the one reported)."""
+    v = float(v)
+    return math.inf if v != v else v
+
+
+def numeric_range(p: dict, apply, x: float, *, domain=(0.0, math.inf), linear: bool = False,
+                  resolved=None) -> tuple[float, float] | None:
+    """(lo, hi): the values x' of one parameter at which the vehicle is resolved, the others as in
+    ``p`` — the run of resolved values nearest ``x`` on a grid (log-spaced, 3 then ½ decade, or
+    ``linear`` over ``domain``), its ends refined by bisection; an end that reaches the domain's
+    is the domain's. None if no value is resolved. apply(p, x') -> numbers; resolved(numbers) ->
+    bool (default: :func:`resolution` on :data:`RANGE_MESH` within ROUND_OFF_TOLERANCE)."""
+    ok = resolved or (lambda q: resolution(q).delta <= ROUND_OFF_TOLERANCE)
+    lo_d, hi_d = domain
+    if linear:
+        conv, at, grids = float, x, [np.linspace(lo_d, hi_d, 401)[1:-1]]
+    else:
+        a = math.log10(lo_d) if lo_d > 0 else -300.0
+        b = math.log10(hi_d) if math.isfinite(hi_d) else 300.0
+        conv, at = (lambda t: 10.0 ** float(t)), (math.log10(x) if x > 0 else a)
+        grids = [np.linspace(a, b, max(3, int((b - a) / 3)) + 1)[1:-1], np.linspace(a, b, int(2 * (b - a)) + 1)[1:-1]]
+    for u in grids:
+        good = np.array([_safe(ok, apply, p, conv(t)) for t in u])
+        if good.any():
+            break
+    else:
+        return None
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], good.astype(int), [0]])))
+    runs = list(zip(edges[0::2], edges[1::2] - 1))
+    s, e = min(runs, key=lambda r: 0.0 if u[r[0]] <= at <= u[r[1]] else min(abs(at - u[r[0]]), abs(at - u[r[1]])))
+
+    def edge(inside, outside):  # bisection between a resolved and an unresolved value
+        for _ in range(50):
+            mid = 0.5 * (inside + outside)
+            inside, outside = (mid, outside) if _safe(ok, apply, p, conv(mid)) else (inside, mid)
+        return conv(inside)
+
+    low = lo_d if s == 0 and _safe(ok, apply, p, conv(u[0])) and not linear else (
+        edge(u[s], u[s - 1] if s > 0 else (lo_d if linear else -300.0)))
+    high = hi_d if e == u.size - 1 and not linear else edge(u[e], u[e + 1] if e + 1 < u.size else
+                                                                (hi_d if linear else 300.0))
+    return low, high
+
+
+def _safe(ok, apply, p, x) -> bool:
+    try:
+        return bool(ok(apply(p, x)))
+    except (ArithmeticError, ValueError, TypeError):
+        return False
+
+
+FIELDS = {
+    "mc": ("mc", "kg"), "Jc": ("Jc", "kg m²"), "EcIc": ("EcIc", "N m²"), "lc": ("lc", "m"), "lc1": ("lc1", "m"),
+    "lc2": ("lc2", "m"), "mb": ("mb", "kg"), "Jb": ("Jb", "kg m²"), "ab": ("ab", "m"), "hc": ("hc", "m"),
+    "hb": ("hb", "m"), "kzc": ("kzc", "N/m"), "czc": ("czc", "N s/m"), "kxc": ("kxc", "N/m"), "cxc": ("cxc", "N s/m"),
+    "kzb": ("kzb", "N/m"), "czb": ("czb", "N s/m"), "mmc": ("mmc", "kg"), "kmc": ("kmc", "N/m"), "cmc": ("cmc", "N s/m"),
+    "zeta": ("zeta", ""), "bar_E": ("E", "Pa"), "bar_d": ("d", "m"), "bar_rho": ("rho", "kg/m"), "bar_l1": ("l1", "m"),
+    "bar_l2": ("l2", "m"), "bar_h": ("h", "m"), "bar_mm": ("mm", "kg"), "bar_km": ("km", "N/m"), "bar_cm": ("cm", "N s/m"),
+    "bar_zeta": ("bar zeta", ""),
+}
+"""Field of :func:`vehicle_numbers` → (its name in messages, the Carriage/Bars field; unit)."""
+NON_NEGATIVE = ("hc", "hb", "kxc", "cxc")
+POSITIONS = ("lc1", "lc2", "bar_l1", "bar_l2")
+
+
+class Knob(NamedTuple):
+    """A parameter as the user gives it: its name (a field, an option or a vehicle-file key), unit,
+    value, how it sets the numbers (apply(numbers, value) -> numbers), its static domain, whether
+    positions (a linear grid) and whether 0 is allowed."""
+
+    name: str
+    unit: str
+    value: float
+    apply: Callable
+    domain: tuple[float, float] = (0.0, math.inf)
+    linear: bool = False
+    zero_allowed: bool = False
+
+
+def field_knob(p: dict, field: str) -> Knob | None:
+    """The :class:`Knob` of a field of :func:`vehicle_numbers` as the Python API names it; the
+    supports of bars symmetric about the body centre as one, "bar length l". None: not a number."""
+    if field in ("bar_l1", "bar_l2") and abs(p["bar_l1"] + p["bar_l2"] - p["lc"]) <= 1e-9 * p["lc"]:
+        mid = 0.5 * p["lc"]
+        return Knob("bar length l", "m", p["bar_l1"] - p["bar_l2"],
+                    lambda q, x: {**q, "bar_l1": mid + 0.5 * x, "bar_l2": mid - 0.5 * x}, (0.0, p["lc"]), True)
+    value = p.get(field)
+    if field not in FIELDS or not isinstance(value, (int, float)) or isinstance(value, bool):
+        return None
+    name, unit = FIELDS[field]
+    domain = (0.0, p["lc"]) if field in POSITIONS else (0.0, 1.0) if field in ("zeta", "bar_zeta") else (0.0, math.inf)
+    return Knob(name, unit, value, lambda q, x: {**q, field: x}, domain, field in POSITIONS, field in NON_NEGATIVE)
+
+
+def format_range(lo: float, hi: float, unit: str = "", digits: int = 3, *, zero_allowed: bool = False) -> str:
+    """"[lo, hi] unit" rounded inward to ``digits`` figures (a bound as printed is accepted); an
+    open end at 0 (closed if ``zero_allowed``) or ∞ is written so."""
+    def r(x, up):
+        e = math.floor(math.log10(abs(x))) - digits + 1
+        q = x / 10.0**e
+        return (math.ceil(q - 1e-9) if up else math.floor(q + 1e-9)) * 10.0**e
+    a = ("[0" if zero_allowed else "(0") if lo == 0 else f"[{r(lo, True):.{digits}g}"
+    b = "∞)" if not math.isfinite(hi) else f"{r(hi, False):.{digits}g}]"
+    return f"{a}, {b}" + (f" {unit}" if unit else "")
+
+
+def plain(x) -> str:
+    """A number as plain text, never np.float64(...)."""
+    return repr(int(x)) if isinstance(x, (int, np.integer)) and not isinstance(x, bool) else repr(float(x))
+
+
+def refusal(p: dict, res: Resolution, knob_of) -> NumericRangeError:
+    """The error for an unresolved vehicle ``p``: the first parameter (knob_of(field) -> Knob or
+    None) of the dominant term, then of the lowest mode, then of the others, whose range — the
+    others fixed — is not empty, with that range."""
+    fields = dict.fromkeys(res.dominant.fields + res.low.fields + res.lam.fields + res.gamma.fields)
+    tried = []
+    for f in fields:
+        k = knob_of(f)
+        if k is None or k.name in [t.name for t in tried]:
+            continue
+        tried.append(k)
+        rng = numeric_range(p, k.apply, k.value, domain=k.domain, linear=k.linear)
+        if rng is not None:
+            break
+    else:
+        rng = None
+    k = tried[0] if rng is None and tried else k if tried else Knob("the vehicle", "", math.nan, None)
+    u = f" {k.unit}" if k.unit else ""
+    why = res.reason()
+    text = (f"{k.name} = {plain(k.value)}{u} must be in {format_range(*rng, k.unit, zero_allowed=k.zero_allowed)} "
+            f"for this vehicle: {why}" if rng is not None else
+            f"{k.name} = {plain(k.value)}{u} cannot be resolved with the other values of this vehicle: {why}")
+    return NumericRangeError(text, k.name, p, reason=why, value=k.value, range=rng, resolution=res)
+
+
+def check_vehicle(vehicle, body_axial_stiffness: float = FULL_MODEL_BODY_AXIAL_STIFFNESS) -> None:
+    """NumericRangeError (a ValueError) unless the models resolve ``vehicle``: δ ≤
+    ROUND_OFF_TOLERANCE (:func:`resolution`) on :data:`RANGE_MESH`, and its fastening within
+    :func:`check_fastening` there; ``body_axial_stiffness`` [N]: of a full model being built (the
+    message then names it; docs/model.md §3.13)."""
+    p = vehicle_numbers(vehicle)
+    res = resolution(p)
+    if not res.delta <= ROUND_OFF_TOLERANCE:
+        raise refusal(p, res, lambda f: field_knob(p, f))
+    if vehicle.variant.has_bar_dofs:
+        check_fastening(vehicle, mesh_inverse_mass(vehicle, *RANGE_MESH))
+    if body_axial_stiffness != FULL_MODEL_BODY_AXIAL_STIFFNESS:
+        ok = lambda a: resolution(p, None, a).delta <= ROUND_OFF_TOLERANCE  # noqa: E731
+        if not ok(body_axial_stiffness):
+            res = resolution(p, None, body_axial_stiffness)
+            hi = _largest(ok, body_axial_stiffness)
+            raise NumericRangeError(
+                f"body_axial_stiffness = {plain(body_axial_stiffness)} N must be in {format_range(0.0, hi, 'N')} for "
+                f"this vehicle: {res.reason()}", "body_axial_stiffness", p, reason=res.reason(),
+                value=body_axial_stiffness, range=(0.0, hi), resolution=res)
+
+
+def _largest(ok, x0: float) -> float:
+    """The largest x <= x0 with ok(x), by bisection in log x (ok is monotone decreasing)."""
+    lo, hi = -300.0, math.log10(x0)
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if ok(10.0**mid) else (lo, mid)
+    return 10.0**lo

@@ -15,6 +15,7 @@ from functools import cached_property
 from typing import Literal
 
 from .beam import FreeFreeModes
+from .limits import check_vehicle
 from .validate import non_negative, number, positive
 
 
@@ -278,6 +279,7 @@ class Vehicle:
                 )
         if self.modal_values == "table":
             self._check_table()
+        check_vehicle(self)  # every number within what the models resolve (carriage/limits.py)
 
     def _check_table(self):
         c = self.carriage

@@ -26,13 +26,16 @@ def number(name: str, value, unit: str = "", *, low: float = 0.0, high: float = 
     are refused (``"34000"`` is a typo in a script, not a mass).
     """
     ok = isinstance(value, numbers.Real) and not isinstance(value, bool)
-    v = float(value) if ok else math.nan
+    try:
+        v = float(value) if ok else math.nan
+    except OverflowError:  # an int beyond double precision's range (1e308): not a finite number
+        v = math.inf if value > 0 else -math.inf
     infinite_ok = high == math.inf and high_inclusive  # e.g. a stiffness ratio K ∈ (0, ∞]
     ok = ok and (math.isfinite(v) or (infinite_ok and v == math.inf))
     ok = ok and (v >= low if low_inclusive else v > low) and (v <= high if high_inclusive else v < high)
     if not ok:
         u = f" {unit}" if unit else ""
-        raise ValueError(f"{name} = {value!r}{u} must be a {'' if infinite_ok else 'finite '}number in "
+        raise ValueError(f"{name} = {_short(value)}{u} must be a {'' if infinite_ok else 'finite '}number in "
                          f"{_interval(low, high, low_inclusive, high_inclusive)}")
     return v
 
@@ -94,5 +97,14 @@ def array(name: str, value, unit: str = "", *, low: float = 0.0, low_inclusive: 
 
 
 def _short(value) -> str:
+    """repr of a value, at most 60 characters (an int of 400 digits: its first digits and length);
+    a NumPy scalar as the plain number."""
+    if isinstance(value, np.generic) and isinstance(value.item(), (int, float)):
+        value = value.item()
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) >= 10**60:
+        if abs(value) >= 10**4000:  # str() of an int of more than 4300 digits raises
+            return f"{'-' if value < 0 else ''}(an integer of ~{int(abs(value).bit_length() * 0.30103)} digits)"
+        t = str(abs(value))
+        return f"{'-' if value < 0 else ''}{t[0]}.{t[1:4]}e+{len(t) - 1} (an integer of {len(t)} digits)"
     text = repr(value)
     return text if len(text) <= 60 else text[:57] + "..."

@@ -17,6 +17,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from .beam import free_free_roots
+from .limits import Knob, NumericRangeError, format_range, plain, refusal
 from .parameters import Bars, Carriage, Fastening, Variant, Vehicle
 from .validate import number
 
@@ -217,7 +218,7 @@ def vehicle_from_data(data: dict, path="<vehicle>") -> tuple[Vehicle, dict]:
     if "first_bending_frequency" in body:  # p1 = (β1/L)² √(EI/ρ)
         rho, L = body["mass"] / body["length"], body["length"]
         p1 = 2 * math.pi * body["first_bending_frequency"]
-        c_kw["EcIc"] = rho * (p1 * L**2 / free_free_roots(1)[0] ** 2) ** 2
+        c_kw["EcIc"] = float(rho * (p1 * L**2 / free_free_roots(1)[0] ** 2) ** 2)  # a float: messages print it
     c_kw.setdefault("Jc", None)
     c_kw.update(mmc=None, kmc=None, cmc=None)
     if tab is not None:
@@ -250,6 +251,8 @@ def vehicle_from_data(data: dict, path="<vehicle>") -> tuple[Vehicle, dict]:
     try:
         vehicle = Vehicle(variant=variant, carriage=carriage, bars=bars, fastening=fastening,
                           modal_values=modal_values, jc=m.get("pitch_inertia", "table"))
+    except NumericRangeError as e:  # named again by the file's key, in the file's units
+        raise VehicleFileError(f"{path}: {_range_refusal(s, e)}") from None
     except ValueError as e:
         raise VehicleFileError(f"{path}: {e}") from None
     meta = {k: s[""].get(k) for k in ("name", "description", "source")}
@@ -284,6 +287,73 @@ def _check_geometry(path, s) -> None:
         raise VehicleFileError(f"{path}: [bars] {what}: the supports must lie between the secondary suspensions, "
                                f"[bogies] rear_position = {rear!r} m < rear support < front support < "
                                f"front_position = {front!r} m (a support may not coincide with a suspension)")
+
+
+def _range_refusal(s: dict, e: NumericRangeError) -> str:
+    """The message of a value outside its numerical range (carriage/limits.py), naming the file's
+    key and giving the range in the file's units."""
+    if e.field in ("kz", "K"):  # the fastening: a bound of its own (carriage.limits.check_fastening)
+        key = "vertical_stiffness" if e.field == "kz" else "longitudinal_ratio"
+        unit = " N/m" if e.field == "kz" else ""
+        tail = ' or "inf"' if e.field == "K" else ""
+        return (f"[fastening] {key} = {plain(e.value)}{unit} must be in (0, {e.range[1]:.2g}]{unit}{tail} for this "
+                f"vehicle: {e.reason}")
+    knobs = _file_knobs(s, e.numbers)
+    return str(refusal(e.numbers, e.resolution, knobs.get))
+
+
+def _file_knobs(s: dict, p: dict) -> dict[str, Knob]:
+    """{field of carriage.limits.vehicle_numbers: the Knob of the file key that sets it}: the key's
+    value and unit as written, and what changing it does to the numbers (a uniform body's pitch
+    inertia follows its mass and length, a bending frequency gives EI, a density the line
+    density, a bar length both supports)."""
+    body, bars, lc = s["body"], s.get("bars", {}), p["lc"]
+    uniform_jc = "pitch_inertia" not in body or s.get("modelling", {}).get("pitch_inertia") == "uniform"
+    beta2 = float(free_free_roots(1)[0]) ** 2
+    p1 = 2 * math.pi * body.get("first_bending_frequency", 0.0) / beta2
+
+    def body_shape(q, mc, length):  # what mass and length set besides themselves
+        q = {**q, "mc": mc, "lc": length}
+        if uniform_jc:
+            q["Jc"] = mc * length**2 / 12.0
+        if "first_bending_frequency" in body:
+            q["EcIc"] = mc / length * (p1 * length**2) ** 2
+        if "length" in bars:
+            q.update(bar_l1=0.5 * length + 0.5 * bars["length"], bar_l2=0.5 * length - 0.5 * bars["length"])
+        return q
+
+    def bar_d(q, d):
+        return {**q, "bar_d": d, **({"bar_rho": bars["density"] * math.pi * d * d / 4.0} if "density" in bars else {})}
+
+    out = {"mc": Knob("[body] mass", "kg", body["mass"], lambda q, x: body_shape(q, x, q["lc"])),
+           "lc": Knob("[body] length", "m", body["length"], lambda q, x: body_shape(q, q["mc"], x))}
+    if "first_bending_frequency" in body:
+        out["EcIc"] = Knob("[body] first_bending_frequency", "Hz", body["first_bending_frequency"],
+                           lambda q, x: {**q, "EcIc": q["mc"] / q["lc"] * (2 * math.pi * x * q["lc"] ** 2 / beta2) ** 2})
+    if "length" in bars:
+        out["bar_l1"] = out["bar_l2"] = Knob(
+            "[bars] length", "m", bars["length"],
+            lambda q, x: {**q, "bar_l1": 0.5 * q["lc"] + 0.5 * x, "bar_l2": 0.5 * q["lc"] - 0.5 * x}, (0.0, lc), True)
+    if "density" in bars:
+        out["bar_rho"] = Knob("[bars] density", "kg/m³", bars["density"],
+                              lambda q, x: {**q, "bar_rho": x * math.pi * q["bar_d"] ** 2 / 4.0})
+        out["bar_d"] = Knob("[bars] diameter", "m", bars["diameter"], bar_d)
+    if not uniform_jc:
+        out["Jc"] = Knob("[body] pitch_inertia", "kg m²", body["pitch_inertia"], lambda q, x: {**q, "Jc": x})
+    for section, entries in s.items():
+        for key, value in entries.items():
+            spec = SCHEMA[section][key]
+            field = spec.target if section.split(".")[0] != "bars" else f"bar_{spec.target}"
+            if spec.target is None or field in out or spec.kind not in ("positive", "non-negative", "ratio"):
+                continue
+            if section == "body" and key == "pitch_inertia":  # above, where it is used
+                continue
+            domain = (0.0, lc) if field in ("lc1", "lc2", "bar_l1", "bar_l2") else (0.0, 1.0) if spec.kind == "ratio" \
+                else (0.0, math.inf)
+            out[field] = Knob(f"[{section}] {key}", spec.unit, value,
+                              lambda q, x, f=field, k=spec.factor: {**q, f: x * k}, domain,
+                              domain[1] == lc, spec.kind == "non-negative")
+    return out
 
 
 def _bars(path, s, carriage: Carriage) -> Bars:

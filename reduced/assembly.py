@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from carriage.limits import basis_eigenvalue, basis_inverse_mass, check_fastening
+from carriage.limits import basis_eigenvalue, basis_inverse_mass, check_fastening, check_vehicle
 from carriage.linear import LinearModel
 from carriage.parameters import Variant, Vehicle
 
@@ -73,6 +73,7 @@ def assemble(vehicle: Vehicle, body: Basis, bars: Basis | None = None) -> Linear
         if not abs(basis.length - length) <= 1e-9 * length:
             raise ValueError(f"{name} basis of length {basis.length!r} m does not fit the vehicle's {name}, "
                              f"{length!r} m long")
+    check_vehicle(vehicle)  # every number within its range (carriage/limits.py), as Vehicle() checks
     if with_bars:  # before any matrix is assembled
         check_fastening(vehicle, basis_inverse_mass(vehicle, body, bars), basis_eigenvalue(body, bars))
     v, c = vehicle, vehicle.carriage

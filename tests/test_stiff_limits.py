@@ -1,5 +1,7 @@
 """Very stiff fastenings: every accepted kz and K gives the rigid limit's answer, approached
-monotonically; a value beyond what the eigen-solution resolves is refused (carriage/limits.py).
+monotonically; a value beyond what the eigen-solution resolves is refused (carriage/limits.py):
+by the vehicle itself for the full model's default mesh, and by a model whose discretisation
+resolves less.
 
 Expected values come from other routes: K = ∞ is an exact constraint in the full model (no stiff
 spring at all) and ke = k in the reduced one; the vertically rigid fastening is extrapolated
@@ -13,7 +15,7 @@ import pytest
 
 import models
 import reduced
-from carriage.limits import check_fastening, fastening_limits, mesh_inverse_mass
+from carriage.limits import RANGE_MESH, check_fastening, fastening_limits, mesh_inverse_mass
 from carriage.modes import undamped_modes
 from carriage.parameters import paper_vehicle
 
@@ -36,13 +38,17 @@ def _build(which, v):
 
 
 def _limits(which, v):
+    """The limits of the model (its default discretisation) and of the vehicle (carriage.limits.check_vehicle:
+    the full model's default mesh), whichever is lower."""
+    vehicle = fastening_limits(v, mesh_inverse_mass(v, *RANGE_MESH))
     if which == "full":
-        return fastening_limits(v, mesh_inverse_mass(v, 24, 8))
+        return vehicle
     from carriage.limits import basis_eigenvalue, basis_inverse_mass
     from reduced.bases import make_bases
 
     b = make_bases(v, "modal")
-    return fastening_limits(v, basis_inverse_mass(v, *b), basis_eigenvalue(*b))
+    model = fastening_limits(v, basis_inverse_mass(v, *b), basis_eigenvalue(*b))
+    return {k: min(model[k], vehicle[k]) for k in model}
 
 
 @pytest.mark.parametrize("which", ["reduced", "full"])
@@ -71,23 +77,32 @@ def test_kz_approaches_the_rigid_limit_monotonically_up_to_the_refusal(which):
     np.testing.assert_allclose(f[-1], rigid, rtol=RIGID)
 
 
-@pytest.mark.parametrize("which", ["reduced", "full"])
 @pytest.mark.parametrize("kw, name", [({"K": 1e12}, "K = kx/k"), ({"K": 1e20}, "K = kx/k"),
                                       ({"kz": 1e17}, "kz"), ({"kz": 1e20}, "kz"), ({"kz": 1e308}, "kz")])
-def test_beyond_the_limit_is_refused_naming_the_range(which, kw, name):
-    v = paper_vehicle("abb", **kw).like_for_like()
+def test_beyond_the_limit_is_refused_by_the_vehicle_naming_the_range(kw, name):
     with pytest.raises(ValueError) as e:
-        _build(which, v)
+        paper_vehicle("abb", **kw)
     msg = str(e.value)
     assert name in msg and "must be in (0, " in msg, msg
     if "K" in kw:
         assert "or inf" in msg and "use K = inf" in msg
 
 
+@pytest.mark.parametrize("kw", [{"K": 2e4}, {"kz": 1e13}])
+def test_a_finer_mesh_refuses_what_the_vehicle_accepts(kw):
+    """Within the default mesh's limits (the vehicle's), beyond the 300 + 64-element mesh's: refused
+    by the full model built on that mesh, before any Exudyn item."""
+    v = paper_vehicle("abb", **kw).like_for_like()
+    fine = fastening_limits(v, mesh_inverse_mass(v, 300, 64))
+    assert all(kw[k] > fine[k] for k in kw)
+    with pytest.raises(ValueError, match="must be in \\(0, "):
+        models.build_linear(v, 300, 64)
+
+
 def test_simulate_refuses_before_any_step():
-    v = paper_vehicle("abb", K=1e12).like_for_like()
+    v = paper_vehicle("abb", K=2e4).like_for_like()
     with pytest.raises(ValueError, match="K = kx/k"):
-        models.simulate(v, models.HarmonicProfile(0.001, 20.0), speed_kmh=100.0, duration_s=0.01)
+        models.simulate(v, models.HarmonicProfile(0.001, 20.0), speed_kmh=100.0, duration_s=0.01, bar_elements=64)
 
 
 def test_limits_are_those_of_the_mesh_and_never_refuse_the_papers_cases():
