@@ -227,15 +227,15 @@ class Term(NamedTuple):
 
 def vehicle_numbers(vehicle) -> dict:
     """The vehicle's numbers as one flat dict of Carriage/Bars/Fastening fields (SI, per spring)
-    plus ``variant``, ``table`` (tabulated first modes used) and ``Jc`` as used."""
+    plus ``variant``, ``table`` (tabulated first modes used) and ``uniform_jc`` (Jc = mc lc²/12)."""
     c, b, f = vehicle.carriage, vehicle.bars, vehicle.fastening
     def num(x):
         return None if x is None else float(x)
 
     p = {k: num(getattr(c, k)) for k in ("mc", "EcIc", "lc", "lc1", "lc2", "mb", "Jb", "ab", "hc", "hb", "kzc", "czc",
                                          "kxc", "cxc", "kzb", "czb", "mmc", "kmc", "cmc", "zeta")}
-    p.update(Jc=float(vehicle.Jc), variant=vehicle.variant.value, table=vehicle.modal_values == "table",
-             kz=float(f.kz), K=float(f.K), bars=b is not None)
+    p.update(Jc=num(c.Jc), uniform_jc=vehicle.jc == "uniform" or c.Jc is None, variant=vehicle.variant.value,
+             table=vehicle.modal_values == "table", kz=float(f.kz), K=float(f.K), bars=b is not None)
     if b is not None:
         p.update({f"bar_{k}": num(getattr(b, k)) for k in ("E", "d", "rho", "l1", "l2", "h", "mm", "km", "cm", "zeta")})
     return p
@@ -294,7 +294,8 @@ def spectrum(p: dict, mesh=None, body_axial_stiffness: float = FULL_MODEL_BODY_A
     ks = V(lambda: 1.0 / (1.0 / (2 * g["kzc"]) + 1.0 / (4 * g["kzb"])))  # one bogie: secondary, primary in series
     rho = V(lambda: g["mc"] / g["lc"])
     p1c = V(lambda: g["kmc"] / g["mmc"] if g["table"] else (_BETA1 / g["lc"]) ** 4 * g["EcIc"] / rho)
-    mass, inertia = g["mc"], g["Jc"]
+    mass = g["mc"]
+    inertia = V(lambda: g["mc"] * g["lc"] ** 2 / 12.0) if g["uniform_jc"] else g["Jc"]
     if p["bars"] and p["variant"] == "abb":  # the bar pair moves with the body in bounce and pitch
         l, off = g["bar_l1"] - g["bar_l2"], 0.5 * (g["bar_l1"] + g["bar_l2"] - g["lc1"] - g["lc2"])
         m_bars = V(lambda: 2 * g["bar_rho"] * l)
@@ -305,7 +306,9 @@ def spectrum(p: dict, mesh=None, body_axial_stiffness: float = FULL_MODEL_BODY_A
            Term(V(lambda: (2 * g["kzc"] + 4 * g["kzb"]) / g["mb"]), "bogie bounce", ("mb", "kzb", "kzc")),
            Term(V(lambda: (4 * g["kzb"] * g["ab"] * g["ab"] + 2 * g["kxc"] * g["hb"] * g["hb"]) / g["Jb"]),
                 "bogie pitch", ("Jb", "ab", "kzb")),
-           Term(p1c, "body bending 1", ("kmc", "mmc") if g["table"] else ("EcIc", "mc", "lc"))]
+           Term(V(lambda: (_BETA1 / g["lc"]) ** 4 * g["EcIc"] / rho), "body bending 1", ("EcIc", "mc", "lc"))]
+    if g["table"]:  # the reduced model's, from the table (the full model's is the beam's own)
+        low.append(Term(p1c, "body bending 1 (table)", ("kmc", "mmc")))
     s, near = _shortest_body_element(p, nb)
     w = V(lambda: NODE_INVERSE_MASS / (rho * s))  # a body node's inverse mass [1/kg]
     r = V(lambda: NODE_INVERSE_ROTARY / (rho * s * s * s))  # and inverse rotary inertia [1/(kg m²)]
@@ -449,39 +452,52 @@ def _key(v) -> float:
 def numeric_range(p: dict, apply, x: float, *, domain=(0.0, math.inf), linear: bool = False,
                   resolved=None) -> tuple[float, float] | None:
     """(lo, hi): the values x' of one parameter at which the vehicle is resolved, the others as in
-    ``p`` — the run of resolved values nearest ``x`` on a grid (log-spaced, 3 then ½ decade, or
-    ``linear`` over ``domain``), its ends refined by bisection; an end that reaches the domain's
-    is the domain's. None if no value is resolved. apply(p, x') -> numbers; resolved(numbers) ->
-    bool (default: :func:`resolution` on :data:`RANGE_MESH` within ROUND_OFF_TOLERANCE)."""
+    ``p``: from the resolved value nearest ``x`` (on a grid: by 0.02 decade within two decades of
+    x, else by ½ decade over the domain; ``linear``: 400 steps over ``domain``), walked outward
+    (by 0.05 decade for two decades, then ½) until unresolved, the edge refined by bisection; an edge that reaches a log domain's end is
+    that end. None if no value is resolved. apply(p, x') -> numbers; resolved(numbers) -> bool
+    (default: :func:`resolution` on :data:`RANGE_MESH` within ROUND_OFF_TOLERANCE)."""
     ok = resolved or (lambda q: resolution(q).delta <= ROUND_OFF_TOLERANCE)
     lo_d, hi_d = domain
     if linear:
-        conv, at, grids = float, x, [np.linspace(lo_d, hi_d, 401)[1:-1]]
+        a, b, at, conv = lo_d, hi_d, x, float
+        grids, steps = [np.linspace(a, b, 401)[1:-1]], (lambda k: (b - a) / 400)
     else:
         a = math.log10(lo_d) if lo_d > 0 else -300.0
         b = math.log10(hi_d) if math.isfinite(hi_d) else 300.0
-        conv, at = (lambda t: 10.0 ** float(t)), (math.log10(x) if x > 0 else a)
-        grids = [np.linspace(a, b, max(3, int((b - a) / 3)) + 1)[1:-1], np.linspace(a, b, int(2 * (b - a)) + 1)[1:-1]]
+        at, conv = (math.log10(x) if x > 0 else a), (lambda t: 10.0 ** float(t))
+        near = at + np.linspace(-2.0, 2.0, 201)
+        grids, steps = [near[(near > a) & (near < b)], np.linspace(a, b, int(2 * (b - a)) + 1)[1:-1]], \
+            (lambda k: 0.05 if k < 40 else 0.5)
+    good = lambda t: _safe(ok, apply, p, conv(t))  # noqa: E731
+    seed = None
     for u in grids:
-        good = np.array([_safe(ok, apply, p, conv(t)) for t in u])
-        if good.any():
+        seed = next((float(t) for t in sorted(u, key=lambda t: abs(t - at)) if good(t)), None)
+        if seed is not None:
             break
-    else:
+    if seed is None:
         return None
-    edges = np.flatnonzero(np.diff(np.concatenate([[0], good.astype(int), [0]])))
-    runs = list(zip(edges[0::2], edges[1::2] - 1))
-    s, e = min(runs, key=lambda r: 0.0 if u[r[0]] <= at <= u[r[1]] else min(abs(at - u[r[0]]), abs(at - u[r[1]])))
 
-    def edge(inside, outside):  # bisection between a resolved and an unresolved value
-        for _ in range(50):
-            mid = 0.5 * (inside + outside)
-            inside, outside = (mid, outside) if _safe(ok, apply, p, conv(mid)) else (inside, mid)
-        return conv(inside)
+    def walk(direction, bound):
+        t, k = seed, 0
+        while True:
+            nxt = t + direction * steps(k)
+            if (nxt - bound) * direction >= 0:  # the domain's end: resolved up to it?
+                if not linear and good(bound - direction * 1e-9):
+                    return conv(bound) if math.isfinite(conv(bound)) else math.inf
+                nxt = bound
+            if nxt == bound or not good(nxt):
+                inside, outside = t, nxt
+                for _ in range(36):  # to 1e-11 of the step
+                    mid = 0.5 * (inside + outside)
+                    inside, outside = (mid, outside) if good(mid) else (inside, mid)
+                return conv(inside)
+            t, k = nxt, k + 1
 
-    low = lo_d if s == 0 and _safe(ok, apply, p, conv(u[0])) and not linear else (
-        edge(u[s], u[s - 1] if s > 0 else (lo_d if linear else -300.0)))
-    high = hi_d if e == u.size - 1 and not linear else edge(u[e], u[e + 1] if e + 1 < u.size else
-                                                                (hi_d if linear else 300.0))
+    low, high = walk(-1.0, a), walk(1.0, b)
+    if not linear:
+        low = lo_d if low <= 10.0**a * (1 + 1e-6) and lo_d == 0 else low
+        high = hi_d if high >= 10.0**b * (1 - 1e-6) else high
     return low, high
 
 

@@ -312,10 +312,8 @@ def _file_knobs(s: dict, p: dict) -> dict[str, Knob]:
     beta2 = float(free_free_roots(1)[0]) ** 2
     p1 = 2 * math.pi * body.get("first_bending_frequency", 0.0) / beta2
 
-    def body_shape(q, mc, length):  # what mass and length set besides themselves
+    def body_shape(q, mc, length):  # what mass and length set besides themselves (and a uniform Jc)
         q = {**q, "mc": mc, "lc": length}
-        if uniform_jc:
-            q["Jc"] = mc * length**2 / 12.0
         if "first_bending_frequency" in body:
             q["EcIc"] = mc / length * (p1 * length**2) ** 2
         if "length" in bars:
@@ -389,6 +387,8 @@ def load_vehicle(path) -> tuple[Vehicle, dict]:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise VehicleFileError(f"{path}: not valid TOML: {e}") from None
+    except ValueError as e:  # an integer of more than 4300 digits (Python's int-from-text limit)
+        raise VehicleFileError(f"{path}: a number cannot be read: {e}") from None
     return vehicle_from_data(data, path)
 
 

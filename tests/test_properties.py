@@ -4,11 +4,12 @@ and the rigid-translation static limit."""
 import math
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, given, reject, settings
 from hypothesis import strategies as st
 
 import reduced
 from carriage.frf import track_frf
+from carriage.limits import NumericRangeError
 from carriage.parameters import Bars, Carriage, Fastening, Vehicle
 
 SCALED = ("mc", "mb", "Jb", "EcIc", "kzc", "czc", "kxc", "cxc", "kzb", "czb", "mmc", "kmc", "cmc", "hc", "hb")
@@ -33,8 +34,11 @@ def vehicles(draw):
     fastening = Fastening(kz=10 ** draw(st.floats(6.0, 11.0)),
                           K=draw(st.one_of(st.just(math.inf), st.floats(0.1, 100.0))))
     variant = draw(st.sampled_from(["none", "spring", "abb"]))
-    return Vehicle(variant=variant, carriage=carriage, bars=bars, fastening=fastening,
-                   modal_values="integrated", jc=draw(st.sampled_from(["table", "uniform"])))
+    try:  # a vehicle outside the numerical ranges (carriage/limits.py, ~20 % of these draws) is not valid
+        return Vehicle(variant=variant, carriage=carriage, bars=bars, fastening=fastening,
+                       modal_values="integrated", jc=draw(st.sampled_from(["table", "uniform"])))
+    except NumericRangeError:
+        reject()
 
 
 models = st.builds(reduced.build, vehicles(), st.integers(1, 4), st.integers(1, 3))
