@@ -2,6 +2,14 @@
 before any model is built or any array allocated (ValueError naming the parameter, the value
 and the allowed range).
 
+Every vehicle key (:func:`check_vehicle`, called by Vehicle() itself, so by every vehicle file,
+``with_…`` method and sweep point, and again by ``reduced.assemble`` and the full model's
+builder): the reported modes must be resolved to ROUND_OFF_TOLERANCE given the largest
+eigenvalue and damping rate the full model carries on its default mesh, δ = ½ C_e ε Λ/ω₀² +
+C_d ε max Γᵢ√Λᵢ/ω₀² from closed-form bounds (:func:`spectrum`, :func:`resolution`); a key's
+range is where that holds with the others at their values (:func:`numeric_range`). The
+criterion, its assumptions and the measured constants: docs/model.md §3.13.
+
 Fastening stiffness (:func:`check_fastening`, called by ``reduced.build``/``reduced.assemble``
 and by the full model's builder, i.e. ``models.build_linear`` and ``models.simulate``).
 
@@ -188,13 +196,15 @@ on a mesh node sees (the bound of the element containing the node)."""
 NODE_INVERSE_ROTARY = 1200.0
 """m_e s² (M_e⁻¹)_θθ of a Hermite element at its node (a point spring on a section rotation)."""
 EIGEN_FACTOR = 0.1
-"""C_e of the eigenvalue term ½ C_e ε Λ/ω₀² (docs/model.md §3.13: measured ≤ …)."""
+"""C_e of the symmetric eigen-solution's term ½ C_e ε Λ/ω₀² (about twice the largest measured,
+docs/model.md §3.13)."""
 DAMPED_FACTOR = 5e-4
-"""C_d of the damping term C_d ε √Λ Γ/ω₀² (docs/model.md §3.13: measured ≤ …)."""
+"""C_d of the state-space eigen-solution's term C_d ε Γ√Λ/ω₀² (about 1.5 times the largest
+measured, docs/model.md §3.13)."""
 RANGE_MESH = (24, 8)
 """(body, bar) elements of the full model the vehicle's ranges assume: its default mesh
-(models.mesh.DEFAULT_BODY_ELEMENTS, DEFAULT_BAR_ELEMENTS; tests keep them equal). A finer mesh is
-checked when it is built (:func:`check_vehicle` with its nodes)."""
+(models.mesh.DEFAULT_BODY_ELEMENTS, DEFAULT_BAR_ELEMENTS; tests keep them equal). Finer meshes
+are not covered (docs/model.md §3.13); the fastening is checked on the mesh a model is built on."""
 FULL_MODEL_BODY_AXIAL_STIFFNESS = 1.0e13
 """[N] models.builder.BODY_AXIAL_STIFFNESS, the full model's axially rigid body (tests keep them
 equal): its axial elements are among the model's stiffest parts."""
@@ -205,12 +215,12 @@ class NumericRangeError(ValueError):
     """A value outside the numerical range: ``field`` the parameter it names (a field, "kz", "K" or
     a model option), ``value`` and ``range`` ((lo, hi), None: no value alone helps) in its units,
     ``numbers`` (:func:`vehicle_numbers`) and ``resolution`` (:class:`Resolution`) it was found
-    with, ``mesh`` the full model's mesh (None: :data:`RANGE_MESH`), ``reason`` why."""
+    with, ``reason`` why."""
 
-    def __init__(self, message: str, field: str, numbers: dict | None = None, mesh=None, reason: str = "", *,
+    def __init__(self, message: str, field: str, numbers: dict | None = None, reason: str = "", *,
                  value=None, range=None, resolution=None):
         super().__init__(message)
-        self.field, self.numbers, self.mesh, self.reason = field, numbers, mesh, reason
+        self.field, self.numbers, self.reason = field, numbers, reason
         self.value, self.range, self.resolution = value, range, resolution
 
 
@@ -229,6 +239,7 @@ def vehicle_numbers(vehicle) -> dict:
     """The vehicle's numbers as one flat dict of Carriage/Bars/Fastening fields (SI, per spring)
     plus ``variant``, ``table`` (tabulated first modes used) and ``uniform_jc`` (Jc = mc lc²/12)."""
     c, b, f = vehicle.carriage, vehicle.bars, vehicle.fastening
+
     def num(x):
         return None if x is None else float(x)
 
@@ -454,7 +465,7 @@ def numeric_range(p: dict, apply, x: float, *, domain=(0.0, math.inf), linear: b
     """(lo, hi): the values x' of one parameter at which the vehicle is resolved, the others as in
     ``p``: from the resolved value nearest ``x`` (on a grid: by 0.02 decade within two decades of
     x, else by ½ decade over the domain; ``linear``: 400 steps over ``domain``), walked outward
-    (by 0.05 decade for two decades, then ½) until unresolved, the edge refined by bisection; an edge that reaches a log domain's end is
+    (by 0.01 decade for two decades, then ½) until unresolved, the edge refined by bisection; an edge that reaches a log domain's end is
     that end. None if no value is resolved. apply(p, x') -> numbers; resolved(numbers) -> bool
     (default: :func:`resolution` on :data:`RANGE_MESH` within ROUND_OFF_TOLERANCE)."""
     ok = resolved or (lambda q: resolution(q).delta <= ROUND_OFF_TOLERANCE)
@@ -468,7 +479,7 @@ def numeric_range(p: dict, apply, x: float, *, domain=(0.0, math.inf), linear: b
         at, conv = (math.log10(x) if x > 0 else a), (lambda t: 10.0 ** float(t))
         near = at + np.linspace(-2.0, 2.0, 201)
         grids, steps = [near[(near > a) & (near < b)], np.linspace(a, b, int(2 * (b - a)) + 1)[1:-1]], \
-            (lambda k: 0.05 if k < 40 else 0.5)
+            (lambda k: 0.01 if k < 200 else 0.5)
     good = lambda t: _safe(ok, apply, p, conv(t))  # noqa: E731
     seed = None
     for u in grids:
@@ -551,15 +562,16 @@ def field_knob(p: dict, field: str) -> Knob | None:
     return Knob(name, unit, value, lambda q, x: {**q, field: x}, domain, field in POSITIONS, field in NON_NEGATIVE)
 
 
-def format_range(lo: float, hi: float, unit: str = "", digits: int = 3, *, zero_allowed: bool = False) -> str:
+def format_range(lo: float, hi: float, unit: str = "", digits: int = 3, *, zero_allowed: bool = False,
+                 high_open: bool = False) -> str:
     """"[lo, hi] unit" rounded inward to ``digits`` figures (a bound as printed is accepted); an
-    open end at 0 (closed if ``zero_allowed``) or ∞ is written so."""
+    open end at 0 (closed if ``zero_allowed``), at ∞, or at hi if ``high_open``, is written so."""
     def r(x, up):
         e = math.floor(math.log10(abs(x))) - digits + 1
         q = x / 10.0**e
         return (math.ceil(q - 1e-9) if up else math.floor(q + 1e-9)) * 10.0**e
     a = ("[0" if zero_allowed else "(0") if lo == 0 else f"[{r(lo, True):.{digits}g}"
-    b = "∞)" if not math.isfinite(hi) else f"{r(hi, False):.{digits}g}]"
+    b = "∞)" if not math.isfinite(hi) else f"{hi:g})" if high_open else f"{r(hi, False):.{digits}g}]"
     return f"{a}, {b}" + (f" {unit}" if unit else "")
 
 
@@ -573,23 +585,24 @@ def refusal(p: dict, res: Resolution, knob_of) -> NumericRangeError:
     None) of the dominant term, then of the lowest mode, then of the others, whose range — the
     others fixed — is not empty, with that range."""
     fields = dict.fromkeys(res.dominant.fields + res.low.fields + res.lam.fields + res.gamma.fields)
-    tried = []
+    tried, found = [], None
     for f in fields:
         k = knob_of(f)
-        if k is None or k.name in [t.name for t in tried]:
+        if k is None or any(k.name == t.name for t in tried):
             continue
         tried.append(k)
         rng = numeric_range(p, k.apply, k.value, domain=k.domain, linear=k.linear)
         if rng is not None:
+            found = (k, rng)
             break
+    k, rng = found or ((tried[0] if tried else Knob("the vehicle", "", math.nan, None)), None)
+    u, why = (f" {k.unit}" if k.unit else ""), res.reason()
+    if rng is None:
+        text = f"{k.name} = {plain(k.value)}{u} cannot be resolved with the other values of this vehicle: {why}"
     else:
-        rng = None
-    k = tried[0] if rng is None and tried else k if tried else Knob("the vehicle", "", math.nan, None)
-    u = f" {k.unit}" if k.unit else ""
-    why = res.reason()
-    text = (f"{k.name} = {plain(k.value)}{u} must be in {format_range(*rng, k.unit, zero_allowed=k.zero_allowed)} "
-            f"for this vehicle: {why}" if rng is not None else
-            f"{k.name} = {plain(k.value)}{u} cannot be resolved with the other values of this vehicle: {why}")
+        shown = format_range(*rng, k.unit, zero_allowed=k.zero_allowed,
+                             high_open=not k.linear and math.isfinite(k.domain[1]) and rng[1] == k.domain[1])
+        text = f"{k.name} = {plain(k.value)}{u} must be in {shown} for this vehicle: {why}"
     return NumericRangeError(text, k.name, p, reason=why, value=k.value, range=rng, resolution=res)
 
 

@@ -17,7 +17,8 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from .beam import free_free_roots
-from .limits import Knob, NumericRangeError, format_range, plain, refusal
+from .limits import (RANGE_MESH, Knob, NumericRangeError, fastening_limits, format_range, mesh_inverse_mass,
+                     numeric_range, plain, refusal, vehicle_numbers)
 from .parameters import Bars, Carriage, Fastening, Variant, Vehicle
 from .validate import number
 
@@ -390,6 +391,33 @@ def load_vehicle(path) -> tuple[Vehicle, dict]:
     except ValueError as e:  # an integer of more than 4300 digits (Python's int-from-text limit)
         raise VehicleFileError(f"{path}: a number cannot be read: {e}") from None
     return vehicle_from_data(data, path)
+
+
+def key_ranges(path) -> dict[str, tuple[float, str]]:
+    """{"[section] key": (value, its numerical range as text)} of every numeric key of a vehicle
+    file, each with the other keys at their values (docs/vehicle_file.md, carriage/limits.py)."""
+    vehicle = load_vehicle(path)[0]
+    s = _sections(path, tomllib.loads(Path(path).read_text(encoding="utf-8")))
+    p = vehicle_numbers(vehicle)
+    out = {}
+    for field, k in _file_knobs(s, p).items():
+        if k.name in out or field in ("kz", "K"):
+            continue
+        rng = numeric_range(p, k.apply, k.value, domain=k.domain, linear=k.linear)
+        unit = "" if k.unit == "-" else k.unit
+        open_high = rng is not None and not k.linear and k.domain[1] == 1.0 and rng[1] == 1.0
+        out[k.name] = (k.value, format_range(*rng, unit, zero_allowed=k.zero_allowed, high_open=open_high)
+                       if rng else "none")
+    if vehicle.bars is not None:
+        lim = fastening_limits(vehicle, mesh_inverse_mass(vehicle, *RANGE_MESH))
+        out["[fastening] vertical_stiffness"] = (vehicle.fastening.kz, f"(0, {lim['kz']:.2g}] N/m")
+        out["[fastening] longitudinal_ratio"] = (vehicle.fastening.K, f'(0, {lim["K"]:.2g}] or "inf"')
+    return dict(sorted(out.items(), key=lambda kv: _schema_position(kv[0])))
+
+
+def _schema_position(name: str) -> tuple[int, int]:
+    section, key = name[1:].split("] ")
+    return list(SCHEMA).index(section), list(SCHEMA[section]).index(key)
 
 
 def paper_file_vehicle() -> Vehicle:

@@ -359,3 +359,28 @@ def test_just_inside_the_range_the_full_model_is_resolved_and_beyond_it_not(monk
     monkeypatch.setattr(models.builder, "check_vehicle", lambda *a, **k: None)  # build what is refused
     u, d = _round_off(models.build_linear(_unchecked(EcIc=10 * hi)))
     assert d > ROUND_OFF_TOLERANCE, (u, d)
+
+
+# --- the documented ranges and the constants shared with the full model --------------------------
+def test_the_documented_ranges_are_the_computed_ones():
+    """docs/vehicle_file.md's table of the shipped vehicles' ranges is what load_vehicle computes."""
+    from carriage.vehicle_file import key_ranges
+
+    rows = {}
+    for line in (ROOT / "docs" / "vehicle_file.md").read_text(encoding="utf-8").splitlines():
+        m = re.match(r"\| `(\[[^`]+)` \| ([^|]*) \| ([^|]*) \| ([^|]*) \| ([^|]*) \|$", line)
+        if m:
+            rows[m.group(1)] = (m.group(3).strip(), m.group(5).strip())
+    for i, name in enumerate(("paper.toml", "regional.toml")):
+        computed = key_ranges(VEHICLES / name)
+        documented = {k: v[i] for k, v in rows.items() if v[i]}
+        assert documented == {k: r for k, (_, r) in computed.items()}, name
+
+
+def test_the_ranges_assume_the_full_models_default_mesh_and_axial_stiffness():
+    from carriage.limits import FULL_MODEL_BODY_AXIAL_STIFFNESS, RANGE_MESH
+    from models.builder import BODY_AXIAL_STIFFNESS
+    from models.mesh import DEFAULT_BAR_ELEMENTS, DEFAULT_BODY_ELEMENTS
+
+    assert RANGE_MESH == (DEFAULT_BODY_ELEMENTS, DEFAULT_BAR_ELEMENTS)
+    assert FULL_MODEL_BODY_AXIAL_STIFFNESS == BODY_AXIAL_STIFFNESS
