@@ -174,12 +174,12 @@ def _unchecked(**carriage):
 
 @pytest.mark.parametrize("entry", ["reduced.build", "models.build_linear", "models.simulate"])
 def test_every_entry_point_refuses_before_any_work(monkeypatch, entry):
-    import models.builder
+    import models.builder as builder
 
     def no_work(*a, **k):
         raise AssertionError("an Exudyn system was made")
 
-    monkeypatch.setattr(models.builder.exu, "SystemContainer", no_work)
+    monkeypatch.setattr(builder.exu, "SystemContainer", no_work)
     v = _unchecked(EcIc=1e20)
     call = {"reduced.build": lambda: reduced.build(v), "models.build_linear": lambda: models.build_linear(v),
             "models.simulate": lambda: models.simulate(v, models.HarmonicProfile(0.001, 20.0), speed_kmh=100.0,
@@ -197,11 +197,12 @@ def test_the_full_models_axial_stiffness_has_a_range_too():
 
 
 def test_messages_print_plain_numbers():
-    """regional.toml's EI follows from a frequency (a NumPy computation): the message shows a number."""
+    """A NumPy number (regional.toml's EI follows from a frequency; a script's np.float64) is shown
+    as a number, never as np.float64(...)."""
     v = load_vehicle(VEHICLES / "regional.toml")[0]
     with pytest.raises(ValueError) as e:
-        replace(v, carriage=replace(v.carriage, czc=1e300))
-    assert "np." not in str(e.value) and str(e.value).startswith("czc = 1e+300 N s/m must be in ")
+        replace(v, carriage=replace(v.carriage, EcIc=np.float64(1e20)))
+    assert "np." not in str(e.value) and str(e.value).startswith("EcIc = 1e+20 N m² must be in [")
 
 
 # --- the design space is accepted ----------------------------------------------------------------
@@ -237,15 +238,16 @@ NAMES = tuple(f"{k} = " for k in KEYS + BAR_KEYS + ("Jc", "lc", "lc1", "lc2", "a
                                                   "fastening vertical stiffness kz", "fastening stiffness ratio K"))
 GEOMETRY = ("bar supports", "bar length l", "secondary suspensions", "bogie wheelbase")
 mild = st.floats(-0.3, 0.3).map(lambda e: 10.0**e)
-extreme = st.one_of(st.floats(-4.0, 4.0), st.floats(-300.0, 300.0)).map(lambda e: 10.0**e)
+extreme = st.one_of(st.floats(-4.0, 4.0), st.floats(-300.0, 300.0), st.sampled_from([-300.0, -30.0, 30.0, 300.0])
+                    ).map(lambda e: 10.0**e)
 
 
 @st.composite
 def vehicles(draw):
-    """Factors on the paper's keys: every key within ×2, up to two of them by up to 1e±4 (or
+    """Factors on the paper's keys: every key within ×2, one or two of them by up to 1e±4 (or
     1e±300); a fastening (kz 1e5–1e13 N/m, or extreme) and any bar length: some of these vehicles
     are accepted, some refused."""
-    wild = draw(st.lists(st.sampled_from(KEYS + BAR_KEYS + ("kz", "K")), max_size=2, unique=True))
+    wild = draw(st.lists(st.sampled_from(KEYS + BAR_KEYS + ("kz", "K")), min_size=1, max_size=2, unique=True))
     f = {k: draw(extreme if k in wild else mild) for k in KEYS + BAR_KEYS + ("kz", "K")}
     K = math.inf if draw(st.booleans()) and "K" not in wild else 5.0 * f["K"]
     return ({k: f[k] for k in KEYS}, {k: f[k] for k in BAR_KEYS}, 1e9 * f["kz"], K, draw(st.floats(0.1, 18.99)))
@@ -260,29 +262,26 @@ def _make(carriage, bars, kz, K, l, variant):
 def _finite(model) -> None:
     f = undamped_modes(model, below_hz=30).frequency_hz
     assert f.size and np.all(np.isfinite(f))
-    N = spectral_ride(model, speeds_kmh=[100.0], grid="fast").comfort_index
+    try:
+        N = spectral_ride(model, speeds_kmh=[100.0], grid="fast").comfort_index
+    except ValueError as e:  # physics, not round-off: the bars' axial modes have no damping, and a
+        # nearly free longitudinal fastening (K ~ 1e-4) brings one into the band; refused by name
+        assert "has an undamped or unstable mode" in str(e), e
+        return
     assert np.all(np.isfinite(N)) and np.all(N > 0)
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(vehicles(), st.sampled_from(["none", "spring", "abb"]))
 def test_an_accepted_vehicle_computes_and_a_refused_one_names_a_key(parts, variant):
+    """Both models of an accepted vehicle give finite modes and a finite comfort index (the full
+    model is where the values refused used to break); a refused one names its key."""
     try:
         v = _make(*parts, variant)
     except ValueError as e:
         assert str(e).startswith(NAMES + GEOMETRY), e  # a key (its range) or the geometry rule it breaks
         return
     _finite(reduced.build(v))
-
-
-@pytest.mark.slow
-@settings(max_examples=8, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
-@given(vehicles())
-def test_an_accepted_vehicle_computes_in_the_full_model(parts):
-    try:
-        v = _make(*parts, "abb")
-    except ValueError:
-        return
     _finite(models.build_linear(v))
 
 
@@ -354,9 +353,9 @@ def test_just_inside_the_range_the_full_model_is_resolved_and_beyond_it_not(monk
     inside = replace(BASE, carriage=replace(BASE.carriage, EcIc=0.9 * hi))
     u, d = _round_off(models.build_linear(inside))
     assert max(u, d) <= min(ROUND_OFF_TOLERANCE, resolution(vehicle_numbers(inside)).delta), (u, d)
-    import models.builder
+    import models.builder as builder
 
-    monkeypatch.setattr(models.builder, "check_vehicle", lambda *a, **k: None)  # build what is refused
+    monkeypatch.setattr(builder, "check_vehicle", lambda *a, **k: None)  # build what is refused
     u, d = _round_off(models.build_linear(_unchecked(EcIc=10 * hi)))
     assert d > ROUND_OFF_TOLERANCE, (u, d)
 
