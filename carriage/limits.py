@@ -345,9 +345,22 @@ def spectrum(p: dict, mesh=None, body_axial_stiffness: float = FULL_MODEL_BODY_A
                  max(bend, axial, rods, bogie))]
     if p["bars"] and p["variant"] != "none":
         _bar_terms(g, nr, (w, r), stiff, damp)
+    if p["bars"] and not _bar_sizes_in_range(g):  # every variant computes the bars' own modal values
+        stiff.append(Term(math.inf, "the bars' bending or axial stiffness", ("bar_d", "bar_E", "bar_rho")))
     if not (s > 0 and _geometry_valid(g)):  # a range's search stays where parameters.py accepts
         stiff.append(Term(math.inf, "the geometry (docs/vehicle_file.md)", near or ("lc",)))
     return stiff, damp, low
+
+
+def _bar_sizes_in_range(g) -> bool:
+    """The bars' EI [N m²], EA [N] and free-free bending 1 (β₁/l)⁴ EI/ρ [rad²/s²] within
+    FLOAT_RANGE: every variant of a vehicle with bars computes them (Vehicle.bar_modal)."""
+    V = _value
+    EA = V(lambda: g["bar_E"] * math.pi * g["bar_d"] * g["bar_d"] / 4.0)
+    EI = V(lambda: EA * g["bar_d"] * g["bar_d"] / 16.0)
+    p1 = V(lambda: (_BETA1 / (g["bar_l1"] - g["bar_l2"])) ** 4 * EI / g["bar_rho"])
+    lo, hi = FLOAT_RANGE
+    return all(lo <= x <= hi for x in (EA, EI, p1))
 
 
 def _geometry_valid(g) -> bool:
@@ -606,32 +619,13 @@ def refusal(p: dict, res: Resolution, knob_of) -> NumericRangeError:
     return NumericRangeError(text, k.name, p, reason=why, value=k.value, range=rng, resolution=res)
 
 
-def check_vehicle(vehicle, body_axial_stiffness: float = FULL_MODEL_BODY_AXIAL_STIFFNESS) -> None:
+def check_vehicle(vehicle) -> None:
     """NumericRangeError (a ValueError) unless the models resolve ``vehicle``: δ ≤
     ROUND_OFF_TOLERANCE (:func:`resolution`) on :data:`RANGE_MESH`, and its fastening within
-    :func:`check_fastening` there; ``body_axial_stiffness`` [N]: of a full model being built (the
-    message then names it; docs/model.md §3.13)."""
+    :func:`check_fastening` there (docs/model.md §3.13)."""
     p = vehicle_numbers(vehicle)
     res = resolution(p)
     if not res.delta <= ROUND_OFF_TOLERANCE:
         raise refusal(p, res, lambda f: field_knob(p, f))
     if vehicle.variant.has_bar_dofs:
         check_fastening(vehicle, mesh_inverse_mass(vehicle, *RANGE_MESH))
-    if body_axial_stiffness != FULL_MODEL_BODY_AXIAL_STIFFNESS:
-        ok = lambda a: resolution(p, None, a).delta <= ROUND_OFF_TOLERANCE  # noqa: E731
-        if not ok(body_axial_stiffness):
-            res = resolution(p, None, body_axial_stiffness)
-            hi = _largest(ok, body_axial_stiffness)
-            raise NumericRangeError(
-                f"body_axial_stiffness = {plain(body_axial_stiffness)} N must be in {format_range(0.0, hi, 'N')} for "
-                f"this vehicle: {res.reason()}", "body_axial_stiffness", p, reason=res.reason(),
-                value=body_axial_stiffness, range=(0.0, hi), resolution=res)
-
-
-def _largest(ok, x0: float) -> float:
-    """The largest x <= x0 with ok(x), by bisection in log x (ok is monotone decreasing)."""
-    lo, hi = -300.0, math.log10(x0)
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if ok(10.0**mid) else (lo, mid)
-    return 10.0**lo

@@ -170,7 +170,7 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
     xb = body_nodes(v, body_elements)
     with_bars = v.variant is Variant.ABB
     xr = bar_nodes(v, bar_elements) if with_bars else None
-    check_vehicle(v, body_axial_stiffness)  # its numbers and this axial stiffness within range (carriage/limits.py)
+    check_vehicle(v)  # every number within its range (carriage/limits.py), as Vehicle() checks
     if with_bars:  # the conditioning of the fastening on these meshes, before any Exudyn item
         check_fastening(v, mesh_inverse_mass(v, xb.size - 1, xr.size - 1))
     y_body = Y_BOGIE + c.hb + c.hc

@@ -80,7 +80,7 @@ def test_body_mesh_keeps_every_attachment_point():
     """Short segments (ideal share < 1 element) get one each; the overshoot is taken only
     from segments with elements to spare, for any count from the number of segments up."""
     base = paper_vehicle("abb").like_for_like()
-    for l in (2.0, 5.28, 9.0, 13.2, 17.0, 18.8):
+    for l in (2.0, 5.28, 9.0, 13.2, 17.0, 18.3):
         v = base.with_bar_length(l)
         pts = body_breakpoints(v)
         nseg = pts.size - 1
@@ -93,8 +93,11 @@ def test_body_mesh_keeps_every_attachment_point():
     for l in (19.0, 20.0, 26.0):  # supports at or beyond the secondary suspensions: refused
         with pytest.raises(ValueError, match=r"bar supports .* must lie on the body between the secondary suspensions"):
             base.with_bar_length(l)
-    # the reported case: lc1 − l1 = 0.1 m and l2 − lc2 = 0.1 m, 7 elements on 6 segments
-    m = models.build_linear(base.with_bar_length(18.8), body_elements=7)
+    # the reported case had lc1 − l1 = l2 − lc2 = 0.1 m (l = 18.8 m), now beyond the bar length's numerical
+    # range (docs/model.md §3.13); at 0.35 m (l = 18.3 m): 7 elements on 6 segments
+    with pytest.raises(ValueError, match=r"^bar length l = 18\.8\d* m must be in \["):
+        base.with_bar_length(18.8)
+    m = models.build_linear(base.with_bar_length(18.3), body_elements=7)
     assert m.info["body_elements"] == 7
 
 

@@ -131,7 +131,7 @@ def test_vehicle_check_refuses_a_huge_bar_modulus_in_one_line(tmp_path, E):
     assert r.returncode == 2 and r.stdout == "", (r.returncode, r.stdout, r.stderr)
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in r.stderr, r.stderr
-    assert f"[bars] youngs_modulus = {float(E)!r} Pa must be in (0, " in lines[0], lines[0]
+    assert f"[bars] youngs_modulus = {float(E)!r} Pa must be in [" in lines[0], lines[0]
 
 
 @pytest.mark.parametrize("digits", [400, 5000])
@@ -186,14 +186,6 @@ def test_every_entry_point_refuses_before_any_work(monkeypatch, entry):
                                                       duration_s=0.01)}[entry]
     with pytest.raises(NumericRangeError, match=r"^EcIc = 1e\+20 N m² must be in \["):
         call()
-
-
-def test_the_full_models_axial_stiffness_has_a_range_too():
-    """models.build_linear's body_axial_stiffness (default 1e13 N, kept) enters the body's axial
-    elements, 170 EA/(ρ s²): 1e20 N is refused naming the option, before any Exudyn item."""
-    with pytest.raises(ValueError, match=r"^body_axial_stiffness = 1e\+20 N must be in \(0, ") as e:
-        models.build_linear(BASE, body_axial_stiffness=1e20)
-    assert 1e13 < _bounds(str(e.value))[1] < 1e20
 
 
 def test_messages_print_plain_numbers():

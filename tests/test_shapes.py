@@ -6,8 +6,10 @@ one-mode reduced model, smooth, has not)."""
 
 from __future__ import annotations
 
+from contextlib import ExitStack
 from dataclasses import replace
 from functools import lru_cache
+from unittest import mock
 
 import numpy as np
 import pytest
@@ -34,11 +36,23 @@ def _Y(bl: float, L: float, x, order: int):
     return (s + sh + D * (c + ch), b * (c + ch + D * (sh - s)), b * b * (sh - s + D * (ch - c)))[order]
 
 
+def _unranged():
+    """The free body's rigid modes (~5e-5 Hz on 1e-3 N/m springs) are beyond what the
+    eigen-solutions resolve against its stiff elements, so it is outside the numerical ranges
+    (docs/model.md §3.13) and every constructor refuses it; its bending modes, all these tests
+    use, are resolved. Within this context the ranges' check is skipped."""
+    stack = ExitStack()
+    for module in ("carriage.parameters", "reduced.assembly", "models.builder"):
+        stack.enter_context(mock.patch(f"{module}.check_vehicle", lambda *a, **k: None))
+    return stack
+
+
 def _free_body():
     """Without ABBs, secondary suspension 1e-3 N/m (and N s/m): the body is a free-free beam
     (the springs move body bending 1 by ~1e-11, ten orders below the tolerances)."""
     v = paper_vehicle("none").like_for_like()
-    return replace(v, carriage=replace(v.carriage, kzc=1e-3, kxc=1e-3, czc=1e-3, cxc=1e-3))
+    with _unranged():
+        return replace(v, carriage=replace(v.carriage, kzc=1e-3, kxc=1e-3, czc=1e-3, cxc=1e-3))
 
 
 # Max relative error of displacement, slope, curvature against Y (per mode), ~2.5× the
@@ -56,8 +70,9 @@ FREE_TOL = {
 @lru_cache(maxsize=None)
 def _free_model(kind: str):
     v = _free_body()
-    return {"full": lambda: models.build_linear(v), "fe": lambda: reduced.build(v, basis="fe"),
-            "modal": lambda: reduced.build(v, 3, 1), "enriched": lambda: reduced.build(v, basis="enriched")}[kind]()
+    with _unranged():
+        return {"full": lambda: models.build_linear(v), "fe": lambda: reduced.build(v, basis="fe"),
+                "modal": lambda: reduced.build(v, 3, 1), "enriched": lambda: reduced.build(v, basis="enriched")}[kind]()
 
 
 @pytest.mark.parametrize("kind", list(FREE_TOL))
