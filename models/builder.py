@@ -166,11 +166,11 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
         raise ValueError(f"vehicle = {vehicle!r} must be a carriage.parameters.Vehicle")
     positive("body_axial_stiffness", body_axial_stiffness, "N")
     check_elements(body_elements, bar_elements)
+    check_vehicle(vehicle)  # every number within its range (carriage/limits.py), as Vehicle() checks
     v, c, b = vehicle, vehicle.carriage, vehicle.bars
     xb = body_nodes(v, body_elements)
     with_bars = v.variant is Variant.ABB
     xr = bar_nodes(v, bar_elements) if with_bars else None
-    check_vehicle(v)  # every number within its range (carriage/limits.py), as Vehicle() checks
     if with_bars:  # the conditioning of the fastening on these meshes, before any Exudyn item
         check_fastening(v, mesh_inverse_mass(v, xb.size - 1, xr.size - 1))
     y_body = Y_BOGIE + c.hb + c.hc
