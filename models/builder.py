@@ -43,7 +43,7 @@ import numpy as np
 import exudyn as exu
 import exudyn.itemInterface as ei
 
-from carriage.limits import MAX_BAR_ELEMENTS, MAX_BODY_ELEMENTS, check_fastening, mesh_inverse_mass
+from carriage.limits import MAX_BAR_ELEMENTS, MAX_BODY_ELEMENTS, check_fastening, check_vehicle, mesh_inverse_mass
 from carriage.parameters import Variant, Vehicle
 from carriage.validate import positive
 
@@ -166,6 +166,7 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
         raise ValueError(f"vehicle = {vehicle!r} must be a carriage.parameters.Vehicle")
     positive("body_axial_stiffness", body_axial_stiffness, "N")
     check_elements(body_elements, bar_elements)
+    check_vehicle(vehicle)  # every number within its range (carriage/limits.py), as Vehicle() checks
     v, c, b = vehicle, vehicle.carriage, vehicle.bars
     xb = body_nodes(v, body_elements)
     with_bars = v.variant is Variant.ABB
