@@ -26,6 +26,8 @@ def show(value) -> str:
     if isinstance(value, (bool, np.bool_)):
         return repr(bool(value))
     if isinstance(value, numbers.Integral):
+        if abs(int(value)) >= 10**4000:  # str() of an int of more than 4300 digits raises
+            return f"{'-' if value < 0 else ''}(an integer of ~{int(abs(int(value)).bit_length() * 0.30103)} digits)"
         text = str(int(value))
         digits = text.lstrip("-")
         return text if len(digits) <= 20 else f"{text[:len(text) - len(digits)]}{digits[:6]}…({len(digits)} digits)"
@@ -169,14 +171,11 @@ def array(name: str, value, unit: str = "", *, low: float = 0.0, low_inclusive: 
 
 
 def _short(value) -> str:
-    """repr of a value, at most 60 characters (an int of 400 digits: its first digits and length);
+    """repr of a value, at most 60 characters (an int of 400 digits as show() gives it);
     a NumPy scalar as the plain number."""
     if isinstance(value, np.generic) and isinstance(value.item(), (int, float)):
         value = value.item()
     if isinstance(value, int) and not isinstance(value, bool) and abs(value) >= 10**60:
-        if abs(value) >= 10**4000:  # str() of an int of more than 4300 digits raises
-            return f"{'-' if value < 0 else ''}(an integer of ~{int(abs(value).bit_length() * 0.30103)} digits)"
-        t = str(abs(value))
-        return f"{'-' if value < 0 else ''}{t[0]}.{t[1:4]}e+{len(t) - 1} (an integer of {len(t)} digits)"
+        return show(value)
     text = repr(value)
     return text if len(text) <= 60 else text[:57] + "..."

@@ -31,7 +31,7 @@ from carriage.modes import undamped_modes
 from carriage.parameters import Carriage, Vehicle, paper_vehicle
 from carriage.ride import spectral_ride
 from carriage.vehicle_file import PAPER_FILE, VEHICLES, VehicleFileError, load_vehicle, vehicle_from_data
-from reduced.convergence import CASES
+from validation.catalogue import Catalogue
 
 ROOT = Path(__file__).resolve().parents[1]
 BASE = paper_vehicle("abb").like_for_like()  # integrated modal values: a changed EI is not checked by the table
@@ -143,9 +143,9 @@ def test_a_huge_toml_integer_is_refused_without_a_traceback(tmp_path, digits):
     with pytest.raises(VehicleFileError) as e:
         load_vehicle(f)
     msg = str(e.value)
-    assert ("[body] mass = 1.000e+400 (an integer of 401 digits) kg must be a finite number" in msg if digits == 400
+    assert ("[body] mass = 100000…(401 digits) kg must be a finite number" in msg if digits == 400
             else "a number cannot be read" in msg), msg
-    with pytest.raises(ValueError, match=r"^mc = 1\.000e\+400 \(an integer of 401 digits\) kg must be a finite"):
+    with pytest.raises(ValueError, match=r"^mc = 100000…\(401 digits\) kg must be a finite"):
         Carriage(mc=10**400)
 
 
@@ -219,7 +219,11 @@ def test_the_design_space_the_harness_sweeps_is_accepted(source):
     v = load_vehicle(VEHICLES / source)[0]
     worst = max(resolution(vehicle_numbers(w)).delta for w in _design_space(v))  # each one made: accepted
     assert worst <= ROUND_OFF_TOLERANCE
-    for _, case in CASES:  # every case of the paper's studies, as the harness makes them
+    cat = Catalogue.from_files(VEHICLES / source)  # every case of the studies, as the harness makes them
+    for study in ("truncation-ref", "truncation-abb", "attribution", "shapes", "mesh", "enriched", "time"):
+        for case in cat.vehicles(study, quick=False):
+            case.with_fastening()
+    for case in cat.enriched_cases(quick=False):
         case.with_fastening()
 
 
