@@ -20,7 +20,7 @@ from .beam import free_free_roots
 from .limits import (RANGE_MESH, Knob, NumericRangeError, fastening_limits, format_range, mesh_inverse_mass,
                      numeric_range, plain, refusal, vehicle_numbers)
 from .parameters import Bars, Carriage, Fastening, Variant, Vehicle
-from .validate import number
+from .validate import number, read_text
 
 VEHICLES = Path(__file__).resolve().parents[1] / "vehicles"
 """The shipped vehicle files; ``paper.toml`` is the default everywhere."""
@@ -377,13 +377,19 @@ def _bars(path, s, carriage: Carriage) -> Bars:
         raise VehicleFileError(f"{path}: {e}") from None
 
 
+def vehicle_text(path) -> str:
+    """The text of a vehicle file: UTF-8 (a byte-order mark dropped), or UTF-16/UTF-32 with their
+    mark (carriage.validate.read_text); VehicleFileError naming the file otherwise."""
+    try:
+        return read_text(path, f"vehicle file {str(path)!r}")
+    except ValueError as e:
+        raise VehicleFileError(str(e)) from None
+
+
 def load_vehicle(path) -> tuple[Vehicle, dict]:
     """(Vehicle, metadata) of a vehicle file; VehicleFileError (a ValueError) for any problem."""
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as e:
-        raise VehicleFileError(f"vehicle file {str(path)!r} cannot be read: {e.strerror}") from None
+    text = vehicle_text(path)
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
@@ -397,7 +403,7 @@ def key_ranges(path) -> dict[str, tuple[float, str]]:
     """{"[section] key": (value, its numerical range as text)} of every numeric key of a vehicle
     file, each with the other keys at their values (docs/vehicle_file.md, carriage/limits.py)."""
     vehicle = load_vehicle(path)[0]
-    s = _sections(path, tomllib.loads(Path(path).read_text(encoding="utf-8")))
+    s = _sections(path, tomllib.loads(vehicle_text(path)))
     p = vehicle_numbers(vehicle)
     out = {}
     for field, k in _file_knobs(s, p).items():

@@ -90,3 +90,32 @@ def test_the_optimiser_finds_a_known_better_design_in_its_box():
     assert three_d["enriched"].mass_kg <= two_d["enriched"].mass_kg * (1 + 1e-3), \
         (three_d["enriched"].as_dict(), two_d["enriched"].as_dict())
     assert all(e.mass_kg >= three_d["enriched"].mass_kg for e in three_d["scan"] if e.feasible(target))
+
+
+@pytest.mark.parametrize("encoding", ["utf-16", "utf-8-sig", "utf-32"])
+def test_a_vehicle_file_saved_as_unicode_text_is_read(tmp_path, encoding):
+    """A vehicle file saved by an editor as "Unicode text" (UTF-16/UTF-32 with a byte-order mark)
+    or UTF-8 with a mark failed with a codec message naming no file, or as invalid TOML at line 1;
+    it is the same vehicle as the UTF-8 file."""
+    from carriage.vehicle_file import load_vehicle
+
+    f = tmp_path / "v.toml"
+    f.write_text(PAPER_FILE.read_text(encoding="utf-8"), encoding=encoding)
+    assert load_vehicle(f)[0] == paper_vehicle()
+
+
+def test_a_vehicle_file_in_another_encoding_is_refused_naming_the_file(tmp_path, capsys):
+    """Latin-1 bytes (an 'é' in a comment) and UTF-16 without a mark: the refusal names the file and
+    says to save it as UTF-8, in every command that reads vehicle files."""
+    latin = tmp_path / "latin.toml"
+    latin.write_bytes(b"# \xe9\n" + PAPER_FILE.read_bytes())
+    bare = tmp_path / "bare.toml"
+    bare.write_bytes(PAPER_FILE.read_text(encoding="utf-8").encode("utf-16-le"))
+    for f, why in ((latin, "is not UTF-8: byte 0xe9 on line 1"), (bare, "looks like UTF-16-LE without a byte-order mark")):
+        assert run(vehicle_cli.main, ["check", str(f)]) == 2
+        err = capsys.readouterr().err
+        assert str(f) in err and why in err and "Traceback" not in err, err
+        assert run(run_all.main, ["--quick", "--vehicle", str(f), "--out", str(tmp_path / "o")]) == 2
+        err = capsys.readouterr().err
+        assert str(f) in err and why in err, err
+        assert not (tmp_path / "o").exists()

@@ -16,7 +16,8 @@ import numpy as np
 
 from carriage.parameters import Variant, Vehicle, paper_vehicle
 from carriage.track import OREB176, TabulatedSpectrum, TrackSpectrum, track_spectrum
-from carriage.vehicle_file import PAPER_FILE, load_vehicle
+from carriage.validate import read_text
+from carriage.vehicle_file import PAPER_FILE, load_vehicle, vehicle_text
 
 KZ_VALUES = (1e7, 1e8, 1e9, 1e10)  # fastening vertical stiffness [N/m]
 K_VALUES = (0.5, 1.0, 2.0, 5.0, math.inf)  # kx/k
@@ -79,8 +80,8 @@ class Catalogue:
         path = Path(vehicle_file) if vehicle_file is not None else PAPER_FILE
         v, meta = load_vehicle(path)
         spectrum = track_spectrum(track)
-        track_text = Path(track).read_text(encoding="utf-8") if isinstance(spectrum, TabulatedSpectrum) else ""
-        return cls(v, spectrum, meta["name"], v == paper_vehicle(), str(path), path.read_text(encoding="utf-8"),
+        track_text = read_text(track, f"track file {str(track)!r}") if isinstance(spectrum, TabulatedSpectrum) else ""
+        return cls(v, spectrum, meta["name"], v == paper_vehicle(), str(path), vehicle_text(path),
                    track_text)
 
     @property

@@ -24,6 +24,7 @@ import time
 from pathlib import Path
 
 from carriage.atomic import json_bytes
+from carriage.validate import read_text
 from carriage.cli import add_track_argument, add_vehicle_arguments, track_from_args, vehicle_from_args
 
 from .. import output
@@ -105,10 +106,7 @@ def set_vehicle(args):
     if args.vehicle is None:
         text, source = default_vehicle_text(), "vehicles/paper.toml"
     else:
-        try:
-            text = Path(args.vehicle).read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as e:
-            raise ValueError(f"--vehicle {args.vehicle!r} cannot be read: {getattr(e, 'strerror', None) or e}") from None
+        text = read_text(args.vehicle, f"--vehicle {args.vehicle!r}")
         source = args.vehicle
     try:
         return VehicleBuilder(text, source).vehicle(params)

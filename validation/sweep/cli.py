@@ -100,10 +100,7 @@ def prepare(args):
     if args.vehicle is None:
         vehicle_text, source = default_vehicle_text(), "vehicles/paper.toml"
     else:
-        try:
-            vehicle_text = Path(args.vehicle).read_text(encoding="utf-8")
-        except OSError as e:
-            raise ValueError(f"--vehicle {args.vehicle!r} cannot be read: {e.strerror}") from None
+        vehicle_text = read_text(args.vehicle, f"--vehicle {args.vehicle!r}")
         source = args.vehicle
     import tomllib
 
