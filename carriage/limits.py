@@ -71,10 +71,9 @@ ROUND_OFF_TOLERANCE = 1e-5
 ROUND_OFF_FACTOR = 16.0
 """C of δf/f ≈ ½ C ε λ_max/ω₀² (measured 0.4 … 11)."""
 
-MAX_BODY_ELEMENTS = 300
-"""Full model: body elements. ~4 coordinates per node: 300 + 64 elements make ~1500
-coordinates, whose damped modes (a dense eigen-solution of the 3000-state matrix, 0.3 GB) take
-about a minute on one core; the converged default is 24, the mesh study's finest 96."""
+MAX_BODY_ELEMENTS = 100
+"""Full model: body elements, the finest mesh whose damped modes, FRF and ride values stay within
+ROUND_OFF_TOLERANCE (docs/model.md §3.13); the converged default is 24, the mesh study's finest 96."""
 MAX_BAR_ELEMENTS = 64
 """Full model: bar elements (default 8, mesh study's finest 32); the fastening limits above are
 computed for this finest mesh."""

@@ -356,6 +356,7 @@ def test_sweep_cli_points_files_give_a_page_or_a_message(data, tmp_path_factory,
     page = (out / "sweep.html").read_text(encoding="utf-8")
     doc = json.loads(re.search(r'<script type="application/json" id="sweep-data">(.*?)</script>', page, re.S).group(1))
     value = {"5.280": 5.28, "∞": math.inf, "Infinity": math.inf, "inf": math.inf, "−1": -1.0, "−0.1": -0.1}
+    rows = [r for r in rows if any(r)]  # a row of one empty cell is a blank line, skipped
     distinct = {tuple(value.get(c, None) or float(c) for c in r) for r in rows}  # 5.28 and 5.280: one point
     assert doc["n_points"] == len(distinct)
     assert ("given twice, taken once" in err) == (len(distinct) < len(rows))

@@ -231,6 +231,7 @@ def test_the_design_space_the_harness_sweeps_is_accepted(source):
 KEYS = ("mc", "EcIc", "mb", "Jb", "kzc", "czc", "kzb", "czb", "kxc", "cxc", "hc", "hb", "cmc")
 BAR_KEYS = ("E", "d", "rho", "h")
 NAMES = tuple(f"{k} = " for k in KEYS + BAR_KEYS + ("Jc", "lc", "lc1", "lc2", "ab", "bar length l", "kmc", "mmc", "bar zeta",
+                                                  "mm", "km", "cm",
                                                   "fastening vertical stiffness kz", "fastening stiffness ratio K"))
 GEOMETRY = ("bar supports", "bar length l", "secondary suspensions", "bogie wheelbase")
 mild = st.floats(-0.3, 0.3).map(lambda e: 10.0**e)

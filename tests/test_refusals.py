@@ -101,7 +101,7 @@ def test_library_size_limits():
 def test_full_model_size_limits_before_exudyn():
     import models
 
-    with pytest.raises(ValueError, match=r"body_elements = 1000 must be an integer in \[1, 300\]"):
+    with pytest.raises(ValueError, match=r"body_elements = 1000 must be an integer in \[1, 100\]"):
         models.build_linear(paper_vehicle("abb"), 1000)
     with pytest.raises(ValueError, match=r"bar_elements = 65"):
         models.build_linear(paper_vehicle("abb"), None, 65)
@@ -140,9 +140,10 @@ def _json_stdout(args):
 
 @pytest.mark.slow
 def test_json_outputs_parse_while_exudyn_warns():
-    # 250 body elements: Exudyn warns that the system exceeds 1000 coordinates
-    doc, err = _json_stdout(["-m", "models", "modes", "--body-elements", "250", "--json"])
-    assert doc["modes"] and "WARNING" in err  # the warning went to standard error
+    """Standard output of every --json command is one JSON document, whatever Exudyn prints (its
+    console goes to standard error: test_exudyn_console_output_goes_to_stderr); the finest mesh."""
+    doc, _ = _json_stdout(["-m", "models", "modes", "--body-elements", "100", "--bar-elements", "64", "--json"])
+    assert doc["modes"]
     doc, _ = _json_stdout(["-m", "validation.timedomain", "--speeds", "100", "--record", "5", "--discard", "1",
                            "--step", "1e-3", "--json"])
     assert doc["cases"][0]["speed_kmh"] == 100.0

@@ -90,13 +90,13 @@ def test_beyond_the_limit_is_refused_by_the_vehicle_naming_the_range(kw, name):
 
 @pytest.mark.parametrize("kw", [{"K": 2e4}, {"kz": 1e13}])
 def test_a_finer_mesh_refuses_what_the_vehicle_accepts(kw):
-    """Within the default mesh's limits (the vehicle's), beyond the 300 + 64-element mesh's: refused
+    """Within the default mesh's limits (the vehicle's), beyond the 100 + 64-element mesh's: refused
     by the full model built on that mesh, before any Exudyn item."""
     v = paper_vehicle("abb", **kw).like_for_like()
-    fine = fastening_limits(v, mesh_inverse_mass(v, 300, 64))
+    fine = fastening_limits(v, mesh_inverse_mass(v, 100, 64))
     assert all(kw[k] > fine[k] for k in kw)
     with pytest.raises(ValueError, match="must be in \\(0, "):
-        models.build_linear(v, 300, 64)
+        models.build_linear(v, 100, 64)
 
 
 def test_simulate_refuses_before_any_step():
