@@ -24,7 +24,6 @@ import time
 from pathlib import Path
 
 from carriage.atomic import json_bytes
-from carriage.validate import read_text
 from carriage.cli import add_track_argument, add_vehicle_arguments, track_from_args, vehicle_from_args
 
 from .. import output
@@ -96,18 +95,14 @@ def parse_set(items) -> dict:
 def set_vehicle(args):
     """The vehicle of --set (the sweep's construction: the --vehicle file, or the paper's, with the
     values written in); ValueError naming the option."""
-    from ..sweep.spec import VehicleBuilder, default_vehicle_text, format_point
+    from ..sweep.spec import VehicleBuilder, format_point, vehicle_source
 
     clash = [f"--{k.replace('_', '-')}" for k in SET_EXCLUDES if getattr(args, k) is not None]
     if clash:
         raise ValueError(f"--set builds the design as a sweep point: give it with --set alone, not with {clash[0]} "
                          "(e.g. --set kz=1e9, --set K=inf, --set bar_length=6.88)")
     params = parse_set(args.set)
-    if args.vehicle is None:
-        text, source = default_vehicle_text(), "vehicles/paper.toml"
-    else:
-        text = read_text(args.vehicle, f"--vehicle {args.vehicle!r}")
-        source = args.vehicle
+    text, source = vehicle_source(args.vehicle)
     try:
         return VehicleBuilder(text, source).vehicle(params)
     except ValueError as e:

@@ -31,8 +31,8 @@ from .dask_engine import check_workers, max_workers
 from .dask_probe import probe_scheduler
 from .outcome import failed
 from .point import check_models, evaluate, make_tasks
-from .spec import (VehicleBuilder, SAMPLES, Spec, check_points, code_version, default_vehicle_text, load_points_csv, load_spec,
-                   parse_param)
+from .spec import (VehicleBuilder, SAMPLES, Spec, check_points, code_version, load_points_csv, load_spec,
+                   parse_param, vehicle_source)
 from .store import Store
 from .uses import check_keys
 from .. import output
@@ -97,11 +97,7 @@ def prepare(args):
 
     from carriage.vehicle_file import vehicle_from_data
 
-    if args.vehicle is None:
-        vehicle_text, source = default_vehicle_text(), "vehicles/paper.toml"
-    else:
-        vehicle_text = read_text(args.vehicle, f"--vehicle {args.vehicle!r}")
-        source = args.vehicle
+    vehicle_text, source = vehicle_source(args.vehicle)
     import tomllib
 
     try:

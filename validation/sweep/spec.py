@@ -523,6 +523,14 @@ def default_vehicle_text() -> str:
     return PAPER_FILE.read_text(encoding="utf-8")
 
 
+def vehicle_source(path) -> tuple[str, str]:
+    """(text, source name) of ``--vehicle path`` (None: the paper's file); ValueError naming the
+    option for a file that cannot be read (carriage.validate.read_text)."""
+    if path is None:
+        return default_vehicle_text(), "vehicles/paper.toml"
+    return read_text(path, f"--vehicle {path!r}"), str(path)
+
+
 # --- keys -------------------------------------------------------------------------------------------
 def _canonical(obj) -> str:
     def enc(x):
