@@ -9,9 +9,8 @@ unit as the paper's equations use them (kzc is one side of one bogie's secondary
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, field, replace
 from enum import Enum
-from functools import cached_property
 from typing import Literal
 
 from .beam import FreeFreeModes

@@ -26,7 +26,7 @@ from .frf import CHUNK_BYTES, track_phases, wheelset_response
 from .limits import MAX_SPEED_KMH, MAX_SPEEDS
 from .linear import LinearModel
 from .track import check_band, track_psd_time, track_spectrum
-from .validate import array, integer, number, positive
+from .validate import array, integer, positive
 
 MAX_GRID = 2_000_000  # frequency points of one sweep
 

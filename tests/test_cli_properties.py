@@ -21,7 +21,6 @@ import reduced.cli as rcli
 import validation.ride as vride
 import validation.run_all as ra
 import validation.timedomain as vtd
-from carriage.cli import vehicle_from_args
 
 NUMBERS = st.sampled_from(["1", "0", "-1", "nan", "inf", "-inf", "1e308", "1e-300", "1j", "", "abc", "5",
                            "1e9", "1e12", "1e20", "200", "0.5", "100", "5000", "3", "2.5"])

@@ -4,7 +4,6 @@ writes."""
 
 from __future__ import annotations
 
-import math
 import os
 import subprocess
 import sys

@@ -21,7 +21,6 @@ from carriage.pairing import mac_matrix, observation_rows, pair_modes, unpaired
 from validation.studies.common import peak, richardson
 from validation.studies.support_rotation import bending_slope_at_supports
 from validation.studies.truncation import frf_metrics
-from validation.study import Context
 
 
 # --- MAC pairing ---------------------------------------------------------------------------

@@ -3,7 +3,6 @@ complex values, sizes beyond the documented limits (carriage/limits.py), empty o
 malformed thresholds files; --json stays JSON when Exudyn warns."""
 
 import json
-import math
 import subprocess
 import sys
 import warnings

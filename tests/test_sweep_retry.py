@@ -9,7 +9,6 @@ import math
 import models
 import pandas as pd
 import pyarrow.parquet as pq
-import pytest
 
 from validation.sweep import cli, engine, load
 from validation.sweep.store import Store

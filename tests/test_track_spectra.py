@@ -26,7 +26,7 @@ def ore_low(w):
 
 def _csv(tmp_path, w, s, header=True, name="track.csv"):
     p = tmp_path / name
-    rows = ([f"wavenumber_rad_per_m,psd_m2_per_rad_per_m"] if header else []) + [f"{float(a)!r},{float(b)!r}" for a, b in zip(w, s)]
+    rows = (["wavenumber_rad_per_m,psd_m2_per_rad_per_m"] if header else []) + [f"{float(a)!r},{float(b)!r}" for a, b in zip(w, s)]
     p.write_text("# a tabulated spectrum\n" + "\n".join(rows) + "\n", encoding="utf-8")
     return p
 

@@ -180,7 +180,6 @@ def test_every_command_takes_a_vehicle_file(tmp_path, capsys):
     """The CLIs build the file's vehicle (plumbing: their modes are the library's for that
     vehicle); a bad file or an impossible variant is exit code 2 before any work."""
     import reduced
-    from carriage.cli import run
     from carriage.modes import undamped_modes
     from models import cli as mcli
     from reduced import cli as rcli

@@ -12,7 +12,7 @@ from ..checks import at_most, missing
 from ..evaluation import BENDING, FRF_SPEED_KMH, Case, Comparison, ModePair, evaluate, metric_grid
 from ..figures import COLOURS, figure, legend, png
 from ..registry import FULL, PAPER, modal
-from ..study import FIGURE_ONLY, Context, Figure, Table
+from ..study import Context, Figure, Table
 from .common import RICHARDSON_ORDERS, peak, richardson
 
 MODE_COUNTS = (1, 2, 3, 5, 10, 20)  # the sequence of docs/model.md §7.5
