@@ -489,6 +489,27 @@ def busy(seconds: float) -> float:
     return seconds
 
 
+def test_a_local_cluster_beside_another_says_nothing():
+    """With port 8787 taken (another cluster's dashboard, a second sweep), opening the local cluster
+    printed Dask's "Port 8787 is already in use ... Hosting the HTTP server on port N instead"."""
+    import socket
+    import warnings
+
+    held = socket.socket()
+    try:
+        held.bind(("127.0.0.1", 8787))
+        held.listen()
+    except OSError:
+        pass  # already held by something else: the case the test is about
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            cluster = dask_engine.local_cluster(1)
+        dask_engine.close_cluster(None, cluster, interrupted=False)
+    finally:
+        held.close()
+
+
 @pytest.mark.slow
 def test_interrupted_close_kills_the_local_workers_at_once():
     """After Ctrl-C the local cluster is closed within INTERRUPT_CLOSE_S, its worker processes

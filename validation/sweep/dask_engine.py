@@ -219,8 +219,10 @@ def local_cluster(n: int):
     resource_tracker.ensure_running()
     try:
         with dask.config.set({"distributed.nanny.pre-spawn-environ": {**environ, **BLAS_ENV}, **QUIET_CONFIG}):
+            # no dashboard; the scheduler's own HTTP server (health, metrics) on a free port, not
+            # on 8787, which another cluster may hold (Dask then warns and takes another)
             cluster = LocalCluster(n_workers=0, threads_per_worker=1, processes=True, dashboard_address=None,
-                                   silence_logs=logging.ERROR)
+                                   scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}, silence_logs=logging.ERROR)
             try:
                 cluster.sync(_block_sigint)
                 cluster.scale(n)
