@@ -155,134 +155,115 @@ def build_free_body(vehicle: Vehicle, body_elements=None, *, body_axial_stiffnes
     return SC, mbs, xb, nodes
 
 
-def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gravity: bool = False,
-                 body_axial_stiffness: float = BODY_AXIAL_STIFFNESS) -> FullSystem:
-    """Build and assemble the Exudyn system of ``vehicle`` (reference state = undeformed).
+class _Assembly:
+    """The Exudyn system being built and the helpers that add its items (one build's state)."""
 
-    With ``gravity`` the weight of every part is applied as a load; the reference state is
-    then not in equilibrium (see :func:`models.linearise.static_equilibrium`).
-    """
-    if not isinstance(vehicle, Vehicle):
-        raise ValueError(f"vehicle = {vehicle!r} must be a carriage.parameters.Vehicle")
-    positive("body_axial_stiffness", body_axial_stiffness, "N")
-    check_elements(body_elements, bar_elements)
-    check_vehicle(vehicle)  # every number within its range (carriage/limits.py), as Vehicle() checks
-    v, c, b = vehicle, vehicle.carriage, vehicle.bars
-    xb = body_nodes(v, body_elements)
-    with_bars = v.variant is Variant.ABB
-    xr = bar_nodes(v, bar_elements) if with_bars else None
-    if with_bars:  # the conditioning of the fastening on these meshes, before any Exudyn item
-        check_fastening(v, mesh_inverse_mass(v, xb.size - 1, xr.size - 1))
-    y_body = Y_BOGIE + c.hb + c.hc
-    y_bar = None if b is None else y_body - b.h
-    g = [0.0, -GRAVITY, 0.0]
+    def __init__(self, mbs, gravity: bool):
+        self.mbs, self.gravity = mbs, gravity
+        ground = mbs.AddNode(ei.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
+        self.m_ground = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+        self.xb = self.body_e = None
 
-    SC = exu.SystemContainer()
-    mbs = SC.AddSystem()
+    def hold(self, node, coordinate, offset=0.0):
+        """CoordinateConstraint of a node's coordinate to the ground (= offset)."""
+        m = self.mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
+        return self.mbs.AddObject(ei.CoordinateConstraint(markerNumbers=[self.m_ground, m], offset=offset))
 
-    ground = mbs.AddNode(ei.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
-    m_ground = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
+    def weight(self, body):
+        if self.gravity:
+            mm = self.mbs.AddMarker(ei.MarkerBodyMass(bodyNumber=body))
+            self.mbs.AddLoad(ei.LoadMassProportional(markerNumber=mm, loadVector=[0.0, -GRAVITY, 0.0]))
 
-    def hold(node, coordinate, offset=0.0):
-        m = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
-        return mbs.AddObject(ei.CoordinateConstraint(markerNumbers=[m_ground, m], offset=offset))
-
-    def weight(body):
-        if gravity:
-            mm = mbs.AddMarker(ei.MarkerBodyMass(bodyNumber=body))
-            mbs.AddLoad(ei.LoadMassProportional(markerNumber=mm, loadVector=g))
-
-    def beam(x0, y, xn, rho, EI, EA, eta):
-        nodes, elems = add_beam(mbs, x0, y, xn, rho, EI, EA, eta)
+    def beam(self, x0, y, xn, rho, EI, EA, eta):
+        nodes, elems = add_beam(self.mbs, x0, y, xn, rho, EI, EA, eta)
         for e in elems:
-            weight(e)
+            self.weight(e)
         return nodes, elems
 
-    # --- body and bars -----------------------------------------------------------------
-    eta_body, eta_bar = damping_factors(v)
-    body_n, body_e = beam(0.0, y_body, xb, c.rho_c, c.EcIc, body_axial_stiffness, eta_body)
-
-    def body_point(xc, yoff):
+    def body_point(self, xc, yoff):
         """Marker at xc on the body, yoff above its axis (follows the section rotation)."""
-        i, s = _element_at(xb, xc)
-        return mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=body_e[i], localPosition=[s, yoff, 0.0]))
+        i, s = _element_at(self.xb, xc)
+        return self.mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=self.body_e[i], localPosition=[s, yoff, 0.0]))
 
-    def body_section(xc):
-        i, s = _element_at(xb, xc)
-        return mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=body_e[i], localPosition=[s, 0.0, 0.0]))
+    def body_section(self, xc):
+        i, s = _element_at(self.xb, xc)
+        return self.mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=self.body_e[i], localPosition=[s, 0.0, 0.0]))
 
+    @staticmethod
     def node_at(xn, nodes, x):
         k = int(np.argmin(np.abs(xn - x)))
         if abs(xn[k] - x) > 1e-9 * max(1.0, abs(x)):
             raise AssertionError(f"no mesh node at {x} m")  # mesh construction guarantees one
         return nodes[k]
 
-    bar_n, bar_e = [], []
-    if with_bars:
-        bar_n, bar_e = beam(b.l2, y_bar, xr, 2 * b.rho, 2 * b.EI, 2 * b.EA, eta_bar)
-
-    def spring(m0, m1, p0, p1, k, cdamp=(0.0, 0.0, 0.0)):
+    def spring(self, m0, m1, p0, p1, k, cdamp=(0.0, 0.0, 0.0)):
         """Cartesian spring-damper from marker m0 (at p0) to m1 (at p1), stress-free there."""
         off = [p1[0] - p0[0], p1[1] - p0[1], 0.0]
-        return mbs.AddObject(ei.ObjectConnectorCartesianSpringDamper(
+        return self.mbs.AddObject(ei.ObjectConnectorCartesianSpringDamper(
             markerNumbers=[m0, m1], stiffness=list(k), damping=list(cdamp), offset=off))
 
-    # --- bogies, secondary and primary suspensions, wheelsets --------------------------
+
+def _add_running_gear(a: _Assembly, c, y_body, body_n):
+    """Bogies, secondary and primary suspensions, wheelsets: (bogie nodes, wheelset nodes,
+    wheelset constraints, held (node, coordinate) items)."""
+    mbs, xb = a.mbs, a.xb
     bogie_nodes, wheelset_nodes, ws_constraints = [], [], []
-    held_items = []  # (node, coordinate) held at zero displacement
-    held_items.append((node_at(xb, body_n, 0.5 * c.lc), 0))
+    held_items = [(a.node_at(xb, body_n, 0.5 * c.lc), 0)]  # (node, coordinate) held at zero
     for i, xs in enumerate((c.lc1, c.lc2)):
         nb = mbs.AddNode(ei.NodeRigidBody2D(referenceCoordinates=[xs, Y_BOGIE, 0.0]))
         ob = mbs.AddObject(ei.ObjectRigidBody2D(nodeNumber=nb, mass=c.mb, inertia=c.Jb))
-        weight(ob)
+        a.weight(ob)
         bogie_nodes.append(nb)
         held_items.append((nb, 0))
         # secondary vertical: body axis above the bogie centre
-        m_body = mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=node_at(xb, body_n, xs)))
+        m_body = mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=a.node_at(xb, body_n, xs)))
         m_bog = mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=ob, localPosition=[0.0, 0.0, 0.0]))
-        spring(m_body, m_bog, (xs, y_body), (xs, Y_BOGIE), (0.0, 2 * c.kzc, 0.0), (0.0, 2 * c.czc, 0.0))
+        a.spring(m_body, m_bog, (xs, y_body), (xs, Y_BOGIE), (0.0, 2 * c.kzc, 0.0), (0.0, 2 * c.czc, 0.0))
         # traction rod: hc below the body axis to hb above the bogie centre
-        m_rod_c = body_point(xs, -c.hc)
+        m_rod_c = a.body_point(xs, -c.hc)
         m_rod_b = mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=ob, localPosition=[0.0, c.hb, 0.0]))
-        spring(m_rod_c, m_rod_b, (xs, y_body - c.hc), (xs, Y_BOGIE + c.hb),
-               (2 * c.kxc, 0.0, 0.0), (2 * c.cxc, 0.0, 0.0))
+        a.spring(m_rod_c, m_rod_b, (xs, y_body - c.hc), (xs, Y_BOGIE + c.hb),
+                 (2 * c.kxc, 0.0, 0.0), (2 * c.cxc, 0.0, 0.0))
         # primary: bogie at +ab (front axle) and −ab, to the wheelsets below
         for arm in (c.ab, -c.ab):
             nw = mbs.AddNode(ei.NodePoint2D(referenceCoordinates=[xs + arm, 0.0]))
-            ow = mbs.AddObject(ei.ObjectMassPoint2D(nodeNumber=nw, mass=WHEELSET_MASS))
+            mbs.AddObject(ei.ObjectMassPoint2D(nodeNumber=nw, mass=WHEELSET_MASS))
             wheelset_nodes.append(nw)
             m_p = mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=ob, localPosition=[arm, 0.0, 0.0]))
             m_w = mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=nw))
-            spring(m_p, m_w, (xs + arm, Y_BOGIE), (xs + arm, 0.0), (0.0, 2 * c.kzb, 0.0), (0.0, 2 * c.czb, 0.0))
+            a.spring(m_p, m_w, (xs + arm, Y_BOGIE), (xs + arm, 0.0), (0.0, 2 * c.kzb, 0.0), (0.0, 2 * c.czb, 0.0))
             held_items.append((nw, 0))
-            ws_constraints.append(hold(nw, 1))
+            ws_constraints.append(a.hold(nw, 1))
+    return bogie_nodes, wheelset_nodes, ws_constraints, held_items
 
-    # --- bars / ABB spring ---------------------------------------------------------------
-    kinf_pairs = []  # (body node, bar node) tied longitudinally for K = ∞
+
+def _add_underframe(a: _Assembly, v: Vehicle, xr, y_bar, body_n, bar_n, bar_e):
+    """The ABBs–spring or the bars' fastenings; returns the K = ∞ (body node, bar node) pairs."""
+    mbs, b, kinf_pairs = a.mbs, v.bars, []
     if v.variant is Variant.SPRING:
         # a distance spring along the line between the supports' lower ends (as the bars
         # act): under a preload it stays an internal force pair in rigid pitch, which a
         # global-x Cartesian spring would not be
-        m2 = body_point(b.l2, -b.h)
-        m1 = body_point(b.l1, -b.h)
+        m2 = a.body_point(b.l2, -b.h)
+        m1 = a.body_point(b.l1, -b.h)
         mbs.AddObject(ei.ObjectConnectorSpringDamper(
             markerNumbers=[m2, m1], referenceLength=b.l1 - b.l2, stiffness=2 * b.k, damping=0.0))
-    elif with_bars:
+    elif v.variant is Variant.ABB:
         rigid_x = math.isinf(v.fastening.K)
         kx = 0.0 if rigid_x else 2 * v.kx
         for xs, bar_node, bar_elem, sloc in (  # front end (x = l) at l1, rear end (x = 0) at l2
             (b.l1, bar_n[-1], bar_e[-1], float(xr[-1] - xr[-2])),
             (b.l2, bar_n[0], bar_e[0], 0.0),
         ):
-            m_sup = body_point(xs, -b.h)
+            m_sup = a.body_point(xs, -b.h)
             m_end = mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=bar_node))
-            spring(m_sup, m_end, (xs, y_bar), (xs, y_bar), (kx, 2 * v.kz, 0.0))
-            m_sec = body_section(xs)
+            a.spring(m_sup, m_end, (xs, y_bar), (xs, y_bar), (kx, 2 * v.kz, 0.0))
+            m_sec = a.body_section(xs)
             m_bsec = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=bar_elem, localPosition=[sloc, 0.0, 0.0]))
             mbs.AddObject(ei.ObjectConnectorTorsionalSpringDamper(
                 markerNumbers=[m_sec, m_bsec], stiffness=2 * v.ktheta, damping=0.0))
             if rigid_x:
-                body_node = node_at(xb, body_n, xs)
+                body_node = a.node_at(a.xb, body_n, xs)
                 mc_ = mbs.AddMarker(ei.MarkerNodeCoordinates(nodeNumber=body_node))
                 mr_ = mbs.AddMarker(ei.MarkerNodeCoordinates(nodeNumber=bar_node))
                 # x_body + h y'_body − x_bar = 0: Exudyn's equation is s0·q0 − s1·q1 = offset
@@ -292,28 +273,63 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
                     markerNumbers=[mc_, mr_], scalingMarker0=[[1.0, 0.0, 0.0, b.h]],
                     scalingMarker1=[[1.0, 0.0, 0.0, 0.0]], offset=[0.0]))
                 kinf_pairs.append((body_node, bar_node))
+    return kinf_pairs
 
+
+def _check_build(vehicle, body_elements, bar_elements, body_axial_stiffness):
+    """build_system's arguments, before any Exudyn item; returns (body mesh, bar mesh or None)."""
+    if not isinstance(vehicle, Vehicle):
+        raise ValueError(f"vehicle = {vehicle!r} must be a carriage.parameters.Vehicle")
+    positive("body_axial_stiffness", body_axial_stiffness, "N")
+    check_elements(body_elements, bar_elements)
+    check_vehicle(vehicle)  # every number within its range (carriage/limits.py), as Vehicle() checks
+    xb = body_nodes(vehicle, body_elements)
+    xr = bar_nodes(vehicle, bar_elements) if vehicle.variant is Variant.ABB else None
+    if xr is not None:  # the conditioning of the fastening on these meshes, before any Exudyn item
+        check_fastening(vehicle, mesh_inverse_mass(vehicle, xb.size - 1, xr.size - 1))
+    return xb, xr
+
+
+def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gravity: bool = False,
+                 body_axial_stiffness: float = BODY_AXIAL_STIFFNESS) -> FullSystem:
+    """Build and assemble the Exudyn system of ``vehicle`` (reference state = undeformed).
+
+    With ``gravity`` the weight of every part is applied as a load; the reference state is
+    then not in equilibrium (see :func:`models.linearise.static_equilibrium`).
+    """
+    xb, xr = _check_build(vehicle, body_elements, bar_elements, body_axial_stiffness)
+    v, c, b = vehicle, vehicle.carriage, vehicle.bars
+    with_bars = xr is not None
+    y_body = Y_BOGIE + c.hb + c.hc
+    y_bar = None if b is None else y_body - b.h
+
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    a = _Assembly(mbs, gravity)
+    eta_body, eta_bar = damping_factors(v)
+    body_n, body_e = a.beam(0.0, y_body, xb, c.rho_c, c.EcIc, body_axial_stiffness, eta_body)
+    a.xb, a.body_e = xb, body_e
+    bar_n, bar_e = a.beam(b.l2, y_bar, xr, 2 * b.rho, 2 * b.EI, 2 * b.EA, eta_bar) if with_bars else ([], [])
+    bogie_nodes, wheelset_nodes, ws_constraints, held_items = _add_running_gear(a, c, y_body, body_n)
+    kinf_pairs = _add_underframe(a, v, xr, y_bar, body_n, bar_n, bar_e)
     for node, coord in held_items:
-        hold(node, coord)
-
+        a.hold(node, coord)
     mbs.Assemble()
 
     def q_of(node, n):
         i0 = mbs.GetNodeODE2Index(node)
         return np.arange(i0, i0 + n)
 
-    body_q = np.array([q_of(n, 4) for n in body_n])
-    bar_q = np.array([q_of(n, 4) for n in bar_n]) if with_bars else None
-    bogie_q = np.array([q_of(n, 3) for n in bogie_nodes])
-    wheelset_q = np.array([q_of(n, 2) for n in wheelset_nodes])
     held = sorted(int(mbs.GetNodeODE2Index(n)) + k for n, k in held_items)
     slaves = {}
     for body_node, bar_node in kinf_pairs:
         ib, ir = mbs.GetNodeODE2Index(body_node), mbs.GetNodeODE2Index(bar_node)
         slaves[int(ir)] = {int(ib): 1.0, int(ib) + 3: float(b.h)}
     return FullSystem(
-        SC=SC, mbs=mbs, vehicle=v, body_x=xb, bar_x=xr, body_q=body_q, bar_q=bar_q,
-        bogie_q=bogie_q, wheelset_q=wheelset_q, held=held, slaves=slaves,
+        SC=SC, mbs=mbs, vehicle=v, body_x=xb, bar_x=xr, body_q=np.array([q_of(n, 4) for n in body_n]),
+        bar_q=np.array([q_of(n, 4) for n in bar_n]) if with_bars else None,
+        bogie_q=np.array([q_of(n, 3) for n in bogie_nodes]),
+        wheelset_q=np.array([q_of(n, 2) for n in wheelset_nodes]), held=held, slaves=slaves,
         wheelset_constraints=ws_constraints, wheelset_nodes=wheelset_nodes, body_elements=body_e, bar_elements=bar_e,
         gravity=gravity,
         info={"body_axial_stiffness": body_axial_stiffness, "y_body": y_body, "eta_body": eta_body,

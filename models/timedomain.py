@@ -124,16 +124,8 @@ def _points(fs: FullSystem):
     return out
 
 
-@quiet_stdout
-def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, step_s: float = DEFAULT_STEP,
-             body_elements=None, bar_elements=None, initial: str = "rest", fade: float = 1.0,
-             progress: bool = False) -> Simulation:
-    """Run the full model over ``duration_s`` [s] at ``speed_kmh`` [km/h] on ``profile``.
-
-    profile: any object with vectorised elevation(ξ) [m] and slope(ξ) [m/m].
-    initial: "rest" (profile faded in over ``fade`` s; fade = 0 is a step input) or
-    "steady-state" (harmonic profiles only; see the module docstring). progress: report to stderr.
-    """
+def _check_simulate(profile, speed_kmh, duration_s, step_s, initial, fade):
+    """simulate's arguments, before any work: (V [m/s], T [s], h [s], fade [s])."""
     V = positive("speed_kmh", speed_kmh, "km/h") / 3.6
     T = positive("duration_s", duration_s, "s")
     h = positive("step_s", step_s, "s")
@@ -150,12 +142,12 @@ def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, 
         raise ValueError("initial = 'steady-state' needs a harmonic profile (amplitude, wavelength, phase)")
     if initial == "rest":
         fade = non_negative("fade", fade, "s")
+    return V, T, h, fade
 
-    fs = build_system(vehicle, body_elements, bar_elements)
-    mbs = fs.mbs
-    lin = linearise(fs) if initial == "steady-state" else None
 
-    nsteps = int(round(T / h))
+def _wheelset_inputs(vehicle, profile, V, h, nsteps, initial, fade):
+    """Step grid t (nsteps+1,) [s], wheelset elevations z (nsteps+1, 4) [m] (faded for
+    initial="rest") and their velocities at t = 0 [m/s]."""
     t = np.arange(nsteps + 1) * h
     offs = axle_offsets(vehicle)
     xi = V * t[:, None] + offs[None, :]
@@ -167,37 +159,45 @@ def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, 
         z = w[:, None] * z
     if not np.all(np.isfinite(z)) or not np.all(np.isfinite(zd0)):
         raise ValueError("profile gave non-finite elevation or slope")
+    return t, z, zd0
 
-    # sensors
+
+def _add_sensors(fs: FullSystem):
+    """Displacement and acceleration sensors at the output points ({(name, "d"|"a"): sensor})
+    and the wheelsets' displacement sensors (what Exudyn imposes, to check against the profile)."""
+    mbs = fs.mbs
     sensors = {}
     for name, elem, s in _points(fs):
         for kind, ovt in (("d", exu.OutputVariableType.Displacement), ("a", exu.OutputVariableType.Acceleration)):
             sensors[(name, kind)] = mbs.AddSensor(ei.SensorBody(
                 bodyNumber=elem, localPosition=[s, 0.0, 0.0], storeInternal=True,
                 writeToFile=False, outputVariableType=ovt))
-
-    # what Exudyn imposes on the wheelsets (y), to check against the profile
     ws_sensors = [mbs.AddSensor(ei.SensorNode(
         nodeNumber=nw, storeInternal=True, writeToFile=False,
         outputVariableType=exu.OutputVariableType.Displacement)) for nw in fs.wheelset_nodes]
+    return sensors, ws_sensors
 
-    mbs.Assemble()  # with the sensors; initial values are set afterwards (Assemble resets them)
 
-    # initial state
-    n = fs.n_ode2
+def _set_initial_state(fs: FullSystem, lin, profile, V, z0, zd0):
+    """Initial ODE2 coordinates and velocities: wheelsets on the profile, the rest at rest
+    (lin None) or on the linear steady state; wheelset constraint offsets z0."""
+    mbs, n = fs.mbs, fs.n_ode2
     q0, v0 = np.zeros(n), np.zeros(n)
-    q0[fs.wheelset_y], v0[fs.wheelset_y] = z[0], zd0
-    if initial == "steady-state":
+    q0[fs.wheelset_y], v0[fs.wheelset_y] = z0, zd0
+    if lin is not None:
         q0_, v0_ = _steady_state_initial(lin, profile, V)
         _, Tm = reduction(fs)
         q0 += Tm @ q0_
         v0 += Tm @ v0_
     for j, oc in enumerate(fs.wheelset_constraints):
-        mbs.SetObjectParameter(oc, "offset", float(z[0, j]))
+        mbs.SetObjectParameter(oc, "offset", float(z0[j]))
     mbs.systemData.SetODE2Coordinates(q0.tolist(), configuration=exu.ConfigurationType.Initial)
     mbs.systemData.SetODE2Coordinates_t(v0.tolist(), configuration=exu.ConfigurationType.Initial)
 
-    wall0 = time.perf_counter()
+
+def _pre_step_offsets(fs: FullSystem, z, h, T, wall0, progress):
+    """The Python pre-step function: the four constraint offsets of step k = t/h from z."""
+    nsteps = z.shape[0] - 1
     state = {"next": wall0 + _PROGRESS_SECONDS}
     constraints = list(fs.wheelset_constraints)
 
@@ -214,8 +214,11 @@ def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, 
                       f"wall {now - wall0:.1f} s", file=sys.stderr, flush=True)
         return True
 
-    mbs.SetPreStepUserFunction(pre_step)
+    return pre_step
 
+
+def _settings(nsteps, h):
+    """Exudyn settings of the run: generalized-α, fixed step h, sensors stored every step."""
     s = exu.SimulationSettings()
     s.solution.file.write = False
     s.timeIntegration.numberOfSteps = nsteps
@@ -231,11 +234,12 @@ def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, 
     # half a step: every step is stored once (a period of exactly h loses a sample to
     # round-off in Exudyn's accumulated time after ~1e5 steps)
     s.solution.sensors.writePeriod = 0.5 * h
-    ok = mbs.SolveDynamic(s, solverType=exu.DynamicSolverType.GeneralizedAlpha)
-    wall = time.perf_counter() - wall0
-    if not ok:
-        raise RuntimeError("time integration failed")
+    return s
 
+
+def _read_sensors(mbs, sensors, ws_sensors, t, h):
+    """(displacement, acceleration, wheelset displacement (nt, 4)) from the stored sensor data,
+    checked to lie on the step grid t."""
     disp, acc = {}, {}
     tt = None
     for (name, kind), sn in sensors.items():
@@ -248,11 +252,40 @@ def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, 
             raise RuntimeError("wheelset sensor times differ from the output sensors'")
     if tt.size != t.size or np.max(np.abs(tt - t)) > 1e-6 * h:
         raise RuntimeError(f"sensor times do not match the step grid ({tt.size} vs {t.size} samples)")
+    return disp, acc, np.column_stack([data[:, 2] for data in ws])
+
+
+@quiet_stdout
+def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, step_s: float = DEFAULT_STEP,
+             body_elements=None, bar_elements=None, initial: str = "rest", fade: float = 1.0,
+             progress: bool = False) -> Simulation:
+    """Run the full model over ``duration_s`` [s] at ``speed_kmh`` [km/h] on ``profile``.
+
+    profile: any object with vectorised elevation(ξ) [m] and slope(ξ) [m/m].
+    initial: "rest" (profile faded in over ``fade`` s; fade = 0 is a step input) or
+    "steady-state" (harmonic profiles only; see the module docstring). progress: report to stderr.
+    """
+    V, T, h, fade = _check_simulate(profile, speed_kmh, duration_s, step_s, initial, fade)
+    fs = build_system(vehicle, body_elements, bar_elements)
+    mbs = fs.mbs
+    lin = linearise(fs) if initial == "steady-state" else None
+    nsteps = int(round(T / h))
+    t, z, zd0 = _wheelset_inputs(vehicle, profile, V, h, nsteps, initial, fade)
+    sensors, ws_sensors = _add_sensors(fs)
+    mbs.Assemble()  # with the sensors; initial values are set afterwards (Assemble resets them)
+    _set_initial_state(fs, lin, profile, V, z[0], zd0)
+
+    wall0 = time.perf_counter()
+    mbs.SetPreStepUserFunction(_pre_step_offsets(fs, z, h, T, wall0, progress))
+    ok = mbs.SolveDynamic(_settings(nsteps, h), solverType=exu.DynamicSolverType.GeneralizedAlpha)
+    wall = time.perf_counter() - wall0
+    if not ok:
+        raise RuntimeError("time integration failed")
+    disp, acc, ws = _read_sensors(mbs, sensors, ws_sensors, t, h)
     if progress:
         print(f"models.simulate: done, {T:.3f} s simulated in {wall:.1f} s wall", file=sys.stderr, flush=True)
     return Simulation(
-        t=t, displacement=disp, acceleration=acc, inputs=z,
-        wheelset_displacement=np.column_stack([data[:, 2] for data in ws]),
+        t=t, displacement=disp, acceleration=acc, inputs=z, wheelset_displacement=ws,
         info={"step": h, "wall_time": wall, "realtime_ratio": T / wall, "initial": initial,
               "fade": fade if initial == "rest" else 0.0, "spectral_radius": SPECTRAL_RADIUS,
               "body_elements": fs.body_x.size - 1,
