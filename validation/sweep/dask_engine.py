@@ -317,8 +317,10 @@ def close_cluster(client, cluster, *, interrupted: bool) -> None:
                 with contextlib.suppress(Exception):
                     client.close(timeout=left())
             if cluster is not None:
+                nannies = list(cluster.workers.values())
                 with contextlib.suppress(Exception):
-                    cluster.sync(_kill_workers, list(cluster.workers.values()), callback_timeout=left())
+                    cluster.sync(_kill_workers, nannies, callback_timeout=left())
+                _kill_processes(nannies)  # those the nannies did not kill in time (a loaded machine)
                 with contextlib.suppress(Exception):
                     cluster.close(timeout=left())
     finally:
@@ -350,6 +352,18 @@ async def _kill_workers(nannies: list) -> None:
     import asyncio
 
     await asyncio.gather(*(n.close(timeout=KILL_GRACE_S) for n in nannies), return_exceptions=True)
+
+
+def _kill_processes(nannies: list) -> None:
+    """SIGKILL the worker processes of closed nannies still alive, before the scheduler closes (a
+    worker that outlives it logs its failed heartbeat with a traceback)."""
+    import signal
+
+    for nanny in nannies:
+        pid = getattr(getattr(nanny, "process", None), "pid", None)
+        if pid:
+            with contextlib.suppress(OSError):
+                os.kill(pid, signal.SIGKILL)
 
 
 def threads(client) -> int:
