@@ -22,6 +22,8 @@ Lengths in m, ρ in kg/m, EI in N m².
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 import scipy.linalg as sla
 
@@ -55,6 +57,24 @@ def static_shape(length: float, kind: str, a: float, x, order: int = 0) -> np.nd
         point = (-(r**2) / 2, -r, -(x > a).astype(float))[order]
     else:
         raise ValueError(f"load kind = {kind!r} must be one of {LOAD_KINDS}")
+    uniform = (x**4 / 24, x**3 / 6, x**2 / 2)[order]
+    linear = (x**5 / 120 - L * x**4 / 48, x**4 / 24 - L * x**3 / 12, x**3 / 6 - L * x**2 / 4)[order]
+    return point + c0 * uniform + c1 * linear
+
+
+def static_shapes(length: float, loads, x, order: int = 0) -> np.ndarray:
+    """:func:`static_shape` of every (kind, a) of ``loads`` at once, (len(x), len(loads))."""
+    L = float(length)
+    x = np.atleast_1d(np.asarray(x, dtype=float))[:, None]
+    for kind, _ in loads:
+        if kind not in LOAD_KINDS:
+            raise ValueError(f"load kind = {kind!r} must be one of {LOAD_KINDS}")
+    force = np.array([kind == "force" for kind, _ in loads])
+    a = np.array([float(p) for _, p in loads])
+    r = np.clip(x - a, 0.0, None)
+    point = np.where(force, (r**3 / 6, r**2 / 2, r)[order], (-(r**2) / 2, -r, -(x > a).astype(float))[order])
+    c0 = np.where(force, -1.0 / L, 0.0)
+    c1 = np.where(force, -12.0 * (a - 0.5 * L) / L**3, -12.0 / L**3)
     uniform = (x**4 / 24, x**3 / 6, x**2 / 2)[order]
     linear = (x**5 / 120 - L * x**4 / 48, x**4 / 24 - L * x**3 / 12, x**3 / 6 - L * x**2 / 4)[order]
     return point + c0 * uniform + c1 * linear
@@ -119,15 +139,24 @@ class RawShapes:
             u = x / L
             cols.append(np.column_stack([(u**2, 2 * u / L, 2 * one / L**2)[order],
                                          (u**3, 3 * u**2 / L, 6 * u / L**2)[order]]))
-        for kind, a in self.loads:  # scaled by 1/L³: O(1) columns
-            cols.append(static_shape(L, kind, a, x, order)[:, None] / L**3)
+        if self.loads:  # scaled by 1/L³: O(1) columns
+            cols.append(static_shapes(L, self.loads, x, order) / L**3)
         return np.hstack(cols)
+
+
+@lru_cache(maxsize=4)
+def gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Points and weights of the n-point Gauss–Legendre rule on [−1, 1] (read-only arrays)."""
+    xg, wg = np.polynomial.legendre.leggauss(n)
+    xg.setflags(write=False)
+    wg.setflags(write=False)
+    return xg, wg
 
 
 def _quadrature(length: float, breaks, per_interval: int = 48):
     """Gauss–Legendre points and weights on [0, l], split at the breakpoints (kinks)."""
     knots = np.unique(np.clip(np.concatenate([[0.0, length], np.asarray(breaks, float)]), 0, length))
-    xg, wg = np.polynomial.legendre.leggauss(per_interval)
+    xg, wg = gauss_legendre(per_interval)
     xs, ws = [], []
     for a, b in zip(knots[:-1], knots[1:]):
         if b - a > 1e-12 * length:

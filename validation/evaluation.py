@@ -29,6 +29,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from carriage import error_estimate as ee
 from carriage.frf import track_phases, wheelset_response
 from carriage.linear import LinearModel
 from carriage.modes import Modes, undamped_modes
@@ -94,7 +95,8 @@ class Case:
     applies its own choices), on ``track``; ride values at ``speeds_kmh`` [km/h] and
     ``ride_points``; FRF errors at ``frf_speeds_kmh`` and ``frf_points``; modes compared below
     ``band_hz`` [Hz]; ``modes_below_hz``: the highest mode each model's table holds (at least
-    PAIR_MARGIN × band); ``grid``: spectral_ride's integration grid; ``name`` for reports."""
+    PAIR_MARGIN × band); ``grid``: spectral_ride's integration grid; ``name`` for reports; ``estimates``: each reduced
+    model's own error estimate too (:class:`Estimate`, without the full model)."""
 
     vehicle: Vehicle
     models: tuple[ModelSpec, ...]
@@ -109,6 +111,7 @@ class Case:
     min_mac: float = field(default_factory=shipped_min_mac)
     grid: str = "default"
     name: str = ""
+    estimates: bool = False
 
     def __post_init__(self):
         object.__setattr__(self, "models", tuple(self.models))
@@ -216,6 +219,26 @@ class Comparison:
 
 
 @dataclass(frozen=True, eq=False)
+class Estimate:
+    """A reduced model's a-posteriori estimate of its errors against the full model, from the
+    estimates' reference model (reduced.estimator, carriage.error_estimate; docs/model.md §2.10):
+    per mode below the band (``modes``), of body bending 1, of the FRF norm (nv, p) at the FRF
+    speeds and points and of the comfort index (ns, p) at the ride speeds and points (NaN at
+    V = 0); relative, positive; None / NaN where the reference has no partner mode."""
+
+    modes: tuple[ee.ModeEstimate, ...]
+    body_bending: float | None
+    frf_error: np.ndarray
+    comfort_error: np.ndarray
+    reference_dof: int
+
+    def as_dict(self) -> dict:
+        return {"modes": [m.as_dict() for m in self.modes], "body_bending_error_estimate": self.body_bending,
+                "frf_error_estimate": self.frf_error.tolist(), "comfort_error_estimate": self.comfort_error.tolist(),
+                "reference_dof": self.reference_dof}
+
+
+@dataclass(frozen=True, eq=False)
 class CaseResult:
     """The answer to a :class:`Case`: a :class:`ModelResult` per model (by name, the reference
     first) and a :class:`Comparison` per compared model (none without a reference); ``failed``:
@@ -226,6 +249,7 @@ class CaseResult:
     results: dict[str, ModelResult]
     comparisons: dict[str, Comparison]
     failed: dict[str, str] = field(default_factory=dict)
+    estimates: dict[str, Estimate] = field(default_factory=dict)
 
     @property
     def reference(self) -> ModelResult | None:
@@ -259,6 +283,8 @@ class CaseResult:
                            body_bending_error=cmp.body_bending_error, frf_error=cmp.frf_error.tolist(),
                            frf_error_acceleration=cmp.frf_error_acceleration.tolist(),
                            comfort_error=cmp.comfort_error.tolist())
+            if name in self.estimates:
+                rec["error_estimate"] = self.estimates[name].as_dict()
             out["models"][name] = rec
         return out
 
@@ -279,7 +305,65 @@ def evaluate(case: Case, models: ModelCache | None = None, failures: tuple[type[
     ref = None if case.reference is None else results.get(case.reference.name)
     comparisons = {} if ref is None else {s.name: compare(case, results[s.name], ref) for s in case.models
                                           if s.name in results}
-    return CaseResult(case, results, comparisons, failed)
+    estimates, refs = {}, {}
+    for spec in (s for s in case.models if case.estimates and s.kind in ESTIMATED and s.name in results):
+        try:
+            estimates[spec.name] = estimate(case, results[spec.name], comparisons.get(spec.name), refs)
+        except failures as e:
+            failed[spec.name] = f"{type(e).__name__} (error estimate): {e}"
+    return CaseResult(case, results, comparisons, failed, estimates)
+
+
+ESTIMATED = ("modal", "enriched")
+"""The kinds of model that carry an error estimate (validation.registry)."""
+
+
+REFERENCE_GRID = "fast"
+"""The estimates' reference takes spectral_ride's fast grid (within 1e-5 of the default one,
+a tenth of the comfort estimate's floor)."""
+
+
+def estimate_reference(case: Case, spec: ModelSpec, refs: dict | None = None) -> ModelResult:
+    """The estimates' reference of ``spec`` (reduced.estimator.reference_model on the spec's
+    vehicle, at least as many modes as the spec): its modes below PAIR_MARGIN × band, ride values
+    and metric-grid FRFs for ``case``; ``refs`` (a dict) shares one per vehicle and size."""
+    from reduced.estimator import reference_model
+
+    opts = dict(spec.options)
+    v = spec.vehicle(case.vehicle)
+    key = (v, int(opts.get("body_modes", spec.modes or 1)), int(opts.get("bar_modes", spec.modes or 1)))
+    refs = {} if refs is None else refs
+    if key not in refs:
+        model = reference_model(*key)
+        modes = undamped_modes(model, below_hz=PAIR_MARGIN * case.band_hz)
+        ride = None
+        if case.speeds_kmh:
+            ride = spectral_ride(model, list(case.ride_points), np.array(case.speeds_kmh), band_hz=RIDE_BAND_HZ,
+                                 track=case.track, standard=STANDARD, method=METHOD, grid=REFERENCE_GRID)
+        frf = metric_frf(model, case.frf_points, case.frf_speeds_kmh) if case.frf_speeds_kmh else None
+        refs[key] = ModelResult(spec, model, modes, None, ride, frf)
+    return refs[key]
+
+
+def estimate(case: Case, r: ModelResult, cmp: Comparison | None = None, refs: dict | None = None) -> Estimate:
+    """The :class:`Estimate` of model ``r`` in ``case``; body bending is the mode compared with
+    the full model when ``cmp`` pairs one (else the model's own mode labelled BENDING); ``refs``:
+    see :func:`estimate_reference`."""
+    ref = estimate_reference(case, r.spec, refs)
+    modes = ee.mode_estimates(r.model, r.modes, ref.model, ref.modes, case.band_hz, case.min_mac)
+    index = None
+    if cmp is not None and cmp.pair(BENDING) is not None:
+        index = cmp.pair(BENDING).index
+    if index is None and BENDING in r.modes.labels:
+        index = r.modes.labels.index(BENDING)
+    bend = next((m for m in modes if m.index == index), None)
+    a = ee.largest_axial(modes) if bend is None or bend.estimate is None else bend.axial
+    nv, npt = len(case.frf_speeds_kmh), len(case.frf_points)
+    frf = ee.frf_estimate(r.frf, ref.frf, a) if r.frf is not None else np.full((nv, npt), np.nan)
+    comfort = np.full((len(case.speeds_kmh), len(case.ride_points)), np.nan)
+    if r.ride is not None:
+        comfort = ee.comfort_estimate(r.ride.comfort_index, ref.ride.comfort_index, a)
+    return Estimate(tuple(modes), None if bend is None else bend.estimate, frf, comfort, ref.model.n)
 
 
 def model_result(case: Case, spec: ModelSpec, model: LinearModel) -> ModelResult:

@@ -20,7 +20,7 @@ import numpy as np
 from carriage import design_rule
 
 from .. import registry
-from ..evaluation import Case, CaseResult, evaluate as evaluate_case
+from ..evaluation import ESTIMATED, Case, CaseResult, evaluate as evaluate_case
 from .spec import build_vehicle, point_key
 
 TIME_MODEL = "full-time"
@@ -39,7 +39,8 @@ _BAR_MODE = re.compile(r"^bars ")
 COLUMNS = {  # name -> unit (after the parameters' own columns)
     "point_key": "", "model": "", "speed_kmh": "km/h", "body_bending_hz": "Hz", "bar_bending_hz": "Hz", "bar_mode_hz": "Hz",
     "rms_acceleration": "m/s2", "comfort_index": "-", "bar_mass_kg": "kg", "body_bending_rel_error": "-",
-    "comfort_rel_error": "-", "frf_norm_rel_error": "-", "seconds": "s", "error": "",
+    "comfort_rel_error": "-", "frf_norm_rel_error": "-", "body_bending_error_estimate": "-",
+    "comfort_error_estimate": "-", "frf_norm_error_estimate": "-", "seconds": "s", "error": "",
 }
 STRING_COLUMNS = ("point_key", "model", "error")
 
@@ -89,14 +90,16 @@ def spectrum(task: Task):
 
 
 def case_of(task: Task, vehicle, track) -> Case:
-    """The case of a point: its linear models against "full" when it is swept; the FRF error at
-    every speed only where a reduced model is compared with the full model."""
+    """The case of a point: its linear models against "full" when it is swept, and each reduced
+    model's error estimate (validation.evaluation.Estimate); the metric-grid FRFs at every speed
+    where a reduced model is swept (its FRF norm error and estimate need them)."""
     specs = [registry.parse(m) for m in task.models if m != TIME_MODEL]
     full = registry.FULL if (registry.FULL in specs or TIME_MODEL in task.models) else None
     compared = tuple(s for s in specs if s != registry.FULL)
-    with_frf = registry.FULL in specs and bool(compared)
+    with_frf = bool(compared)
     return Case(vehicle, compared, reference=full, track=track, speeds_kmh=task.speeds,
-                frf_speeds_kmh=task.speeds if with_frf else (), modes_below_hz=MODES_BELOW_HZ, grid=task.grid)
+                frf_speeds_kmh=task.speeds if with_frf else (), modes_below_hz=MODES_BELOW_HZ, grid=task.grid,
+                estimates=any(s.kind in ESTIMATED for s in compared))
 
 
 def _bar_mode_hz(modes) -> float | None:
@@ -108,10 +111,10 @@ def _none(x):
 
 
 def _linear_rows(r: CaseResult, name: str, speeds) -> list[dict]:
-    """Per speed: the model's values and, compared with the full model, its errors."""
-    if name not in r.results:
+    """Per speed: the model's values, its error estimates and, compared with the full model, its errors."""
+    if name not in r.results or name in r.failed:
         return [{"error": r.failed.get(name) or r.failed.get("full", "not computed")} for _ in speeds]
-    m, c = r.results[name], r.comparisons.get(name)
+    m, c, est = r.results[name], r.comparisons.get(name), r.estimates.get(name)
     out = []
     for i in range(len(speeds)):
         row = {"body_bending_hz": _none(r.body_bending_hz(name)), "bar_mode_hz": _bar_mode_hz(m.modes),
@@ -120,6 +123,10 @@ def _linear_rows(r: CaseResult, name: str, speeds) -> list[dict]:
         if c is not None:
             row.update(body_bending_rel_error=_none(c.body_bending_error), comfort_rel_error=_none(c.comfort_error[i, 0]),
                        frf_norm_rel_error=_none(c.frf_error[i, 0]) if c.frf_error.size else None)
+        if est is not None:
+            row.update(body_bending_error_estimate=_none(est.body_bending),
+                       comfort_error_estimate=_none(est.comfort_error[i, 0]),
+                       frf_norm_error_estimate=_none(est.frf_error[i, 0]) if est.frf_error.size else None)
         out.append(row)
     return out
 
