@@ -58,37 +58,40 @@ def axial_share(reference: LinearModel, shape: np.ndarray) -> float:
 
 @dataclass(frozen=True)
 class ModeEstimate:
-    """A mode of the estimated model (``index`` in its modes, ``hz``, ``label``) and its MAC
-    partner in the reference (``reference_hz``, ``mac``; None: no partner with MAC ≥ MIN_MAC,
-    and then ``estimate`` is None: the reference has no such mode). ``estimate``: relative."""
+    """A mode of the estimated model (``index`` in its modes, ``hz``, ``label``) and its partner in
+    the reference by the MAC assignment (``reference_hz``, ``mac``; ``paired``: MAC ≥ the minimum,
+    the same physical mode). A mode whose shape the reference does not hold (MAC below the
+    minimum) keeps the estimate from its assigned partner: the frequency error of a mode that
+    has mixed with another is at least that large. None: no partner at all."""
 
     index: int
     label: str
     hz: float
     reference_hz: float | None
     mac: float | None
+    paired: bool
     axial: float
     estimate: float | None
 
     def as_dict(self) -> dict:
         return {"label": self.label, "frequency_hz": self.hz, "reference_hz": self.reference_hz,
-                "mac": self.mac, "error_estimate": self.estimate}
+                "mac": self.mac, "paired": self.paired, "error_estimate": self.estimate}
 
 
 def mode_estimates(model: LinearModel, modes: Modes, reference: LinearModel, ref_modes: Modes, below_hz: float,
                    min_mac: float = MIN_MAC) -> list[ModeEstimate]:
-    """A :class:`ModeEstimate` for every mode of ``model`` below ``below_hz`` [Hz], paired by MAC
-    with the reference's modes below PAIR_MARGIN × below_hz (carriage.pairing)."""
+    """A :class:`ModeEstimate` for every mode of ``model`` below ``below_hz`` [Hz], assigned by MAC
+    to the reference's modes below PAIR_MARGIN × below_hz (carriage.pairing)."""
     got = {p.j: p for p in assign_modes(reference, ref_modes, model, modes, below_hz=below_hz, margin=PAIR_MARGIN)}
     out = []
     for j in np.flatnonzero(modes.frequency_hz < below_hz):
         p = got.get(int(j))
         hz = float(modes.frequency_hz[j])
-        if p is None or p.mac < min_mac:
-            out.append(ModeEstimate(int(j), modes.labels[j], hz, None, None if p is None else p.mac, math.nan, None))
+        if p is None:
+            out.append(ModeEstimate(int(j), modes.labels[j], hz, None, None, False, math.nan, None))
             continue
         a = axial_share(reference, ref_modes.shapes[:, p.i])
-        out.append(ModeEstimate(int(j), modes.labels[j], hz, p.freq_a, p.mac, a,
+        out.append(ModeEstimate(int(j), modes.labels[j], hz, p.freq_a, p.mac, p.mac >= min_mac, a,
                                 float(combine(hz / p.freq_a - 1.0, "frequency", a))))
     return out
 

@@ -3,18 +3,24 @@
 modes: a table of frequency [Hz], damping ratio and label, or ``{"modes": [...]}`` JSON.
 frf: the FRF of displacement [m/m] or acceleration [(m/s²)/m] at named points or body
 positions xc [m] to a harmonic track of unit amplitude at speed V, as magnitude and phase
-[deg] per point, printed as a table or written as CSV. Phase convention: e^{+iωt}, relative
-to the track under the body centre xc = lc/2 (axle j sees z̄_j = Z e^{iω s_j/V}).
+[deg] per point, printed as a table, written as CSV or as JSON. Phase convention: e^{+iωt},
+relative to the track under the body centre xc = lc/2 (axle j sees z̄_j = Z e^{iω s_j/V}).
+
+With --json, the modal and enriched bases carry an a-posteriori ``error_estimate`` of their
+error against the full model (relative, positive; docs/model.md §2.10): per mode below
+ESTIMATE_BAND_HZ, and per point of the FRF (‖H − H_full‖₂ / ‖H_full‖₂ over the grid).
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
 
 import numpy as np
 
+from carriage import error_estimate as ee
 from carriage.cli import (add_vehicle_arguments, check_output_file, parse_values, positive_int, print_modes, run,
                           vehicle_from_args)
 from carriage.frf import track_frf
@@ -25,6 +31,11 @@ from carriage.validate import parse_float
 
 from . import build
 from .bases import BASES
+from .estimator import reference_model
+
+ESTIMATE_BAND_HZ = 30.0
+"""Modes are given an error estimate below this frequency [Hz] (the harness's mode band)."""
+ESTIMATED_BASES = ("modal", "enriched")
 
 
 _count = positive_int("number of modes")
@@ -98,6 +109,8 @@ def build_parser() -> argparse.ArgumentParser:
             d.add_argument("--undamped", dest="damped", action="store_false",
                            help="without damping: C and the dampers' track input P set to zero")
             p.add_argument("--csv", metavar="PATH", help="write a CSV file instead of printing a table")
+            p.add_argument("--json", action="store_true",
+                           help="print JSON: frequencies and, per point, magnitude, phase and error_estimate")
     return parser
 
 
@@ -110,15 +123,29 @@ def main(argv=None) -> int:
             resolve_point(p, vehicle.geometry, vehicle.variant.has_bar_dofs, f"variant {vehicle.variant.value!r}")
         if args.csv is not None:  # '' is refused, not ignored
             check_output_file("--csv", args.csv)
+        if args.csv is not None and args.json:
+            raise ValueError("--csv and --json: choose one output")
     model = build(vehicle, args.body_modes, args.bar_modes, basis=args.basis)
+    ref = None
+    if args.json and args.basis in ESTIMATED_BASES:
+        ref = reference_model(vehicle, args.body_modes or 1, args.bar_modes or 1)
     if args.command == "modes":
         modes = damped_modes(model) if args.damped else undamped_modes(model)
+        if args.json:
+            json.dump(modes_json(model, modes, ref), sys.stdout, indent=1)
+            sys.stdout.write("\n")
+            return 0
         # file= at call time: the default of print_modes is the sys.stdout of import time
         print_modes(modes, args.json, args.damped, file=sys.stdout)
         return 0
     if not args.damped:
         model = model.undamped()
+        ref = None if ref is None else ref.undamped()
     H = track_frf(model, args.freq, points, speed_kmh=args.speed, acceleration=args.acceleration)
+    if args.json:
+        json.dump(frf_json(model, H, ref, args), sys.stdout, indent=1)
+        sys.stdout.write("\n")
+        return 0
     if args.csv is not None:
         H.to_csv(args.csv)
         print(f"wrote {H.freq_hz.size} frequencies × {len(points)} points to {args.csv}", file=sys.stderr)
@@ -129,6 +156,49 @@ def main(argv=None) -> int:
         for row in rows:
             print("  ".join(c.rjust(w) for c, w in zip(row, widths)))
     return 0
+
+
+def _mode_estimates(model, modes, ref):
+    """{index: ModeEstimate} of the modes below ESTIMATE_BAND_HZ (empty without a reference)."""
+    if ref is None:
+        return {}
+    ref_modes = undamped_modes(ref, below_hz=ee.PAIR_MARGIN * ESTIMATE_BAND_HZ)
+    return {e.index: e for e in ee.mode_estimates(model, modes, ref, ref_modes, ESTIMATE_BAND_HZ)}
+
+
+def _about(ref) -> dict:
+    if ref is None:
+        return {"error_estimate": None, "note": "no error estimate: only the modal and enriched bases carry one "
+                                                "(fe is the truncation-free reference itself)"}
+    return {"error_estimate": {"reference": ref.name, "relative": True, "band_hz": ESTIMATE_BAND_HZ,
+                               "method": "hierarchical against the estimates' reference (docs/model.md §2.10)"}}
+
+
+def modes_json(model, modes, ref) -> dict:
+    """{"modes": [... with error_estimate and reference_hz], "error_estimate": what it is}."""
+    est = _mode_estimates(model, modes, ref)
+    recs = modes.as_records()
+    for i, r in enumerate(recs):
+        e = est.get(i)
+        r["error_estimate"] = None if e is None else e.estimate
+        r["reference_hz"] = None if e is None else e.reference_hz
+        r["reference_mac"] = None if e is None else e.mac
+    return {"modes": recs, **_about(ref)}
+
+
+def frf_json(model, H, ref, args) -> dict:
+    """Frequencies and per point magnitude, phase [deg] and error_estimate (relative FRF norm)."""
+    est = [None] * len(H.points)
+    if ref is not None:
+        h_ref = track_frf(ref, args.freq, args.point or ["body-centre"], speed_kmh=args.speed,
+                          acceleration=args.acceleration)
+        modes = undamped_modes(model, below_hz=ee.PAIR_MARGIN * ESTIMATE_BAND_HZ)
+        a = ee.largest_axial(_mode_estimates(model, modes, ref).values())
+        est = [None if not math.isfinite(x) else float(x)
+               for x in ee.frf_estimate(H.response, h_ref.response, a)]
+    points = [{"label": p, "magnitude": H.magnitude[:, k].tolist(), "phase_deg": H.phase_deg[:, k].tolist(),
+               "error_estimate": est[k]} for k, p in enumerate(H.points)]
+    return {"speed_kmh": args.speed, "unit": H.unit, "freq_hz": H.freq_hz.tolist(), "points": points, **_about(ref)}
 
 
 def cli(argv=None) -> int:

@@ -49,8 +49,15 @@ def test_modes_json_matches_the_library(damped, capsys):
     argv = ["modes", "--variant", "abb", "--kz", "1e8", "--K", "2", "--body-modes", "2", "--bar-modes", "2", "--json"]
     code, out, _ = run(argv + (["--damped"] if damped else []), capsys)
     assert code == 0
-    records = json.loads(out)["modes"]
-    assert set(records[0]) == {"frequency_hz", "damping_ratio", "label"}
+    doc = json.loads(out)
+    records = doc["modes"]
+    assert set(records[0]) == {"frequency_hz", "damping_ratio", "label", "error_estimate", "reference_hz",
+                               "reference_mac"}
+    assert doc["error_estimate"]["relative"] is True
+    low = [r for r in records if r["frequency_hz"] < 25.0]
+    assert low and all(r["error_estimate"] > 0 for r in low)  # every mode below the band has a partner
+    bending = next(r for r in records if r["label"] == "carriage body bending 1")
+    assert bending["error_estimate"] > 0.05  # two free-free modes: body bending 1 is ~9 % high
     freq = [r["frequency_hz"] for r in records]
     assert freq == sorted(freq)
     m = reduced.build(paper_vehicle("abb", kz=1e8, K=2.0), 2, 2)
@@ -203,3 +210,22 @@ def test_basis_choices_come_from_the_library():
     for name in ("modes", "frf"):
         basis = next(a for a in sub.choices[name]._actions if a.dest == "basis")
         assert tuple(basis.choices) == tuple(reduced.BASES) and basis.default == "modal"
+
+
+def test_frf_json_carries_an_error_estimate_per_point(capsys):
+    """frf --json: per point the magnitude and an error_estimate of the FRF norm, larger for the
+    one-mode model than for the enriched basis (its body bending is 30 % off: the estimate says so)."""
+    argv = ["frf", "--json", "--freq", "0.5:30:0.05", "--point", "body-centre", "--point", "bogie1"]
+    code, out, _ = run(argv, capsys)
+    assert code == 0
+    modal = json.loads(out)
+    code, out, _ = run(argv + ["--basis", "enriched"], capsys)
+    enriched = json.loads(out)
+    for doc in (modal, enriched):
+        assert [p["label"] for p in doc["points"]] == ["body-centre", "bogie1"]
+        assert len(doc["points"][0]["magnitude"]) == len(doc["freq_hz"]) == 591
+    e_modal = [p["error_estimate"] for p in modal["points"]]
+    e_enriched = [p["error_estimate"] for p in enriched["points"]]
+    assert all(m > 0.03 for m in e_modal) and all(0 < e < 0.03 for e in e_enriched)
+    code, out, _ = run(argv + ["--basis", "fe"], capsys)
+    assert code == 0 and json.loads(out)["points"][0]["error_estimate"] is None

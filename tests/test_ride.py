@@ -237,3 +237,23 @@ def test_cli_json(capsys):
     assert out["points"][2]["comfort_index"] == pytest.approx(ref.comfort_index[1, 0], rel=1e-12)
     with pytest.raises(ValueError, match="speeds"):
         main(["--speeds", "100:0:10"])
+
+
+def test_cli_json_comfort_error_estimate(capsys):
+    """validation.ride --json: each speed's comfort_error_estimate (null at 0 km/h) holds against
+    the full model's comfort index at the same speeds (the paper's model here: 1–13 % off)."""
+    import json
+
+    from validation import registry
+    from validation.ride import main
+
+    assert main(["--speeds", "0,100,250", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)["points"]
+    assert out[0]["comfort_error_estimate"] is None
+    v = paper_vehicle()
+    full = spectral_ride(registry.build(registry.FULL, v), "body-centre", [100.0, 250.0])
+    for rec, n_full in zip(out[1:], full.comfort_index[:, 0]):
+        actual = abs(rec["comfort_index"] / n_full - 1)
+        assert actual > 0.01 and actual <= rec["comfort_error_estimate"] <= 3 * actual
+    assert main(["--speeds", "100", "--json", "--model", "full"]) == 0
+    assert "comfort_error_estimate" not in json.loads(capsys.readouterr().out)["points"][0]

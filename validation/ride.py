@@ -7,6 +7,9 @@
 Spectral values (carriage.ride.spectral_ride) of the reduced model (reduced.build, one body
 and one bar mode, paper's table values) or the full model (models.build_linear, like-for-like
 parameters). Speeds in km/h: START:STOP:STEP (STOP must lie on the grid) or a list a,b,c.
+With --json, a reduced model on the modal or enriched basis gives each speed its
+``comfort_error_estimate``: the estimated |N / N_full − 1| without the full model (relative;
+null at 0 km/h; docs/model.md §2.10).
 """
 
 from __future__ import annotations
@@ -24,7 +27,10 @@ from carriage.linear import POINTS
 from carriage.ride import check_speeds, spectral_ride
 from reduced.bases import BASES
 
-from .evaluation import check_track
+from carriage import error_estimate as ee
+from carriage.modes import undamped_modes
+
+from .evaluation import BAND_HZ, ESTIMATED, check_track
 from .registry import FULL, ModelSpec, build
 
 
@@ -87,6 +93,11 @@ def main(argv=None) -> int:
     r = spectral_ride(model, args.point, speeds, band_hz=band, track=track, standard=args.standard)
     recs = r.as_records(0)
     if args.json:
+        spec = model_spec(args)
+        if spec.kind in ESTIMATED:
+            est = comfort_estimates(spec, vehicle, model, r, args.point, speeds, band, track, args.standard)
+            for rec, e in zip(recs, est):
+                rec["comfort_error_estimate"] = None if not np.isfinite(e) else float(e)
         json.dump({"points": recs}, sys.stdout, indent=1)
         sys.stdout.write("\n")
         return 0
@@ -95,6 +106,22 @@ def main(argv=None) -> int:
     for x in recs:
         print(f"{x['speed_kmh']:12.1f}  {x['rms_acceleration']:18.5f}  {x['comfort_index']:15.4f}")
     return 0
+
+
+def comfort_estimates(spec, vehicle, model, ride, point, speeds, band, track, standard) -> np.ndarray:
+    """Per speed, the estimate of |N / N_full − 1| of ``model`` (its ride values ``ride``) from the
+    estimates' reference (reduced.estimator) with the same band, track and Wb (NaN at 0 km/h)."""
+    from reduced.estimator import reference_model
+
+    opts = dict(spec.options)
+    ref = reference_model(spec.vehicle(vehicle), int(opts.get("body_modes", spec.modes or 1)),
+                          int(opts.get("bar_modes", spec.modes or 1)))
+    r_ref = spectral_ride(ref, point, speeds, band_hz=band, track=track, standard=standard)
+    modes = ee.mode_estimates(model, undamped_modes(model, ee.PAIR_MARGIN * BAND_HZ), ref,
+                              undamped_modes(ref, ee.PAIR_MARGIN * BAND_HZ), BAND_HZ)
+    bend = next((m for m in modes if m.label == ee.BENDING and m.estimate is not None), None)
+    a = ee.largest_axial(modes) if bend is None else bend.axial
+    return ee.comfort_estimate(ride.comfort_index[:, 0], r_ref.comfort_index[:, 0], a)
 
 
 if __name__ == "__main__":
