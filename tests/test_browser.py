@@ -129,7 +129,7 @@ def test_report_leads_with_the_answer(report_dir):
         text.index("id='contents'") < text.index("id='findings'") < text.index("id='modes'")
     row = re.search(r"<tr><td>ABBs–spring</td>(.*?)</tr>", text[text.index("class='headline'"):]).group(1)
     cells = re.findall(r"<td>(.*?)</td>", row)
-    assert cells[0] == "14.096 (+36.81 %)" and cells[2] == "10.303"
+    assert cells[0].startswith("14.096 (+36.81 %; estimated 36.8") and cells[2] == "10.303"
     doc = json.loads((report_dir / "results.json").read_text())
     enr = next(r for r in doc["headline"]["table"] if r["variant"] == "ABBs–spring")
     assert cells[1].startswith(f"{enr['body_bending_hz']['enriched']:.3f} (")

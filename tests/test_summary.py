@@ -92,3 +92,18 @@ def test_without_the_headline_study_the_answer_says_so():
     assert h == {}
     text = report_html(results, results_json(results, meta={}, headline=h), summary(results, load_thresholds()))
     assert "The headline table comes from the headline study, not run here." in text
+
+
+def test_headline_cells_give_the_estimate_beside_the_actual_error():
+    """With the reduced models' own estimates in the row, each cell reads
+    "value (actual %; estimated %)"; without them (the rows above) the cell is unchanged."""
+    table = [{"variant": "ABBs–spring", "speeds_kmh": [178.0],
+              "body_bending_hz": {"paper": 14.096, "enriched": 10.31, "full": 10.303},
+              "body_bending_error": {"paper": 0.3681, "enriched": 0.0007},
+              "body_bending_estimate": {"paper": 0.3682, "enriched": 0.0009},
+              "comfort_index": {"paper": [0.3], "enriched": [0.4], "full": [0.4]},
+              "comfort_error": {"paper": [-0.25], "enriched": [0.001]},
+              "comfort_estimate": {"paper": [0.2503], "enriched": [0.0013]}}]
+    _, rows = headline_rows(table)
+    assert rows[0][1:4] == ["14.096 (+36.81 %; estimated 36.82 %)", "10.310 (+0.07 %; estimated 0.09 %)", "10.303"]
+    assert rows[0][4:7] == ["0.300 (-25.00 %; estimated 25.03 %)", "0.400 (+0.10 %; estimated 0.13 %)", "0.400"]

@@ -95,10 +95,14 @@ def _vehicle_html(doc: dict) -> str:
     return "".join(out)
 
 
-def _with_error(x, err, spec=".3f"):
+def _with_error(x, err, spec=".3f", estimate=None):
+    """"x (actual error %)", with "; estimated e %" when the model's own estimate is given."""
     if x is None:
         return None
-    return format(x, spec) + ("" if err is None else f" ({100 * err:+.2f} %)")
+    if err is None:
+        return format(x, spec)
+    est = "" if estimate is None else f"; estimated {100 * estimate:.2f} %"
+    return format(x, spec) + f" ({100 * err:+.2f} %{est})"
 
 
 def headline_rows(table: list[dict]) -> tuple[list[str], list[list]]:
@@ -114,7 +118,8 @@ def headline_rows(table: list[dict]) -> tuple[list[str], list[list]]:
     for r in table:
         row = [r["variant"]]
         for m in names:
-            cell = _with_error(r["body_bending_hz"][m], r["body_bending_error"].get(m))
+            cell = _with_error(r["body_bending_hz"][m], r["body_bending_error"].get(m),
+                               estimate=(r.get("body_bending_estimate") or {}).get(m))
             best = (r.get("body_bending_best") or {}).get(m)
             if cell is None and best and best[1] is not None:
                 cell = f"no MAC partner (best {best[1]:.2f}: {best[0]:.3f} Hz)"
@@ -123,7 +128,9 @@ def headline_rows(table: list[dict]) -> tuple[list[str], list[list]]:
             for m in names:
                 N = r["comfort_index"][m]
                 e = r["comfort_error"].get(m)
-                row.append(None if N is None else _with_error(N[j], None if e is None else e[j]))
+                est = (r.get("comfort_estimate") or {}).get(m)
+                row.append(None if N is None else _with_error(N[j], None if e is None else e[j],
+                                                              estimate=None if est is None else est[j]))
         rows.append(row)
     return cols, rows
 
@@ -178,7 +185,8 @@ def report_html(results: Iterable[Result], doc: dict, summary: list[str]) -> str
                if n in names]
         p.append(f"<p class='note'>Body bending 1 (undamped) and the comfort index N at the body centre "
                  f"({html.escape(str(doc.get('headline', {}).get('track', '')))}, EN 12299 Wb); in brackets the error "
-                 "against the full model; '—': not computed in this run (no MAC partner). "
+                 "against the full model (actual) and, after 'estimated', the reduced model's own estimate of its |error|, "
+                 "made without the full model (docs/model.md §2.10); '—': not computed in this run (no MAC partner). "
                  + (f"Why they differ: {', '.join(why)}; " if why else "") +
                  "one case in depth: <code>python -m validation.compare</code>.</p>")
     else:

@@ -180,14 +180,20 @@ def headline(v, track, min_mac, cache=None) -> dict:
     errors against the full model (the case of the run_all headline), and the FRF errors at the
     paper's speed."""
     r = evaluate(headline_study.case(v, track, min_mac), cache)
-    frf = evaluate(Case(v, (PAPER, ENRICHED), reference=FULL, frf_speeds_kmh=(FRF_SPEED_KMH,), min_mac=min_mac), cache)
+    frf = evaluate(Case(v, (PAPER, ENRICHED), reference=FULL, frf_speeds_kmh=(FRF_SPEED_KMH,), min_mac=min_mac,
+                        estimates=True), cache)
+    reduced_keys = ("paper", "enriched")
     return {"body_bending_hz": {k: r.body_bending_hz(k) for k in MODEL_KEYS},
             "body_bending_error": {k: r.comparisons[k].body_bending_error for k in ("paper", "enriched")},
             "speeds_kmh": list(r.case.speeds_kmh),
             "comfort_index": {k: r.results[k].ride.comfort_index[:, 0].tolist() for k in MODEL_KEYS},
             "comfort_error": {k: r.comparisons[k].comfort_error[:, 0].tolist() for k in ("paper", "enriched")},
             "frf_speed_kmh": FRF_SPEED_KMH,
-            "frf_error": {k: float(frf.comparisons[k].frf_error[0, 0]) for k in ("paper", "enriched")}}
+            "frf_error": {k: float(frf.comparisons[k].frf_error[0, 0]) for k in ("paper", "enriched")},
+            # each reduced model's own estimates of those errors, made without the full model (docs/model.md §2.10)
+            "body_bending_estimate": {k: r.estimates[k].body_bending for k in reduced_keys},
+            "comfort_estimate": {k: r.estimates[k].comfort_error[:, 0].tolist() for k in reduced_keys},
+            "frf_estimate": {k: float(frf.estimates[k].frf_error[0, 0]) for k in reduced_keys}}
 
 
 def _bending_curvature(v, r: CaseResult, bending: dict, body_x) -> dict:

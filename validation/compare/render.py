@@ -265,14 +265,21 @@ def _summary(d) -> list[str]:
     for k in ("paper", "enriched", "full"):
         f = h["body_bending_hz"].get(k)
         err = h["body_bending_error"].get(k) if k != "full" else None
+        est = (h.get("body_bending_estimate") or {}).get(k)
         N = h["comfort_index"][k]
         Ne = h["comfort_error"].get(k, [None] * len(N)) if k != "full" else [None] * len(N)
-        rows.append([f"{SHORT[k]}: {d['models'][k]['name']}", d["models"][k]["dof"], _f(f), _pct(err)] +
-                    [x for n, e in zip(N, Ne) for x in (_f(n, ".3f"), _pct(e, "+.2f"))] +
-                    [_pct(h["frf_error"].get(k), ".2f")])
-    p.append(html_table("", ["model", "DOF", "body bending 1 [Hz]", "vs full [%]"] +
-                        [x for s in h["speeds_kmh"] for x in (f"comfort index N, {s:g} km/h", "vs full [%]")] +
-                        [f"body-centre FRF vs full, relative norm 0.5–30 Hz, {h['frf_speed_kmh']:g} km/h [%]"], rows))
+        Ns = (h.get("comfort_estimate") or {}).get(k) or [None] * len(N)
+        rows.append([f"{SHORT[k]}: {d['models'][k]['name']}", d["models"][k]["dof"], _f(f), _pct(err), _pct(est, ".3f")] +
+                    [x for n, e, s in zip(N, Ne, Ns) for x in (_f(n, ".3f"), _pct(e, "+.2f"), _pct(s, ".2f"))] +
+                    [_pct(h["frf_error"].get(k), ".2f"), _pct((h.get("frf_estimate") or {}).get(k), ".2f")])
+    p.append(html_table("", ["model", "DOF", "body bending 1 [Hz]", "vs full, actual [%]", "estimated [%]"] +
+                        [x for s in h["speeds_kmh"] for x in (f"comfort index N, {s:g} km/h", "vs full, actual [%]",
+                                                               "estimated [%]")] +
+                        [f"body-centre FRF vs full, relative norm 0.5–30 Hz, {h['frf_speed_kmh']:g} km/h, actual [%]",
+                         "estimated [%]"], rows))
+    p.append("<p class='note'>actual: the error against the full model; estimated: the reduced model's own "
+             "estimate of its |error|, made without the full model (a richer reduced reference with the bars' "
+             "longitudinal inertia, plus a floor for what that reference misses; docs/model.md §2.10).</p>")
     att = d["attribution"]["row"]
     if att is not None:
         big = max(att["steps"], key=lambda s: abs(s["delta_hz"]))

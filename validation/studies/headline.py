@@ -1,6 +1,7 @@
 """The answer, first: per variant, body bending 1 and the comfort index at the headline speeds of
 the paper-faithful model, the enriched basis and the full model, with their errors against the
-full model — one case evaluation per variant (validation.evaluation)."""
+full model and each reduced model's own estimate of them (made without the full model) — one
+case evaluation per variant (validation.evaluation)."""
 
 from __future__ import annotations
 
@@ -31,6 +32,8 @@ class HeadlineRow:
     comfort_index: dict
     comfort_error: dict
     body_bending_best: dict = field(default_factory=dict)  # {model: (Hz, MAC)} where unpaired
+    body_bending_estimate: dict = field(default_factory=dict)  # {model: estimated |error|} (docs/model.md §2.10)
+    comfort_estimate: dict = field(default_factory=dict)  # {model: (estimated |error| per speed)}
 
 
 @dataclass(frozen=True)
@@ -43,7 +46,7 @@ def case(v, track, min_mac: float) -> Case:
     """The headline case of a vehicle: the paper-faithful model and the enriched basis against the
     full model, comfort index at the headline speeds (also validation.compare's headline)."""
     return Case(v, (PAPER, ENRICHED), reference=FULL, track=track, speeds_kmh=HEADLINE_SPEEDS_KMH, min_mac=min_mac,
-                name=describe(v))
+                name=describe(v), estimates=True)
 
 
 def row(ctx: Context, v) -> HeadlineRow:
@@ -53,7 +56,9 @@ def row(ctx: Context, v) -> HeadlineRow:
         describe(v), {k: r.results[k].n_dof for k in MODELS}, {k: r.body_bending_hz(k) for k in MODELS},
         {k: r.comparisons[k].body_bending_error for k in MODELS[:2]}, HEADLINE_SPEEDS_KMH, n,
         {k: tuple(float(e) for e in r.comparisons[k].comfort_error[:, 0]) for k in MODELS[:2]},
-        {k: r.comparisons[k].body_bending_best for k in MODELS[:2] if r.comparisons[k].body_bending_hz is None})
+        {k: r.comparisons[k].body_bending_best for k in MODELS[:2] if r.comparisons[k].body_bending_hz is None},
+        {k: r.estimates[k].body_bending for k in MODELS[:2] if k in r.estimates},
+        {k: tuple(float(e) for e in r.estimates[k].comfort_error[:, 0]) for k in MODELS[:2] if k in r.estimates})
 
 
 def compute(ctx: Context) -> HeadlineData:
