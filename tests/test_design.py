@@ -41,18 +41,25 @@ def test_lightest_bars_meet_the_constraints_and_lighter_ones_do_not():
     e = out["enriched"]
     mass, N, ratio = _independent(e.length_m, e.diameter_m)
     assert mass == pytest.approx(e.mass_kg, rel=1e-12)
-    assert N <= target and ratio >= 2.0  # feasible, by the independent evaluation
+    # the margin is the enriched model's error estimate: N / (1 − ε_N) ≤ target, ratio (1 − ε_b) ≥ 2
+    eps_n, eps_b = e.comfort_estimate[0], e.bending_estimate
+    assert 1e-4 < eps_n < 0.01 and 1e-4 < eps_b < 0.01
+    assert N / (1 - eps_n) <= target and ratio * (1 - eps_b) >= 2.0  # feasible, by the independent evaluation
     # optimal to the optimiser's tolerance: every lighter neighbour (±1 % in l and d) is infeasible
+    # with the same margin (the estimate changes by < 1e-5 over the neighbourhood)
     for dl in (-0.01, 0.0, 0.01):
         for dd in (-0.01, 0.0, 0.01):
             l, d = e.length_m * (1 + dl), e.diameter_m * (1 + dd)
             m_, N_, r_ = _independent(l, d)
             if m_ < mass * (1 - 1e-9):
-                assert N_ > target or r_ < 2.0, (l, d, m_, N_, r_)
+                assert N_ / (1 - eps_n) > target * (1 - 1e-4) or r_ * (1 - eps_b) < 2.0, (l, d, m_, N_, r_)
     # the full model's verdict is the full model's own values at the optimum
     f_mass, f_N, f_ratio = _independent(e.length_m, e.diameter_m, full=True)
     assert out["full"].comfort_index[0] == pytest.approx(f_N, rel=1e-9)
     assert out["confirmed"] == (f_N <= target and f_ratio >= 2.0)
+    assert out["confirmed"]  # with the estimate as margin the full model confirms the design
+    lines = design.verdict_text(out, target)
+    assert "confirms the design" in lines[1] and "estimated" in lines[0]
 
 
 def test_bad_input_is_refused_before_any_work(capsys, monkeypatch):

@@ -5,11 +5,15 @@ The bars (solid steel section: the mass follows d², docs/model.md §8.2) are si
 l and diameter d (and, with --kz-bounds, the fastening's kz), minimising the mass of the pair
 2 ρ(d) l subject to (i) the comfort index N at the body centre ≤ the target at every given speed
 and (ii) the design rule "bar bending ≥ 2 × body bending with the bars" (carriage.design_rule).
-Each design is one case evaluation (validation.evaluation) of the enriched reduced model: a
-coarse scan of the box, then scipy.optimize's SLSQP in scaled variables from the lightest
-feasible scan point (with --kz-bounds, from the lightest of each kz of the scan); the answer is
-the lightest feasible design evaluated, scan included. The full model then evaluates it, and the
-command says whether it confirms both constraints, with the enriched model's errors against it.
+Each design is one case evaluation (validation.evaluation) of the enriched reduced model with
+its own error estimate (docs/model.md §2.10), which is the margin: the constraints are met by the
+bounds the estimate gives for the full model, N / (1 − ε_N) ≤ target at every speed and
+bar bending ≥ 2 × body bending / (1 − ε_b) (ε: the estimated relative errors). A coarse scan of
+the box, then scipy.optimize's SLSQP in scaled variables from the lightest feasible scan point
+(with --kz-bounds, from the lightest of each kz of the scan); the answer is the lightest feasible
+design evaluated, scan included. The full model then evaluates it, and the command says whether
+it confirms both constraints, with the enriched model's errors against it beside the estimates
+(and, if it does not confirm, which estimate fell short).
 """
 
 from __future__ import annotations
@@ -41,7 +45,9 @@ AIM = 1e-4  # the optimiser aims this far (relative) inside the constraints
 @dataclass(frozen=True)
 class Evaluation:
     """One design: bar length l [m], diameter d [m], kz [N/m]; mass of the pair [kg]; comfort
-    index at each speed; body bending with the bars and the bar's bending [Hz]."""
+    index at each speed; body bending with the bars and the bar's bending [Hz]; the model's
+    estimated relative errors of its comfort index (per speed) and body bending (zeros: the full
+    model, or no margin)."""
 
     length_m: float
     diameter_m: float
@@ -50,13 +56,27 @@ class Evaluation:
     comfort_index: tuple[float, ...]
     body_bending_hz: float
     bar_bending_hz: float
+    comfort_estimate: tuple[float, ...] = ()
+    bending_estimate: float = 0.0
+
+    @property
+    def comfort_bound(self) -> float:
+        """The largest N the full model can have by the estimate: max over speeds of N / (1 − ε_N)."""
+        eps = self.comfort_estimate or (0.0,) * len(self.comfort_index)
+        return max(n / (1.0 - e) if e < 1.0 else math.inf for n, e in zip(self.comfort_index, eps))
+
+    @property
+    def body_bending_bound(self) -> float:
+        """The highest body bending [Hz] the full model can have by the estimate: f / (1 − ε_b)."""
+        e = self.bending_estimate
+        return self.body_bending_hz / (1.0 - e) if e < 1.0 else math.inf
 
     def comfort_margin(self, target: float) -> float:
-        return target - max(self.comfort_index)
+        return target - self.comfort_bound
 
     @property
     def rule_margin(self) -> float:
-        return design_rule.margin(self.bar_bending_hz, self.body_bending_hz)
+        return design_rule.margin(self.bar_bending_hz, self.body_bending_bound)
 
     def feasible(self, target: float) -> bool:
         return self.comfort_margin(target) >= 0 and self.rule_margin >= 0
@@ -64,7 +84,9 @@ class Evaluation:
     def as_dict(self) -> dict:
         return {"length_m": self.length_m, "diameter_m": self.diameter_m, "kz_N_m": self.kz, "mass_kg": self.mass_kg,
                 "comfort_index": list(self.comfort_index), "body_bending_hz": self.body_bending_hz,
-                "bar_bending_hz": self.bar_bending_hz, "rule_ratio": self.bar_bending_hz / self.body_bending_hz}
+                "bar_bending_hz": self.bar_bending_hz, "rule_ratio": self.bar_bending_hz / self.body_bending_hz,
+                "comfort_error_estimate": list(self.comfort_estimate), "body_bending_error_estimate": self.bending_estimate,
+                "comfort_bound": self.comfort_bound, "body_bending_bound_hz": self.body_bending_bound}
 
 
 def design_vehicle(base: Vehicle, length: float, diameter: float, kz: float | None = None) -> Vehicle:
@@ -76,11 +98,11 @@ def design_vehicle(base: Vehicle, length: float, diameter: float, kz: float | No
 
 
 def design_case(base: Vehicle, length, diameter, kz, speeds_kmh, track=OREB176("low"), full: bool = False) -> Case:
-    """The case of one design: the enriched basis, against the full model with ``full`` (then
-    also the FRF error at the paper's speed)."""
+    """The case of one design: the enriched basis with its error estimate, against the full model
+    with ``full`` (then also the FRF error at the paper's speed)."""
     return Case(design_vehicle(base, length, diameter, kz), (ENRICHED,), reference=FULL if full else None,
                 track=track, speeds_kmh=tuple(float(s) for s in speeds_kmh),
-                frf_speeds_kmh=(FRF_SPEED_KMH,) if full else ())
+                frf_speeds_kmh=(FRF_SPEED_KMH,) if full else (), estimates=True)
 
 
 def evaluation(r: CaseResult, name: str) -> Evaluation:
@@ -90,9 +112,17 @@ def evaluation(r: CaseResult, name: str) -> Evaluation:
     body = r.body_bending_hz(name)
     if body is None:
         raise ValueError(f"design l = {v.bars.l:g} m, d = {v.bars.d:g} m: {name} has no body bending 1")
+    est = r.estimates.get(name)
+    margin = {}
+    if est is not None:
+        if est.body_bending is None:
+            raise ValueError(f"design l = {v.bars.l:g} m, d = {v.bars.d:g} m: {name}'s body bending 1 has no "
+                             "partner in the estimates' reference: no error estimate")
+        margin = {"comfort_estimate": tuple(float(x) for x in est.comfort_error[:, 0]),
+                  "bending_estimate": float(est.body_bending)}
     return Evaluation(float(v.bars.l), float(v.bars.d), float(v.fastening.kz), 2.0 * v.bars.m,
                       tuple(float(x) for x in r.results[name].ride.comfort_index[:, 0]), body,
-                      design_rule.bar_bending_hz(v))
+                      design_rule.bar_bending_hz(v), **margin)
 
 
 def evaluate(base: Vehicle, length, diameter, kz, speeds_kmh, track=OREB176("low"), full: bool = False,
@@ -106,9 +136,11 @@ def confirm(base: Vehicle, e: Evaluation, speeds_kmh, track, kz_bounded: bool) -
     """The full model's evaluation of design ``e`` and the enriched model's errors against it."""
     r = evaluate_case(design_case(base, e.length_m, e.diameter_m, e.kz if kz_bounded else None, speeds_kmh, track,
                                   full=True))
-    c = r.comparisons["enriched"]
+    c, est = r.comparisons["enriched"], r.estimates["enriched"]
     errors = {"body_bending": c.body_bending_error, "comfort_index": c.comfort_error[:, 0].tolist(),
-              "frf_norm": float(c.frf_error[0, 0]), "frf_speed_kmh": FRF_SPEED_KMH}
+              "frf_norm": float(c.frf_error[0, 0]), "frf_speed_kmh": FRF_SPEED_KMH,
+              "body_bending_estimate": est.body_bending, "comfort_index_estimate": est.comfort_error[:, 0].tolist(),
+              "frf_norm_estimate": float(est.frf_error[0, 0])}
     return evaluation(r, "full"), errors
 
 
@@ -233,14 +265,43 @@ def main(argv=None) -> int:
               f"{x.mass_kg:.0f} kg; N = " + ", ".join(f"{n:.4f}" for n in x.comfort_index) + f" at {sp} km/h; "
               f"bar bending {x.bar_bending_hz:.2f} Hz vs body bending {x.body_bending_hz:.3f} Hz "
               f"(ratio {x.bar_bending_hz / x.body_bending_hz:.2f})")
-    err = out["errors"]
-    print("enriched model vs full: body bending " + f"{100 * err['body_bending']:+.2f} %, comfort index "
-          + ", ".join(f"{100 * x:+.2f} %" for x in err["comfort_index"])
-          + f", body-centre FRF {100 * err['frf_norm']:.2f} % ({err['frf_speed_kmh']:g} km/h)")
-    verdict = "confirms" if out["confirmed"] else "does NOT confirm"
-    print(f"the full model {verdict} the design: N ≤ {args.target:g} and bar bending ≥ {design_rule.RATIO:g} × body "
-          f"bending ({out['evaluations']} enriched-model evaluations)")
+    print(margin_text(e, args.target, sp))
+    for line in verdict_text(out, args.target):
+        print(line)
     return 0
+
+
+def margin_text(e: Evaluation, target: float, speeds: str) -> str:
+    """What margin the design used: the enriched model's error estimates, and the bounds they give."""
+    return ("margin: the enriched model's own error estimate (no full model): comfort index "
+            + ", ".join(f"{100 * x:.3f} %" for x in e.comfort_estimate) + f" at {speeds} km/h, body bending "
+            f"{100 * e.bending_estimate:.3f} %; so N_full ≤ {e.comfort_bound:.4f} ≤ {target:g} and body bending "
+            f"≤ {e.body_bending_bound:.3f} Hz ≤ bar bending / {design_rule.RATIO:g}")
+
+
+def verdict_text(out: dict, target: float) -> list[str]:
+    """The errors against the full model beside their estimates, the verdict and, if the full model
+    does not confirm, which estimate fell short."""
+    err, f = out["errors"], out["full"]
+    lines = ["enriched model vs full: body bending " + f"{100 * err['body_bending']:+.3f} % (estimated "
+             f"{100 * err['body_bending_estimate']:.3f} %), comfort index "
+             + ", ".join(f"{100 * x:+.3f} % (estimated {100 * y:.3f} %)"
+                         for x, y in zip(err["comfort_index"], err["comfort_index_estimate"]))
+             + f", body-centre FRF {100 * err['frf_norm']:.2f} % (estimated {100 * err['frf_norm_estimate']:.2f} %; "
+             f"{err['frf_speed_kmh']:g} km/h)"]
+    verdict = "confirms" if out["confirmed"] else "does NOT confirm"
+    lines.append(f"the full model {verdict} the design: N ≤ {target:g} and bar bending ≥ {design_rule.RATIO:g} × "
+                 f"body bending ({out['evaluations']} enriched-model evaluations)")
+    if not out["confirmed"]:
+        short = [f"comfort index at speed {i + 1}: estimated {100 * y:.3f} % < actual {100 * abs(x):.3f} %"
+                 for i, (x, y) in enumerate(zip(err["comfort_index"], err["comfort_index_estimate"])) if abs(x) > y]
+        if err["body_bending"] is not None and abs(err["body_bending"]) > err["body_bending_estimate"]:
+            short.append(f"body bending: estimated {100 * err['body_bending_estimate']:.3f} % < actual "
+                         f"{100 * abs(err['body_bending']):.3f} %")
+        lines.append("why: the estimate fell short of the actual error: " + "; ".join(short) if short else
+                     f"why: the full model's N = {max(f.comfort_index):.4f}, ratio "
+                     f"{f.bar_bending_hz / f.body_bending_hz:.3f}")
+    return lines
 
 
 if __name__ == "__main__":
