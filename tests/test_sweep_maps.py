@@ -100,3 +100,18 @@ def test_contours_take_no_infinite_point():
     t.loc[t.index % 3 == 0, "K"] = 5.0  # K swept, inf and finite: every pair with K drawn
     assert {(m["x"], m["y"]) for m in maps.trust_maps(t)} == {("bar_length", "bar_diameter"), ("bar_length", "K"),
                                                               ("bar_diameter", "K")}
+
+
+def test_trust_maps_of_estimates_without_the_full_model():
+    """A sweep of reduced models only: no actual errors, but each model's own estimate gives its
+    maps (kind "estimate"), contour where the formula puts it (estimate 0.02 (l − 4)/4: 0.5 % at
+    l = 5 m), and the report's figure says it is an estimate."""
+    tab = synthetic()
+    tab = tab[tab["model"] == "enriched"].drop(columns=["body_bending_rel_error", "comfort_rel_error"])
+    tab["comfort_error_estimate"] = 0.02 * (tab["bar_length"] - 4) / 4
+    t = maps.trust_maps(tab)
+    assert [m["kind"] for m in t] == ["estimate"] and t[0]["quantity"] == "comfort index"
+    seg = np.array(t[0]["contours"]["0.005"]).reshape(-1, 2)
+    assert seg.size and np.allclose(seg[:, 0], 5.0, atol=1e-12)
+    html_, figs = report.trust_section(tab)
+    assert "(estimate)" in html_ and len(figs) == 1

@@ -199,19 +199,22 @@ def trust_table(table) -> list[dict]:
 def trust_maps(table, params=None) -> list[dict]:
     """Per reduced model, error column and pair of swept parameters: the |relative error| against
     the full model at each point, worst over the speeds, with the level lines of
-    :data:`LEVELS` (:func:`contour_segments`; the main report's static figures)."""
+    :data:`LEVELS` (:func:`contour_segments`; the main report's static figures); then the same of
+    each estimate column (``kind`` "estimate": the model's own estimate, drawn without the full
+    model)."""
     t = _ok(table)
     params = swept(t) if params is None else list(params)
     out = []
     for model in sorted(m for m in t["model"].unique() if m != "full"):
         tm = t[t["model"] == model]
-        for col in (c for c in ERRORS if c in tm.columns and tm[c].notna().any()):
+        for col in (c for c in [*ERRORS, *estimate_columns(tm)] if c in tm.columns and tm[c].notna().any()):
             worst = tm.assign(_e=tm[col].abs()).groupby("point_key").agg(
                 {"_e": "max", **{p: "first" for p in params}}).dropna()
             e = worst["_e"].to_numpy(float)
             for px, py in itertools.combinations(params, 2):
                 x, y = worst[px].to_numpy(float), worst[py].to_numpy(float)
-                out.append({"model": model, "metric": col, "quantity": ERRORS[col], "x": px, "y": py,
+                out.append({"model": model, "metric": col, "quantity": quantity_name(col),
+                            "kind": "estimate" if col.endswith(ESTIMATE_SUFFIX) else "actual", "x": px, "y": py,
                             "x_values": x.tolist(), "y_values": y.tolist(), "abs_error": e.tolist(),
                             "max_abs_error": float(e.max()),
                             "fraction_within": {f"{lv:g}": float(np.mean(e <= lv)) for lv in LEVELS},

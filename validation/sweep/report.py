@@ -173,14 +173,17 @@ def trust_figure(m: dict) -> bytes:
     bounds = [0.0, *maps.LEVELS, max(1.0, 2 * e.max())]
     sc = ax.scatter(x, y, c=np.clip(e, 0, bounds[-1]), cmap="viridis",
                     norm=BoundaryNorm(bounds, 256), s=25, edgecolor="k", lw=0.3, label="sweep points")
-    fig.colorbar(sc, ax=ax, label=f"|relative error| of the {m['quantity']} [-]")  # colour = |error|
+    estimate = m.get("kind") == "estimate"
+    what = "estimated |relative error|" if estimate else "|relative error|"
+    fig.colorbar(sc, ax=ax, label=f"{what} of the {m['quantity']} [-]")  # colour = |error|
     for lv, colour in zip(maps.LEVELS, ("tab:green", "tab:orange", "tab:red")):
         if m["contours"][f"{lv:g}"]:
             ax.add_collection(LineCollection(m["contours"][f"{lv:g}"], colors=colour, linewidths=1.5,
                                              label=f"{100 * lv:g} % contour"))
     ax.set_xlabel(_label(m["x"]))
     ax.set_ylabel(_label(m["y"]))
-    ax.set_title(f"{m['model']} vs full model: {m['quantity']}, worst over speeds")
+    ax.set_title(f"{m['model']}: its own estimate of the {m['quantity']} error (no full model), worst over speeds"
+                 if estimate else f"{m['model']} vs full model: {m['quantity']}, worst over speeds", fontsize=9)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.18), ncol=4, fontsize="small", frameon=False)
     return png(fig)
 
