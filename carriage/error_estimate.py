@@ -96,6 +96,15 @@ def mode_estimates(model: LinearModel, modes: Modes, reference: LinearModel, ref
     return out
 
 
+def reference_modes(reference: LinearModel, below_hz: float) -> Modes:
+    """The reference's undamped modes below ``below_hz`` [Hz], unlabelled (the pairing takes the
+    estimated model's labels; naming the reference's modes would cost more than the rest of it)."""
+    w2, phi = reference.eigh()
+    freq = np.sqrt(np.clip(w2, 0.0, None)) / (2 * np.pi)
+    k = int(np.searchsorted(freq, below_hz))
+    return Modes(freq[:k], np.zeros(k), phi[:, :k], ("",) * k, (), np.zeros((k, 0)))
+
+
 def largest_axial(estimates) -> float:
     """The largest ``a`` of the paired modes of :func:`mode_estimates` (0 if none)."""
     return max((m.axial for m in estimates if m.estimate is not None), default=0.0)

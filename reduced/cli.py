@@ -162,7 +162,7 @@ def _mode_estimates(model, modes, ref):
     """{index: ModeEstimate} of the modes below ESTIMATE_BAND_HZ (empty without a reference)."""
     if ref is None:
         return {}
-    ref_modes = undamped_modes(ref, below_hz=ee.PAIR_MARGIN * ESTIMATE_BAND_HZ)
+    ref_modes = ee.reference_modes(ref, ee.PAIR_MARGIN * ESTIMATE_BAND_HZ)
     return {e.index: e for e in ee.mode_estimates(model, modes, ref, ref_modes, ESTIMATE_BAND_HZ)}
 
 

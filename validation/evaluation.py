@@ -335,7 +335,7 @@ def estimate_reference(case: Case, spec: ModelSpec, refs: dict | None = None) ->
     refs = {} if refs is None else refs
     if key not in refs:
         model = reference_model(*key)
-        modes = undamped_modes(model, below_hz=PAIR_MARGIN * case.band_hz)
+        modes = ee.reference_modes(model, PAIR_MARGIN * case.band_hz)
         ride = None
         if case.speeds_kmh:
             ride = spectral_ride(model, list(case.ride_points), np.array(case.speeds_kmh), band_hz=RIDE_BAND_HZ,

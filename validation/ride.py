@@ -118,7 +118,7 @@ def comfort_estimates(spec, vehicle, model, ride, point, speeds, band, track, st
                           int(opts.get("bar_modes", spec.modes or 1)))
     r_ref = spectral_ride(ref, point, speeds, band_hz=band, track=track, standard=standard)
     modes = ee.mode_estimates(model, undamped_modes(model, ee.PAIR_MARGIN * BAND_HZ), ref,
-                              undamped_modes(ref, ee.PAIR_MARGIN * BAND_HZ), BAND_HZ)
+                              ee.reference_modes(ref, ee.PAIR_MARGIN * BAND_HZ), BAND_HZ)
     bend = next((m for m in modes if m.label == ee.BENDING and m.estimate is not None), None)
     a = ee.largest_axial(modes) if bend is None else bend.axial
     return ee.comfort_estimate(ride.comfort_index[:, 0], r_ref.comfort_index[:, 0], a)
