@@ -87,8 +87,9 @@ def mode_estimates(model: LinearModel, modes: Modes, reference: LinearModel, ref
     for j in np.flatnonzero(modes.frequency_hz < below_hz):
         p = got.get(int(j))
         hz = float(modes.frequency_hz[j])
-        if p is None:
-            out.append(ModeEstimate(int(j), modes.labels[j], hz, None, None, False, math.nan, None))
+        if p is None or not (p.freq_a > 0 and math.isfinite(p.freq_a)):  # no partner, or a rigid-body one
+            out.append(ModeEstimate(int(j), modes.labels[j], hz, None if p is None else p.freq_a,
+                                    None if p is None else p.mac, False, math.nan, None))
             continue
         a = axial_share(reference, ref_modes.shapes[:, p.i])
         out.append(ModeEstimate(int(j), modes.labels[j], hz, p.freq_a, p.mac, p.mac >= min_mac, a,

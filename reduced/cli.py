@@ -126,13 +126,16 @@ def main(argv=None) -> int:
         if args.csv is not None and args.json:
             raise ValueError("--csv and --json: choose one output")
     model = build(vehicle, args.body_modes, args.bar_modes, basis=args.basis)
-    ref = None
+    ref, why = None, None
     if args.json and args.basis in ESTIMATED_BASES:
-        ref = reference_model(vehicle, args.body_modes or 1, args.bar_modes or 1)
+        try:
+            ref = reference_model(vehicle, args.body_modes or 1, args.bar_modes or 1)
+        except (ValueError, np.linalg.LinAlgError) as e:  # the model stands; only its estimate is missing
+            why = f"no error estimate: its reference model could not be built ({e})"
     if args.command == "modes":
         modes = damped_modes(model) if args.damped else undamped_modes(model)
         if args.json:
-            json.dump(modes_json(model, modes, ref), sys.stdout, indent=1)
+            json.dump(modes_json(model, modes, ref, why), sys.stdout, indent=1)
             sys.stdout.write("\n")
             return 0
         # file= at call time: the default of print_modes is the sys.stdout of import time
@@ -143,7 +146,7 @@ def main(argv=None) -> int:
         ref = None if ref is None else ref.undamped()
     H = track_frf(model, args.freq, points, speed_kmh=args.speed, acceleration=args.acceleration)
     if args.json:
-        json.dump(frf_json(model, H, ref, args), sys.stdout, indent=1)
+        json.dump(frf_json(model, H, ref, args, why), sys.stdout, indent=1)
         sys.stdout.write("\n")
         return 0
     if args.csv is not None:
@@ -166,15 +169,15 @@ def _mode_estimates(model, modes, ref):
     return {e.index: e for e in ee.mode_estimates(model, modes, ref, ref_modes, ESTIMATE_BAND_HZ)}
 
 
-def _about(ref) -> dict:
+def _about(ref, why=None) -> dict:
     if ref is None:
-        return {"error_estimate": None, "note": "no error estimate: only the modal and enriched bases carry one "
-                                                "(fe is the truncation-free reference itself)"}
+        return {"error_estimate": None, "note": why or "no error estimate: only the modal and enriched bases carry "
+                                                      "one (fe is the truncation-free reference itself)"}
     return {"error_estimate": {"reference": ref.name, "relative": True, "band_hz": ESTIMATE_BAND_HZ,
                                "method": "hierarchical against the estimates' reference (docs/model.md §2.10)"}}
 
 
-def modes_json(model, modes, ref) -> dict:
+def modes_json(model, modes, ref, why=None) -> dict:
     """{"modes": [... with error_estimate and reference_hz], "error_estimate": what it is}."""
     est = _mode_estimates(model, modes, ref)
     recs = modes.as_records()
@@ -183,10 +186,10 @@ def modes_json(model, modes, ref) -> dict:
         r["error_estimate"] = None if e is None else e.estimate
         r["reference_hz"] = None if e is None else e.reference_hz
         r["reference_mac"] = None if e is None else e.mac
-    return {"modes": recs, **_about(ref)}
+    return {"modes": recs, **_about(ref, why)}
 
 
-def frf_json(model, H, ref, args) -> dict:
+def frf_json(model, H, ref, args, why=None) -> dict:
     """Frequencies and per point magnitude, phase [deg] and error_estimate (relative FRF norm)."""
     est = [None] * len(H.points)
     if ref is not None:
@@ -198,7 +201,8 @@ def frf_json(model, H, ref, args) -> dict:
                for x in ee.frf_estimate(H.response, h_ref.response, a)]
     points = [{"label": p, "magnitude": H.magnitude[:, k].tolist(), "phase_deg": H.phase_deg[:, k].tolist(),
                "error_estimate": est[k]} for k, p in enumerate(H.points)]
-    return {"speed_kmh": args.speed, "unit": H.unit, "freq_hz": H.freq_hz.tolist(), "points": points, **_about(ref)}
+    return {"speed_kmh": args.speed, "unit": H.unit, "freq_hz": H.freq_hz.tolist(), "points": points,
+            **_about(ref, why)}
 
 
 def cli(argv=None) -> int:

@@ -250,6 +250,7 @@ class CaseResult:
     comparisons: dict[str, Comparison]
     failed: dict[str, str] = field(default_factory=dict)
     estimates: dict[str, Estimate] = field(default_factory=dict)
+    estimate_failed: dict[str, str] = field(default_factory=dict)  # {name: message}: no estimate, the model's answers stand
 
     @property
     def reference(self) -> ModelResult | None:
@@ -305,13 +306,13 @@ def evaluate(case: Case, models: ModelCache | None = None, failures: tuple[type[
     ref = None if case.reference is None else results.get(case.reference.name)
     comparisons = {} if ref is None else {s.name: compare(case, results[s.name], ref) for s in case.models
                                           if s.name in results}
-    estimates, refs = {}, {}
+    estimates, refs, no_estimate = {}, {}, {}
     for spec in (s for s in case.models if case.estimates and s.kind in ESTIMATED and s.name in results):
         try:
             estimates[spec.name] = estimate(case, results[spec.name], comparisons.get(spec.name), refs)
         except failures as e:
-            failed[spec.name] = f"{type(e).__name__} (error estimate): {e}"
-    return CaseResult(case, results, comparisons, failed, estimates)
+            no_estimate[spec.name] = f"{type(e).__name__}: {e}"
+    return CaseResult(case, results, comparisons, failed, estimates, no_estimate)
 
 
 ESTIMATED = ("modal", "enriched")

@@ -95,7 +95,10 @@ def main(argv=None) -> int:
     if args.json:
         spec = model_spec(args)
         if spec.kind in ESTIMATED:
-            est = comfort_estimates(spec, vehicle, model, r, args.point, speeds, band, track, args.standard)
+            try:
+                est = comfort_estimates(spec, vehicle, model, r, args.point, speeds, band, track, args.standard)
+            except (ValueError, np.linalg.LinAlgError):  # the values stand; only their estimate is missing
+                est = np.full(len(recs), np.nan)
             for rec, e in zip(recs, est):
                 rec["comfort_error_estimate"] = None if not np.isfinite(e) else float(e)
         json.dump({"points": recs}, sys.stdout, indent=1)

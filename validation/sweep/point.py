@@ -112,7 +112,7 @@ def _none(x):
 
 def _linear_rows(r: CaseResult, name: str, speeds) -> list[dict]:
     """Per speed: the model's values, its error estimates and, compared with the full model, its errors."""
-    if name not in r.results or name in r.failed:
+    if name not in r.results:
         return [{"error": r.failed.get(name) or r.failed.get("full", "not computed")} for _ in speeds]
     m, c, est = r.results[name], r.comparisons.get(name), r.estimates.get(name)
     out = []
