@@ -399,3 +399,23 @@ def test_cli_on_a_local_cluster_equals_serial(tmp_path):
     b = pd.read_parquet(tmp_path / "dask" / "results.parquet")[cols].sort_values(cols[:3]).reset_index(drop=True)
     pd.testing.assert_frame_equal(a, b)
     assert len(b) == 4 * 2 * 2 and b.groupby(["point_key", "model", "speed_kmh"]).size().max() == 1
+
+
+def test_point_rows_carry_each_reduced_models_error_estimate():
+    """Without the full model the estimate columns are filled (relative, positive) and the error
+    columns null; with it, the estimates hold against the errors of the same rows (6.88 m bars,
+    K = 5: modal-1 body bending ~+30 %, enriched ~1e-4); V = 0 has no comfort or FRF estimate."""
+    pt = [{"bar_length": 6.88, "kz": 1e9, "K": 5.0}]
+    alone = [r for t in make_tasks(pt, default_vehicle_text(), "ore-b176-low", ("modal-1", "enriched"),
+                                   (0.0, 200.0)) for r in evaluate(t)]
+    for r in alone:
+        assert r["body_bending_error_estimate"] > 0 and r["body_bending_rel_error"] is None
+        assert (r["comfort_error_estimate"] is None) == (r["speed_kmh"] == 0.0)
+        assert (r["frf_norm_error_estimate"] is None) == (r["speed_kmh"] == 0.0)
+    both = [r for t in make_tasks(pt, default_vehicle_text(), "ore-b176-low", ("modal-1", "enriched", "full"),
+                                  (200.0,)) for r in evaluate(t)]
+    for r in (r for r in both if r["model"] != "full"):
+        for q in ("body_bending", "comfort", "frf_norm"):
+            assert r[f"{q}_error_estimate"] >= abs(r[f"{q}_rel_error"]), (r["model"], q)
+    assert next(r for r in both if r["model"] == "modal-1")["body_bending_rel_error"] > 0.1
+    assert all(r["body_bending_error_estimate"] is None for r in both if r["model"] == "full")
