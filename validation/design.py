@@ -256,8 +256,9 @@ def main(argv=None) -> int:
     e, f = out["enriched"], out["full"]
     sp = ", ".join(f"{s:g}" for s in speeds)
     if not out["feasible_found"]:
-        print(f"no design in the box meets N ≤ {args.target:g} at {sp} km/h and the design rule (enriched model; "
-              f"closest: l = {e.length_m:.3f} m, d = {e.diameter_m:.4f} m, N = {max(e.comfort_index):.4f}, "
+        print(f"no design in the box meets N ≤ {args.target:g} at {sp} km/h and the design rule (enriched model, "
+              f"its error estimate as margin; closest: l = {e.length_m:.3f} m, d = {e.diameter_m:.4f} m, "
+              f"N = {max(e.comfort_index):.4f}, bound N_full ≤ {e.comfort_bound:.4f}, "
               f"bar/body bending {e.bar_bending_hz / e.body_bending_hz:.2f})")
         return 0
     for name, x in (("enriched model", e), ("full model", f)):
