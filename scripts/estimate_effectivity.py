@@ -7,6 +7,8 @@ reduced model and quantity (body bending: one value per point; comfort index and
 point and speed > 0): the count, the share where the estimate holds (estimate ≥ |actual error|),
 and the effectivity estimate / |actual| where |actual| ≥ 0.1 % (median, 95th percentile, least),
 then the rows where the estimate fails, with their parameters (docs/model.md §2.10).
+``--modes N``: also every mode below 30 Hz (not only body bending) at N Sobol designs of the
+paper's vehicle (l, d, kz, K), each reduced model's modes MAC-paired with the full model's.
 """
 
 from __future__ import annotations
@@ -58,12 +60,49 @@ def summary(table, params) -> list[dict]:
     return out
 
 
+def mode_effectivity(n: int) -> dict:
+    """Per reduced model: paired modes below 30 Hz at n designs, the share where the frequency
+    estimate holds, the effectivity median where |actual| ≥ 0.1 %, and the failures (label, actual,
+    estimate)."""
+    from scipy.stats import qmc
+
+    from carriage.parameters import paper_vehicle
+    from validation import registry
+    from validation.evaluation import Case, evaluate
+
+    rows = []
+    for a, b, c, d in qmc.Sobol(4, seed=7).random(n):
+        v = paper_vehicle().like_for_like().with_bar_length(3 + 9 * a).with_bar_diameter(0.1 + 0.15 * b) \
+            .with_fastening(kz=10 ** (7 + 3 * c), K=[0.5, 1, 2, 5, np.inf][int(d * 5)])
+        r = evaluate(Case(v, (registry.modal(1), registry.ENRICHED), estimates=True))
+        for m in ("modal-1", "enriched"):
+            est = {e.index: e.estimate for e in r.estimates[m].modes}
+            rows += [(m, p.label, abs(p.error), est[p.index]) for p in r.comparisons[m].pairs
+                     if p.index is not None and est.get(p.index) is not None]
+    out = {}
+    for m in ("modal-1", "enriched"):
+        a = np.array([x[2] for x in rows if x[0] == m])
+        e = np.array([x[3] for x in rows if x[0] == m])
+        big = a >= SIGNIFICANT
+        out[m] = {"pairs": int(a.size), "holds": float(np.mean(e >= a)), "significant": int(big.sum()),
+                  "effectivity_median": float(np.median(e[big] / a[big])) if big.any() else None,
+                  "failures": [x[1:] for x in rows if x[0] == m and x[3] < x[2]]}
+    return out
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("dirs", nargs="+")
+    p.add_argument("dirs", nargs="*")
     p.add_argument("--json", default=None, help="also write the summary as JSON")
+    p.add_argument("--modes", type=int, default=0, metavar="N", help="also every mode below 30 Hz at N designs")
     args = p.parse_args(argv)
     doc = {}
+    if args.modes:
+        doc["modes"] = mode_effectivity(args.modes)
+        for m, r in doc["modes"].items():
+            print(f"# every mode below 30 Hz, {args.modes} designs, {m}: {r['pairs']} pairs, holds "
+                  f"{100 * r['holds']:.2f} %, effectivity median {r['effectivity_median']:.3f} "
+                  f"({r['significant']} ≥ 0.1 %); fails: {r['failures']}")
     for d in args.dirs:
         table = load(d)
         params = [c for c in table.columns[: list(table.columns).index("point_key")]]
