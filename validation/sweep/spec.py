@@ -538,7 +538,7 @@ def _canonical(obj) -> str:
 
 
 MODEL_SOURCES = ("carriage", "reduced", "models", "validation/sweep/point.py", "validation/sweep/spec.py",
-                 "validation/timedomain.py")
+                 "validation/timedomain.py", "validation/evaluation.py", "validation/registry.py")
 """What computes a point's rows (folders: their .py files), relative to the project root."""
 
 
