@@ -191,3 +191,24 @@ def test_estimates_without_the_full_model_and_in_json():
     d = r.as_dict()["models"]["enriched"]["error_estimate"]
     assert d["body_bending_error_estimate"] == e.body_bending
     assert all(m["error_estimate"] is None or m["error_estimate"] > 0 for m in d["modes"])
+
+
+def test_a_failed_estimate_leaves_the_models_answers(monkeypatch):
+    """The reference cannot be built (here: made to fail): the model's results stand, the estimate
+    is missing with its reason (CaseResult.estimate_failed), and a sweep row keeps its values."""
+    import reduced.estimator as est
+    from validation.sweep.point import evaluate as point_evaluate, make_tasks
+    from validation.sweep.spec import default_vehicle_text
+
+    def broken(*a, **k):
+        raise ValueError("no reference here")
+
+    monkeypatch.setattr(est, "reference_model", broken)
+    case = Case(paper_vehicle().like_for_like(), (registry.ENRICHED,), reference=None, speeds_kmh=(200.0,),
+                estimates=True)
+    r = evaluate(case, failures=(ValueError,))
+    assert "enriched" in r.results and not r.failed and not r.estimates
+    assert "no reference here" in r.estimate_failed["enriched"]
+    rows = point_evaluate(make_tasks([{"bar_length": 6.88}], default_vehicle_text(), "ore-b176-low", ("enriched",),
+                                     (200.0,))[0])
+    assert rows[0]["error"] is None and rows[0]["comfort_index"] > 0 and rows[0]["comfort_error_estimate"] is None
