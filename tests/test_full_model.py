@@ -467,8 +467,9 @@ def test_cli_modes_json_matches_reduced_format():
     with redirect_stdout(out_r):
         assert reduced_cli(["modes", "--variant", "none", "--json", "--damped"]) == 0
     f, r = json.loads(out_f.getvalue()), json.loads(out_r.getvalue())
-    assert set(f) == set(r) == {"modes"}
-    assert set(f["modes"][0]) == set(r["modes"][0])
+    assert set(f) == {"modes"} and set(r) == {"modes", "error_estimate"}  # the reduced model's estimate
+    estimate = {"error_estimate", "reference_hz", "reference_mac"}
+    assert set(f["modes"][0]) == set(r["modes"][0]) - estimate == {"frequency_hz", "damping_ratio", "label"}
     assert f["modes"][0]["label"] == r["modes"][0]["label"] == "carriage body bounce"
     with pytest.raises(SystemExit):  # argparse rejects it
         full_cli(["modes", "--bar-elements", "0"])

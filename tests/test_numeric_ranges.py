@@ -262,8 +262,11 @@ def _finite(model) -> None:
     try:
         N = spectral_ride(model, speeds_kmh=[100.0], grid="fast").comfort_index
     except ValueError as e:  # physics, not round-off: the bars' axial modes have no damping, and a
-        # nearly free longitudinal fastening (K ~ 1e-4) brings one into the band; refused by name
-        assert "has an undamped or unstable mode" in str(e), e
+        # nearly free longitudinal fastening (K ~ 1e-4) brings one into the band, or bars on the
+        # body's axis (h → 0) leave a bar mode nearly undamped, its peak narrower than the ride
+        # grid can resolve; refused by name
+        assert ("has an undamped or unstable mode" in str(e) or
+                re.search(r"the frequency grid needs \d+ points \(> \d+\): a peak of .* is too narrow", str(e))), e
         return
     assert np.all(np.isfinite(N)) and np.all(N > 0)
 
