@@ -3,7 +3,7 @@
 1. FRF over 2000 frequencies (0.5–100 Hz, four points): complex state-space modes
    (carriage.frf method="modal") against the batched direct solve (method="direct"):
    largest relative difference and speed ratio (best of interleaved repeats).
-2. Time domain: ratio of simulated to wall time at the default step, on a random track.
+2. Time domain: the earlier integration against the fast one, same case (bench_timedomain.py).
 3. Step size: harmonic steady-state error against the FRF at 20–90 Hz for three steps.
 4. Studies behind the defaults: free-free body against the closed form, mesh convergence
    with the bars attached, body axial stiffness, gravity, and the reduced model with many
@@ -80,14 +80,10 @@ def bench_frf(repeat):
 
 
 def bench_timedomain(quick):
-    print(f"== 2. Time domain at the default step h = {DEFAULT_STEP * 1e3:.2f} ms ==")
-    v = paper_vehicle("abb", K=5.0).like_for_like()
-    dur = 2.0 if quick else 10.0
-    track = random_track(V * dur, speed_kmh=200.0, band_hz=(0.5, 100.0), seed=1)
-    sim = simulate(v, track, speed_kmh=3.6 * V, duration_s=dur, progress=True)
-    i = sim.info
-    print(f"  abb K=5, {dur:g} s at 200 km/h on an ORE B176 (low) track: wall {i['wall_time']:.2f} s, "
-          f"simulated/wall = {i['realtime_ratio']:.2f}, {int(round(dur / DEFAULT_STEP))} steps")
+    """The earlier time integration against the fast one on the same case: bench_timedomain.py."""
+    import bench_timedomain
+
+    bench_timedomain.main(["--repeat", "1"] + (["--vehicle", ARGS.vehicle] if ARGS and ARGS.vehicle else []))
 
 
 def bench_step(quick):

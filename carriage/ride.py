@@ -349,21 +349,25 @@ def _harmonic_sum(coef: np.ndarray, harmonic: np.ndarray, d_omega: float, t: np.
 
 
 def steady_state_response(model: LinearModel, track, t, points="body-centre", *, speed_kmh: float,
-                          quantity: str = "acceleration", method: str = "auto") -> np.ndarray:
+                          quantity: str = "acceleration", method: str = "auto", warp_step=None) -> np.ndarray:
     """Exact steady-state response (nt, p) of the model on a periodic track at times t [s].
 
     track: a :class:`~carriage.track.TrackRealisation` (period L); axle j is at
     ξ_j = V t + s_j, V = ``speed_kmh``/3.6. quantity: "acceleration" [m/s²] or "displacement" [m].
+    warp_step: a time step h [s]: the steady state a trapezoidal-type integrator with step h
+    reproduces, each harmonic ω answered at the warped ω̃ = (2/h) tan(ωh/2) (FRF H(ω̃),
+    acceleration −ω̃² H(ω̃)); None: the exact one.
     """
     V = positive("speed_kmh", speed_kmh, "km/h") / 3.6
     if quantity not in ("acceleration", "displacement"):
         raise ValueError(f"quantity = {quantity!r} must be 'acceleration' or 'displacement'")
     rows, _ = model.output_rows(points)
     w = V * track.wavenumber
-    H = wheelset_response(model, w, rows, method=method)
+    wr = w if warp_step is None else 2.0 / positive("warp_step", warp_step, "s") * np.tan(0.5 * w * warp_step)
+    H = wheelset_response(model, wr, rows, method=method)
     Ht = np.einsum("fpj,fj->fp", H, track_phases(model, w, 3.6 * V))
     if quantity == "acceleration":
-        Ht = -(w**2)[:, None] * Ht
+        Ht = -(wr**2)[:, None] * Ht
     coef = track.coefficients[:, None] * Ht
     return _harmonic_sum(coef, track.harmonic, V * track.d_wavenumber, t)
 

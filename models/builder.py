@@ -119,16 +119,18 @@ def damping_factors(vehicle: Vehicle) -> tuple[float, float]:
     return float(cb[0] / kb[0]), float(cr[0] / kr[0])
 
 
-def add_beam(mbs, x0: float, y: float, xn: np.ndarray, rho: float, EI: float, EA: float, eta: float):
+def add_beam(mbs, x0: float, y: float, xn: np.ndarray, rho: float, EI: float, EA: float, eta: float,
+             reduced_integration: bool = False):
     """ANCF cable elements along x = x0 + xn at height y; bending damping η·EI, no axial
-    damping. Returns (node indices, element indices)."""
+    damping; ``reduced_integration``: Exudyn's lower Gauss orders (see :func:`build_system`).
+    Returns (node indices, element indices)."""
     nodes = [mbs.AddNode(ei.NodePoint2DSlope1(referenceCoordinates=[x0 + x, y, 1.0, 0.0])) for x in xn]
     elems = []
     for i in range(xn.size - 1):
         elems.append(mbs.AddObject(ei.ObjectANCFCable2D(
             nodeNumbers=[nodes[i], nodes[i + 1]], length=float(xn[i + 1] - xn[i]),
             massPerLength=rho, bendingStiffness=EI, axialStiffness=EA,
-            bendingDamping=eta * EI, axialDamping=0.0)))
+            bendingDamping=eta * EI, axialDamping=0.0, useReducedOrderIntegration=bool(reduced_integration))))
     return nodes, elems
 
 
@@ -158,8 +160,8 @@ def build_free_body(vehicle: Vehicle, body_elements=None, *, body_axial_stiffnes
 class _Assembly:
     """The Exudyn system being built and the helpers that add its items (one build's state)."""
 
-    def __init__(self, mbs, gravity: bool):
-        self.mbs, self.gravity = mbs, gravity
+    def __init__(self, mbs, gravity: bool, reduced_integration: bool = False):
+        self.mbs, self.gravity, self.reduced = mbs, gravity, reduced_integration
         ground = mbs.AddNode(ei.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
         self.m_ground = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
         self.xb = self.body_e = None
@@ -175,7 +177,7 @@ class _Assembly:
             self.mbs.AddLoad(ei.LoadMassProportional(markerNumber=mm, loadVector=[0.0, -GRAVITY, 0.0]))
 
     def beam(self, x0, y, xn, rho, EI, EA, eta):
-        nodes, elems = add_beam(self.mbs, x0, y, xn, rho, EI, EA, eta)
+        nodes, elems = add_beam(self.mbs, x0, y, xn, rho, EI, EA, eta, self.reduced)
         for e in elems:
             self.weight(e)
         return nodes, elems
@@ -185,9 +187,10 @@ class _Assembly:
         i, s = _element_at(self.xb, xc)
         return self.mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=self.body_e[i], localPosition=[s, yoff, 0.0]))
 
-    def body_section(self, xc):
+    def body_section(self, xc, yoff=0.0):
+        """Rigid marker (position and section rotation) at xc on the body, yoff above its axis."""
         i, s = _element_at(self.xb, xc)
-        return self.mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=self.body_e[i], localPosition=[s, 0.0, 0.0]))
+        return self.mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=self.body_e[i], localPosition=[s, yoff, 0.0]))
 
     @staticmethod
     def node_at(xn, nodes, x):
@@ -237,7 +240,32 @@ def _add_running_gear(a: _Assembly, c, y_body, body_n):
     return bogie_nodes, wheelset_nodes, ws_constraints, held_items
 
 
-def _add_underframe(a: _Assembly, v: Vehicle, xr, y_bar, body_n, bar_n, bar_e):
+def _rigid_fastening(a: _Assembly, xs, h, body_node, bar_node, m_bar_section, joint: str):
+    """K = ∞ at the support at xs: x of the bar end = x of the support's lower end, linearised
+    x_body + h·y'_body (the exact rigid limit at the straight reference).
+
+    joint "prismatic": ObjectJointPrismatic2D from the support's lower end (a rigid marker h
+    below the body axis) to the bar end section, sliding along the support (y of the body
+    section's frame), normal x in the bar section's frame, rotation free. "coordinate-vector":
+    ObjectConnectorCoordinateVector x_body + h y'_body − x_bar = 0 (the earlier form: Exudyn
+    allocates memory in it at every step, several µs a step). Their linearisations agree."""
+    mbs = a.mbs
+    if joint == "prismatic":
+        mbs.AddObject(ei.ObjectJointPrismatic2D(
+            markerNumbers=[a.body_section(xs, -h), m_bar_section], axisMarker0=[0.0, 1.0, 0.0],
+            normalMarker1=[1.0, 0.0, 0.0], constrainRotation=False))
+        return
+    mc_ = mbs.AddMarker(ei.MarkerNodeCoordinates(nodeNumber=body_node))
+    mr_ = mbs.AddMarker(ei.MarkerNodeCoordinates(nodeNumber=bar_node))
+    # x_body + h y'_body − x_bar = 0: Exudyn's equation is s0·q0 − s1·q1 = offset
+    # (so s1 = +1; tests check the constraint Jacobian against the reduction);
+    # marker coordinates include the reference values, x_s + 0 − x_s = 0
+    mbs.AddObject(ei.ObjectConnectorCoordinateVector(
+        markerNumbers=[mc_, mr_], scalingMarker0=[[1.0, 0.0, 0.0, h]],
+        scalingMarker1=[[1.0, 0.0, 0.0, 0.0]], offset=[0.0]))
+
+
+def _add_underframe(a: _Assembly, v: Vehicle, xr, y_bar, body_n, bar_n, bar_e, k_infinity_joint: str):
     """The ABBs–spring or the bars' fastenings; returns the K = ∞ (body node, bar node) pairs."""
     mbs, b, kinf_pairs = a.mbs, v.bars, []
     if v.variant is Variant.SPRING:
@@ -264,14 +292,7 @@ def _add_underframe(a: _Assembly, v: Vehicle, xr, y_bar, body_n, bar_n, bar_e):
                 markerNumbers=[m_sec, m_bsec], stiffness=2 * v.ktheta, damping=0.0))
             if rigid_x:
                 body_node = a.node_at(a.xb, body_n, xs)
-                mc_ = mbs.AddMarker(ei.MarkerNodeCoordinates(nodeNumber=body_node))
-                mr_ = mbs.AddMarker(ei.MarkerNodeCoordinates(nodeNumber=bar_node))
-                # x_body + h y'_body − x_bar = 0: Exudyn's equation is s0·q0 − s1·q1 = offset
-                # (so s1 = +1; tests check the constraint Jacobian against the reduction);
-                # marker coordinates include the reference values, x_s + 0 − x_s = 0
-                mbs.AddObject(ei.ObjectConnectorCoordinateVector(
-                    markerNumbers=[mc_, mr_], scalingMarker0=[[1.0, 0.0, 0.0, b.h]],
-                    scalingMarker1=[[1.0, 0.0, 0.0, 0.0]], offset=[0.0]))
+                _rigid_fastening(a, xs, b.h, body_node, bar_node, m_bsec, k_infinity_joint)
                 kinf_pairs.append((body_node, bar_node))
     return kinf_pairs
 
@@ -290,13 +311,24 @@ def _check_build(vehicle, body_elements, bar_elements, body_axial_stiffness):
     return xb, xr
 
 
+K_INFINITY_JOINTS = ("prismatic", "coordinate-vector")
+
+
 def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gravity: bool = False,
-                 body_axial_stiffness: float = BODY_AXIAL_STIFFNESS) -> FullSystem:
+                 body_axial_stiffness: float = BODY_AXIAL_STIFFNESS, reduced_integration: bool = False,
+                 k_infinity_joint: str = "prismatic") -> FullSystem:
     """Build and assemble the Exudyn system of ``vehicle`` (reference state = undeformed).
 
     With ``gravity`` the weight of every part is applied as a load; the reference state is
     then not in equilibrium (see :func:`models.linearise.static_equilibrium`).
+    ``reduced_integration``: the ANCF elements' lower Gauss orders (5 axial, 3 bending instead
+    of 9 and 5): exact for the quadratic strain energy of small motion about the straight
+    reference (the linearised M, C, K agree to 2e-15), ~15 % less work a step; only the
+    higher-order (large-motion) terms are integrated approximately.
+    ``k_infinity_joint``: how K = ∞ is imposed, one of K_INFINITY_JOINTS (see :func:`_rigid_fastening`).
     """
+    if k_infinity_joint not in K_INFINITY_JOINTS:
+        raise ValueError(f"k_infinity_joint = {k_infinity_joint!r} must be one of {K_INFINITY_JOINTS}")
     xb, xr = _check_build(vehicle, body_elements, bar_elements, body_axial_stiffness)
     v, c, b = vehicle, vehicle.carriage, vehicle.bars
     with_bars = xr is not None
@@ -305,13 +337,13 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
 
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
-    a = _Assembly(mbs, gravity)
+    a = _Assembly(mbs, gravity, reduced_integration)
     eta_body, eta_bar = damping_factors(v)
     body_n, body_e = a.beam(0.0, y_body, xb, c.rho_c, c.EcIc, body_axial_stiffness, eta_body)
     a.xb, a.body_e = xb, body_e
     bar_n, bar_e = a.beam(b.l2, y_bar, xr, 2 * b.rho, 2 * b.EI, 2 * b.EA, eta_bar) if with_bars else ([], [])
     bogie_nodes, wheelset_nodes, ws_constraints, held_items = _add_running_gear(a, c, y_body, body_n)
-    kinf_pairs = _add_underframe(a, v, xr, y_bar, body_n, bar_n, bar_e)
+    kinf_pairs = _add_underframe(a, v, xr, y_bar, body_n, bar_n, bar_e, k_infinity_joint)
     for node, coord in held_items:
         a.hold(node, coord)
     mbs.Assemble()

@@ -53,6 +53,13 @@ from .linearise import linearise, reduction
 
 DEFAULT_STEP = 2.5e-4  # [s]; see the module docstring
 SPECTRAL_RADIUS = 0.9
+INTEGRATIONS = ("fast", "reference")
+"""simulate's ``integration``: "fast" (default) builds the K = ∞ fastening as a prismatic joint
+(models.builder: no memory allocation a step), the ANCF elements with reduced-order Gauss
+integration (exact for the linearised model) and reuses the Jacobian (modified Newton);
+"reference" is the earlier run: the coordinate-vector constraint, full integration, full
+Newton (kept to measure the gain in benchmarks/bench_full.py). Both set the four wheelset
+offsets from the sampled profile in a pre-step function."""
 # Newton: with the exact (for small motion constant) Jacobian one iteration solves a step
 # to round-off (1.2 iterations a step measured); the residual's round-off floor is ~0.1 N
 # with the body's EA = 1e13 N, so the default absolute 1e-10 cannot be met: absolute 1 N
@@ -124,8 +131,10 @@ def _points(fs: FullSystem):
     return out
 
 
-def _check_simulate(profile, speed_kmh, duration_s, step_s, initial, fade):
+def _check_simulate(profile, speed_kmh, duration_s, step_s, initial, fade, integration="fast"):
     """simulate's arguments, before any work: (V [m/s], T [s], h [s], fade [s])."""
+    if integration not in INTEGRATIONS:
+        raise ValueError(f"integration = {integration!r} must be one of {INTEGRATIONS}")
     V = positive("speed_kmh", speed_kmh, "km/h") / 3.6
     T = positive("duration_s", duration_s, "s")
     h = positive("step_s", step_s, "s")
@@ -217,9 +226,13 @@ def _pre_step_offsets(fs: FullSystem, z, h, T, wall0, progress):
     return pre_step
 
 
-def _settings(nsteps, h):
-    """Exudyn settings of the run: generalized-α, fixed step h, sensors stored every step."""
+def _settings(nsteps, h, integration="reference"):
+    """Exudyn settings of the run: generalized-α, fixed step h, sensors stored every step;
+    "fast": the Jacobian of the first step reused while Newton contracts (the model is linear
+    for small motion, so it stays exact; a step then costs one residual and one solve)."""
     s = exu.SimulationSettings()
+    if integration == "fast":
+        s.timeIntegration.newton.useModifiedNewton = True
     s.solution.file.write = False
     s.timeIntegration.numberOfSteps = nsteps
     s.timeIntegration.endTime = nsteps * h
@@ -258,15 +271,18 @@ def _read_sensors(mbs, sensors, ws_sensors, t, h):
 @quiet_stdout
 def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, step_s: float = DEFAULT_STEP,
              body_elements=None, bar_elements=None, initial: str = "rest", fade: float = 1.0,
-             progress: bool = False) -> Simulation:
+             progress: bool = False, integration: str = "fast") -> Simulation:
     """Run the full model over ``duration_s`` [s] at ``speed_kmh`` [km/h] on ``profile``.
 
     profile: any object with vectorised elevation(ξ) [m] and slope(ξ) [m/m].
     initial: "rest" (profile faded in over ``fade`` s; fade = 0 is a step input) or
     "steady-state" (harmonic profiles only; see the module docstring). progress: report to stderr.
+    integration: one of INTEGRATIONS.
     """
-    V, T, h, fade = _check_simulate(profile, speed_kmh, duration_s, step_s, initial, fade)
-    fs = build_system(vehicle, body_elements, bar_elements)
+    V, T, h, fade = _check_simulate(profile, speed_kmh, duration_s, step_s, initial, fade, integration)
+    fast = integration == "fast"
+    fs = build_system(vehicle, body_elements, bar_elements, reduced_integration=fast,
+                      k_infinity_joint="prismatic" if fast else "coordinate-vector")
     mbs = fs.mbs
     lin = linearise(fs) if initial == "steady-state" else None
     nsteps = int(round(T / h))
@@ -277,7 +293,7 @@ def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, 
 
     wall0 = time.perf_counter()
     mbs.SetPreStepUserFunction(_pre_step_offsets(fs, z, h, T, wall0, progress))
-    ok = mbs.SolveDynamic(_settings(nsteps, h), solverType=exu.DynamicSolverType.GeneralizedAlpha)
+    ok = mbs.SolveDynamic(_settings(nsteps, h, integration), solverType=exu.DynamicSolverType.GeneralizedAlpha)
     wall = time.perf_counter() - wall0
     if not ok:
         raise RuntimeError("time integration failed")
@@ -286,7 +302,7 @@ def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, 
         print(f"models.simulate: done, {T:.3f} s simulated in {wall:.1f} s wall", file=sys.stderr, flush=True)
     return Simulation(
         t=t, displacement=disp, acceleration=acc, inputs=z, wheelset_displacement=ws,
-        info={"step": h, "wall_time": wall, "realtime_ratio": T / wall, "initial": initial,
+        info={"step": h, "integration": integration, "wall_time": wall, "realtime_ratio": T / wall, "initial": initial,
               "fade": fade if initial == "rest" else 0.0, "spectral_radius": SPECTRAL_RADIUS,
               "body_elements": fs.body_x.size - 1,
               "bar_elements": None if fs.bar_x is None else fs.bar_x.size - 1},

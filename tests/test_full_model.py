@@ -204,6 +204,14 @@ def test_exudyn_eigen_solver_agrees_with_linear_model(var, K):
     np.testing.assert_allclose(ev[low], mine[low], rtol=1e-6)
 
 
+def _constraint_jacobian(fs):
+    """The constraint Jacobian G (n, constraints) without the all-zero columns: Exudyn's
+    prismatic joint with its rotation free (the K = ∞ fastening) keeps its rotation equation
+    as λ = 0, a column of zeros that constrains nothing."""
+    _, _, _, G = fs.mbs.ComputeLinearizedSystem(returnConstraintJacobian=True)
+    return G[:, np.abs(G).max(axis=0) > 0]
+
+
 @pytest.mark.parametrize("var,K", [("none", math.inf), ("abb", math.inf), ("abb", 2.0)])
 def test_reduction_spans_the_constraints_null_space(var, K):
     """q_all = T q (held coordinates zero, K = ∞ bar ends eliminated) satisfies every
@@ -213,7 +221,7 @@ def test_reduction_spans_the_constraints_null_space(var, K):
 
     v = paper_vehicle(var, K=K).like_for_like() if var == "abb" else paper_vehicle(var).like_for_like()
     fs = build_system(v)
-    _, _, _, G = fs.mbs.ComputeLinearizedSystem(returnConstraintJacobian=True)
+    G = _constraint_jacobian(fs)
     _, T = reduction(fs)
     assert T.shape[1] == fs.n_ode2 - G.shape[1]
     assert np.abs(G.T @ T).max() < 1e-12
@@ -230,7 +238,7 @@ def test_rigid_fastening_at_the_body_centre():
     v = paper_vehicle("abb").like_for_like()
     v = replace(v, bars=replace(v.bars, l1=20.0, l2=0.5 * v.carriage.lc))
     fs = build_system(v)
-    _, _, _, G = fs.mbs.ComputeLinearizedSystem(returnConstraintJacobian=True)
+    G = _constraint_jacobian(fs)
     free, T = reduction(fs)
     assert T.shape[1] == fs.n_ode2 - G.shape[1]
     assert np.abs(G.T @ T).max() < 1e-12

@@ -154,3 +154,22 @@ def test_step_error_is_the_integrators_frequency_warp(abb):
         assert abs(Y / H_warped[i] - 1) < 5e-4, p
         assert abs(A / (-(wt**2) * H_warped[i]) - 1) < 5e-4, p
         assert abs(Y / H_exact[i] - 1) > 2e-3  # the warp is what separates them
+
+
+ALLOCATION_WARNING = "memory allocations"
+
+
+def test_no_memory_allocation_warning(capfd):
+    """Exudyn counts memory allocations in the time loop and warns ("… detected large amount
+    (N) of memory allocations, which seem to occur in every time step …") once they exceed a
+    threshold (~1e5); the earlier K = ∞ coordinate-vector constraint made 4 a step, so 32768
+    steps (4 s at 2⁻¹³ s) warn with integration="reference" — the check below is shown to see
+    the warning there — and must not with the default (fast) integration."""
+    v = paper_vehicle("abb").like_for_like()  # K = ∞: the fastening joint is in the model
+    prof = HarmonicProfile(Z, V / 8.0)
+    simulate(v, prof, speed_kmh=KMH, duration_s=4.0, step_s=2.0**-13, integration="reference")
+    out, err = capfd.readouterr()
+    assert ALLOCATION_WARNING in out + err  # the check sees the warning when it is printed
+    simulate(v, prof, speed_kmh=KMH, duration_s=4.0, step_s=2.0**-13)
+    out, err = capfd.readouterr()
+    assert ALLOCATION_WARNING not in out + err, (out + err)[-500:]

@@ -42,6 +42,7 @@ import argparse
 import json
 import sys
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -120,35 +121,9 @@ def _rel_rms(a, b):
     return float(np.sqrt(np.mean((a - b) ** 2) / np.mean(b**2)))
 
 
-def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: float = 15.0,
-             fade: float = 1.0, seed: int = 0, step: float = STEP, points=None,
-             lin=None, progress: bool = False, series: bool = False, track="ore-b176-low") -> dict:
-    """One speed: simulate, then the time-vs-linear and time-vs-spectral comparisons.
-
-    Returns a dict per point with the r.m.s. acceleration [m/s²] and comfort indices of the
-    Exudyn record, the spectral values, the linear budget terms and the relative errors;
-    with ``series``, also "series": the record's t [s], fs [Hz] and, per point, the Exudyn
-    and linear (lsim) accelerations [m/s²] (arrays: not for JSON).
-    """
-    import models
-    from models.timedomain import simulate
-
-    _, record_s, discard_s, fade, h = check_case(speed_kmh, record_s, discard_s, fade, step, seed)
-    spectrum = track_spectrum(track)
-    fs = 1.0 / h
-    V = speed_kmh / 3.6
-    lin = models.build_linear(vehicle) if lin is None else lin
-    points = [p for p in (points or POINTS) if p != "bar-centre" or lin.has_bars]
-    track = random_track(V * record_s, speed_kmh=speed_kmh, band_hz=(0.5, 100.0), seed=seed, track=spectrum)
-    duration = discard_s + record_s
-    t0 = time.perf_counter()
-    sim = simulate(vehicle, track, speed_kmh=speed_kmh, duration_s=duration, step_s=h, fade=fade, progress=progress)
-    wall = time.perf_counter() - t0
-    t = sim.t
-    i0, n_rec = int(round(discard_s * fs)), int(round(record_s * fs))
-    rec = slice(i0, i0 + n_rec)
-
-    # the same input, rebuilt: faded track under each axle, and its derivative
+def _rebuilt_inputs(lin, track, t, V, fade, sim):
+    """The faded track under each axle and its derivative, rebuilt from the documented fade-in
+    and checked against what the simulator imposed."""
     xi = V * t[:, None] + np.asarray(lin.axle_offsets)[None, :]
     w, dw = fade_window(t, fade)
     zt, st = track.elevation(xi), V * track.slope(xi)
@@ -156,72 +131,236 @@ def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: fl
     input_mismatch = float(np.max(np.abs(z - sim.inputs)) / np.max(np.abs(z)))
     if input_mismatch > 1e-9:
         raise RuntimeError(f"rebuilt wheelset inputs differ from the simulator's by {input_mismatch:.3g}")
+    return z, zd
 
+
+def _point_record(a, a_lin, a_ss, a_warp, spec_rms, spec_n, fs, i0, n_rec, fade, discard_s):
+    """One point's comparisons of the Exudyn acceleration history ``a`` [m/s²]."""
+    rec = slice(i0, i0 + n_rec)
+    tr = time_ride(a[: i0 + n_rec], fs, discard_s=discard_s)  # Wb runs from t = 0
+    aw_lin = wb_weight(a_lin[: i0 + n_rec], fs)[rec]
+    rms_ss = float(np.sqrt(np.mean(a_ss**2)))
+    # the steady state is periodic over the record: Wb over two periods, the second is its own
+    # steady state (Wb's slowest pole, 0.4 Hz at ζ = 0.71, decays by e^{-1.8 T} over T ≥ 5 s)
+    n_ss = 6 * float(np.sqrt(np.mean(wb_weight(np.concatenate([a_ss, a_ss]), fs)[a_ss.size:] ** 2)))
+    i_f = int(round(fade * fs))
+    # reference of the time integration: the linear response from rest with its steady part
+    # taken at the integrator's warped frequencies (lsim + warped − exact steady state)
+    ref = a_lin[rec] + (a_warp - a_ss)
+    return {
+        "time_vs_linear_rel_rms_error": _rel_rms(a[rec], ref),
+        "time_vs_lsim_rel_rms_error": _rel_rms(a[rec], a_lin[rec]),
+        "time_vs_lsim_rel_rms_error_from_fade": _rel_rms(a[i_f:i0 + n_rec], a_lin[i_f:i0 + n_rec]),
+        "rms_time": tr.rms_acceleration,
+        "rms_spectral": spec_rms,
+        "rms_rel_error": tr.rms_acceleration / spec_rms - 1,
+        "comfort_rms_time": tr.comfort_index_rms,
+        "comfort_spectral": spec_n,
+        "comfort_rel_error": tr.comfort_index_rms / spec_n - 1,
+        "comfort_en12299_time": tr.comfort_index,
+        "comfort_linear_lsim": 6 * float(np.sqrt(np.mean(aw_lin**2))),
+        "budget_quadrature": rms_ss / spec_rms - 1,
+        "budget_quadrature_comfort": n_ss / spec_n - 1,
+        "budget_transient": float(np.sqrt(np.mean(a_lin[rec] ** 2))) / rms_ss - 1,
+    }
+
+
+def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: float = 15.0,
+             fade: float = 1.0, seed: int = 0, step: float = STEP, points=None,
+             lin=None, progress: bool = False, series: bool = False, track="ore-b176-low",
+             integration: str = "fast", spectral=None) -> dict:
+    """One speed, one track realisation: simulate, then the time-vs-linear and time-vs-spectral
+    comparisons.
+
+    Returns a dict per point with the r.m.s. acceleration [m/s²] and comfort indices of the
+    Exudyn record, the spectral values, the linear budget terms and the relative errors
+    ("time_vs_linear": against the linear model's steady state at the integrator's warped
+    frequencies; "time_vs_lsim": against its response from rest, lsim, which also holds the
+    step's frequency warp); with ``series``, also "series": the record's t [s], fs [Hz] and,
+    per point, the Exudyn and linear (lsim) accelerations [m/s²] (arrays: not for JSON).
+    ``spectral``: carriage.ride.spectral_ride's result for these points and this speed, if
+    already computed (it does not depend on the seed).
+    """
+    import models
+    from models.timedomain import INTEGRATIONS, simulate
+
+    _, record_s, discard_s, fade, h = check_case(speed_kmh, record_s, discard_s, fade, step, seed)
+    if integration not in INTEGRATIONS:
+        raise ValueError(f"integration = {integration!r} must be one of {INTEGRATIONS}")
+    spectrum = track_spectrum(track)
+    fs, V = 1.0 / h, speed_kmh / 3.6
+    lin = models.build_linear(vehicle) if lin is None else lin
+    points = [p for p in (points or POINTS) if p != "bar-centre" or lin.has_bars]
+    track = random_track(V * record_s, speed_kmh=speed_kmh, band_hz=(0.5, 100.0), seed=seed, track=spectrum)
+    t0 = time.perf_counter()
+    sim = simulate(vehicle, track, speed_kmh=speed_kmh, duration_s=discard_s + record_s, step_s=h, fade=fade,
+                   progress=progress, integration=integration)
+    wall = time.perf_counter() - t0
+    t = sim.t
+    i0, n_rec = int(round(discard_s * fs)), int(round(record_s * fs))
+    rec = slice(i0, i0 + n_rec)
+    z, zd = _rebuilt_inputs(lin, track, t, V, fade, sim)
     a_lin = lsim_response(lin, t, z, zd, points)  # from rest, same input
     a_ss = steady_state_response(lin, track, t[rec], points, speed_kmh=speed_kmh)
-    spec = spectral_ride(lin, points, [speed_kmh], track=spectrum)
-    out = {"speed_kmh": float(speed_kmh), "track": spectrum.name, "record_s": record_s, "discard_s": discard_s, "fade_s": fade,
-           "step_s": h, "seed": seed, "track_period_m": track.period, "harmonics": int(track.harmonic.size),
-           "wall_s": wall, "points": {}}
+    a_warp = steady_state_response(lin, track, t[rec], points, speed_kmh=speed_kmh, warp_step=h)
+    spec = spectral_ride(lin, points, [speed_kmh], track=spectrum) if spectral is None else spectral
+    out = {"speed_kmh": float(speed_kmh), "track": spectrum.name, "record_s": record_s, "discard_s": discard_s,
+           "fade_s": fade, "step_s": h, "integration": integration, "seed": seed, "track_period_m": track.period,
+           "harmonics": int(track.harmonic.size), "wall_s": wall,
+           "realtime_factor": (discard_s + record_s) / wall, "points": {}}
     for j, p in enumerate(points):
-        a = sim.acceleration[p]
-        tr = time_ride(a[: i0 + n_rec], fs, discard_s=discard_s)  # Wb runs from t = 0
-        aw_lin = wb_weight(a_lin[: i0 + n_rec, j], fs)[rec]
-        rms_ss = float(np.sqrt(np.mean(a_ss[:, j] ** 2)))
-        rms_lin = float(np.sqrt(np.mean(a_lin[rec, j] ** 2)))
-        s_rms, s_n = float(spec.rms_acceleration[0, j]), float(spec.comfort_index[0, j])
-        out["points"][p] = {
-            "time_vs_linear_rel_rms_error": _rel_rms(a[rec], a_lin[rec, j]),
-            "time_vs_linear_rel_rms_error_from_fade": _rel_rms(a[int(round(fade * fs)):i0 + n_rec],
-                                                               a_lin[int(round(fade * fs)):i0 + n_rec, j]),
-            "rms_time": tr.rms_acceleration,
-            "rms_spectral": s_rms,
-            "rms_rel_error": tr.rms_acceleration / s_rms - 1,
-            "comfort_rms_time": tr.comfort_index_rms,
-            "comfort_spectral": s_n,
-            "comfort_rel_error": tr.comfort_index_rms / s_n - 1,
-            "comfort_en12299_time": tr.comfort_index,
-            "comfort_linear_lsim": 6 * float(np.sqrt(np.mean(aw_lin**2))),
-            "budget_quadrature": rms_ss / s_rms - 1,
-            "budget_transient": rms_lin / rms_ss - 1,
-        }
+        out["points"][p] = _point_record(sim.acceleration[p], a_lin[:, j], a_ss[:, j], a_warp[:, j],
+                                         float(spec.rms_acceleration[0, j]), float(spec.comfort_index[0, j]),
+                                         fs, i0, n_rec, fade, discard_s)
     if series:
         out["series"] = {"t": t[rec], "fs": fs, "exudyn": {p: sim.acceleration[p][rec] for p in points},
                          "linear": {p: a_lin[rec, j] for j, p in enumerate(points)}}
     return out
 
 
-def time_vs_spectral(vehicle, speeds_kmh=DEFAULT_SPEEDS_KMH, *, progress: bool = False, **kw) -> list[dict]:
-    """:func:`run_case` for each speed [km/h], one linear model for all."""
+MAX_REALISATIONS = 1000
+"""Upper bound of --realisations (each is one full simulation)."""
+INTERVAL_LEVEL = 0.95
+QUANTITIES = (("rms", "rms_time", "rms_spectral", "budget_quadrature"),
+              ("comfort", "comfort_rms_time", "comfort_spectral", "budget_quadrature_comfort"))
+"""(name, time key, spectral key, quadrature key) of the quantities whose realisations are summarised."""
+
+
+@dataclass(frozen=True, eq=False)
+class RealisationTask:
+    """One track realisation for the sweep's engines (validation.sweep.engine): ``key`` names it,
+    ``options`` are :func:`run_case`'s keywords as (name, value) pairs."""
+
+    key: str
+    vehicle: object
+    speed_kmh: float
+    seed: int
+    options: tuple
+
+
+def evaluate_realisation(task: RealisationTask) -> list[dict]:
+    """The engines' evaluate: one :func:`run_case`, as the single row of its point."""
+    return [{"point_key": task.key, "error": None,
+             **run_case(task.vehicle, task.speed_kmh, seed=task.seed, **dict(task.options))}]
+
+
+class _Collected:
+    """The engines' store, in memory: nothing done before; rows kept in the order written."""
+
+    def __init__(self):
+        self.rows = []
+
+    def done_keys(self) -> set:
+        return set()
+
+    def write_part(self, rows) -> None:
+        self.rows.extend(rows)
+
+    def write(self, rows, name=None) -> None:
+        self.rows.extend(rows)
+
+
+def interval(values, spectral: float, quadrature: float = 0.0, level: float = INTERVAL_LEVEL) -> dict:
+    """Mean and ``level`` confidence interval of the mean (Student t, N − 1 degrees of freedom)
+    of the realisations' ``values``, against the ``spectral`` value: relative error of the mean,
+    the interval's width relative to the spectral value, and whether it holds the spectral value
+    ("spectral_inside") once the interval is divided by 1 + ``quadrature``, the one-period
+    harmonic sum's relative difference from the spectral integral (the same for every seed: the
+    track's amplitudes are deterministic, only its phases random; computed exactly from the
+    linear model, "budget_quadrature"); "spectral_inside_raw": without that division.
+    N = 1: no interval (None)."""
+    from scipy.stats import t as student
+
+    x = np.asarray(values, dtype=float)
+    mean = float(x.mean())
+    out = {"n": int(x.size), "mean": mean, "spectral": float(spectral), "mean_rel_error": mean / spectral - 1,
+           "quadrature": float(quadrature), "low": None, "high": None, "width_rel": None,
+           "spectral_inside": None, "spectral_inside_raw": None}
+    if x.size >= 2:
+        half = float(student.ppf(0.5 + 0.5 * level, x.size - 1) * x.std(ddof=1) / np.sqrt(x.size))
+        lo, hi = mean - half, mean + half
+        out.update(low=lo, high=hi, width_rel=2 * half / spectral, spectral_inside_raw=bool(lo <= spectral <= hi),
+                   spectral_inside=bool(lo / (1 + quadrature) <= spectral <= hi / (1 + quadrature)))
+    return out
+
+
+def realisations(vehicle, speed_kmh: float, n: int, *, seed: int = 0, workers=None, lin=None,
+                 progress: bool = False, **kw) -> dict:
+    """``n`` independent track realisations at one speed [km/h]: seeds seed, seed+1, … (each a
+    separate PCG64 stream of numpy's default_rng, so the phases are independent), run on the
+    sweep's engine (serially in this process, or on a Dask LocalCluster of ``workers``).
+    Returns {"speed_kmh", "seeds", "cases" (run_case's, in seed order), "summary": {point:
+    {quantity: :func:`interval`}}, "wall_s": the engine's seconds}."""
+    import models
+    from carriage.ride import spectral_ride as _spectral
+    from .sweep.engine import run as run_engine
+
+    n = integer("realisations", n, 1, MAX_REALISATIONS)
+    integer("seed + realisations − 1", seed + n - 1, 0, 2**32 - 1)
+    lin = models.build_linear(vehicle) if lin is None else lin
+    points = [p for p in (kw.pop("points", None) or POINTS) if p != "bar-centre" or lin.has_bars]
+    spec = _spectral(lin, points, [speed_kmh], track=track_spectrum(kw.get("track", "ore-b176-low")))
+    opts = tuple(sorted({**kw, "lin": lin, "points": points, "spectral": spec, "progress": False}.items()))
+    tasks = [RealisationTask(f"{speed_kmh:g}kmh-seed{seed + i}", vehicle, float(speed_kmh), seed + i, opts)
+             for i in range(n)]
+    store = _Collected()
+    counts = run_engine(tasks, evaluate_realisation, store, workers=workers, progress=progress)
+    rows = {r["point_key"]: r for r in store.rows}
+    bad = [r for r in rows.values() if r.get("error")]
+    if bad:
+        raise RuntimeError(f"realisation {bad[0]['point_key']} failed: {bad[0]['error']}")
+    cases = [{k: v for k, v in rows[t.key].items() if k not in ("point_key", "error")} for t in tasks]
+    summary = {p: {q: interval([c["points"][p][tk] for c in cases], cases[0]["points"][p][sk],
+                               cases[0]["points"][p][qk]) for q, tk, sk, qk in QUANTITIES} for p in points}
+    return {"speed_kmh": float(speed_kmh), "seeds": [t.seed for t in tasks], "cases": cases,
+            "summary": summary, "wall_s": counts["seconds"]}
+
+
+def time_vs_spectral(vehicle, speeds_kmh=DEFAULT_SPEEDS_KMH, *, progress: bool = False, n: int = 1,
+                     workers=None, **kw) -> list[dict]:
+    """:func:`realisations` (``n`` of them) for each speed [km/h], one linear model for all."""
     import models
 
     for v in speeds_kmh:  # every speed before the first simulation
         check_case(v, kw.get("record_s", 25.0), kw.get("discard_s", 15.0), kw.get("fade", 1.0),
                    kw.get("step", STEP), kw.get("seed", 0))
     lin = models.build_linear(vehicle)
-    cases = []
+    out = []
     for v in speeds_kmh:
         if progress:
-            print(f"validation.timedomain: {v:g} km/h", file=sys.stderr, flush=True)
-        cases.append(run_case(vehicle, float(v), lin=lin, progress=progress, **kw))
-    return cases
+            print(f"validation.timedomain: {v:g} km/h, {n} realisation(s)", file=sys.stderr, flush=True)
+        out.append(realisations(vehicle, float(v), n, lin=lin, progress=progress, workers=workers, **kw))
+    return out
 
 
-def _table(cases) -> str:
-    lines = [f"{'km/h':>6} {'point':<12} {'lin err':>8} {'rms time':>9} {'rms spec':>9} {'err':>7} "
-             f"{'N time':>7} {'N spec':>7} {'err':>7} {'N95':>7} {'quad':>8} {'trans':>8}"]
-    for c in cases:
-        for p, r in c["points"].items():
-            lines.append(
-                f"{c['speed_kmh']:6.0f} {p:<12} {100 * r['time_vs_linear_rel_rms_error']:7.3f}% "
-                f"{r['rms_time']:9.5f} {r['rms_spectral']:9.5f} {100 * r['rms_rel_error']:6.2f}% "
-                f"{r['comfort_rms_time']:7.4f} {r['comfort_spectral']:7.4f} {100 * r['comfort_rel_error']:6.2f}% "
-                f"{r['comfort_en12299_time']:7.4f} {100 * r['budget_quadrature']:7.3f}% "
-                f"{100 * r['budget_transient']:7.3f}%")
+def _table(results) -> str:
+    lines = [f"{'km/h':>6} {'seed':>5} {'point':<12} {'lin err':>8} {'rms time':>9} {'rms spec':>9} {'err':>7} "
+             f"{'N time':>7} {'N spec':>7} {'err':>7} {'N95':>7} {'quad':>8} {'trans':>8} {'wall s':>7}"]
+    for res in results:
+        for c in res["cases"]:
+            for p, r in c["points"].items():
+                lines.append(
+                    f"{c['speed_kmh']:6.0f} {c['seed']:5d} {p:<12} {100 * r['time_vs_linear_rel_rms_error']:7.3f}% "
+                    f"{r['rms_time']:9.5f} {r['rms_spectral']:9.5f} {100 * r['rms_rel_error']:6.2f}% "
+                    f"{r['comfort_rms_time']:7.4f} {r['comfort_spectral']:7.4f} {100 * r['comfort_rel_error']:6.2f}% "
+                    f"{r['comfort_en12299_time']:7.4f} {100 * r['budget_quadrature']:7.3f}% "
+                    f"{100 * r['budget_transient']:7.3f}% {c['wall_s']:7.2f}")
+        if len(res["cases"]) > 1:
+            lines.append(f"{res['speed_kmh']:6.0f} km/h, {len(res['cases'])} realisations: mean and "
+                         f"{100 * INTERVAL_LEVEL:g} % interval of the mean")
+            for p, qs in res["summary"].items():
+                for q, iv in qs.items():
+                    lines.append(f"       {p:<12} {q:<8} mean {iv['mean']:.5g} [{iv['low']:.5g}, {iv['high']:.5g}] "
+                                 f"width {100 * iv['width_rel']:.3f} %, spectral {iv['spectral']:.5g} "
+                                 f"({100 * iv['mean_rel_error']:+.3f} %; quadrature {100 * iv['quadrature']:+.3f} %) "
+                                 f"{'inside' if iv['spectral_inside'] else 'OUTSIDE'}")
     return "\n".join(lines)
 
 
 def main(argv=None) -> int:
+    from models.timedomain import INTEGRATIONS
+    from .sweep.dask_engine import check_workers
+
     p = argparse.ArgumentParser(prog="python -m validation.timedomain", description=__doc__.split("\n")[0])
     add_vehicle_arguments(p)
     p.add_argument("--speeds", nargs="+", default=[f"{v:g}" for v in DEFAULT_SPEEDS_KMH], metavar="KMH",
@@ -229,29 +368,51 @@ def main(argv=None) -> int:
     p.add_argument("--record", type=_seconds("--record"), default=25.0, metavar="S",
                    help="record = track period [s], at least 5 (25)")
     p.add_argument("--discard", type=float, default=15.0, metavar="S", help="start-up discarded [s] (15)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=int, default=0, help="seed of the first realisation, in [0, 2^32 − N] (0)")
+    p.add_argument("--realisations", default="1", metavar="N",
+                   help=f"independent track realisations per speed (seeds seed … seed+N−1), an integer in "
+                        f"[1, {MAX_REALISATIONS}]; N ≥ 2 reports the mean and its {100 * INTERVAL_LEVEL:g} % interval (1)")
+    p.add_argument("--workers", default=None, metavar="W",
+                   help="run the realisations on a Dask cluster of W local worker processes (default: serially)")
     p.add_argument("--step", type=float, default=STEP, metavar="S",
                    help=f"time step [s] (default {STEP:.6g}; see validation.timedomain.STEP)")
+    p.add_argument("--integration", default="fast", choices=INTEGRATIONS,
+                   help="models.simulate's integration (fast; reference: the earlier, slower one)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--out", default=None, metavar="FILE", help="also write the JSON here (atomically)")
     add_track_argument(p)
     args = p.parse_args(argv)
     speeds = parse_value_list("--speeds", args.speeds, "km/h", low=0.0, low_inclusive=False, high=MAX_SPEED_KMH,
                               limit=MAX_SPEEDS, what="speeds")
+    n = integer("--realisations", _whole(args.realisations), 1, MAX_REALISATIONS)
+    integer("--seed + --realisations − 1", args.seed + n - 1, 0, 2**32 - 1)
+    workers = check_workers(args.workers if args.workers is None else _whole(args.workers), "--workers")
     for v in speeds:  # every argument and the output path before the first computation
         check_case(float(v), args.record, args.discard, 1.0, args.step, args.seed, names=CLI_NAMES)
     if args.out is not None:
         check_output_file("--out", args.out)
     track = track_from_args(args)
     vehicle = vehicle_from_args(args).like_for_like()
-    cases = time_vs_spectral(vehicle, [float(v) for v in speeds], record_s=args.record, discard_s=args.discard,
-                             seed=args.seed, step=args.step, progress=True, track=track)
+    results = time_vs_spectral(vehicle, [float(v) for v in speeds], record_s=args.record, discard_s=args.discard,
+                               seed=args.seed, step=args.step, progress=True, track=track, n=n, workers=workers,
+                               integration=args.integration)
+    doc = {"cases": [c for r in results for c in r["cases"]],
+           "realisations": [{k: r[k] for k in ("speed_kmh", "seeds", "summary", "wall_s")} for r in results]}
     if args.out:
         from carriage.atomic import write_json
 
-        write_json(args.out, {"cases": cases})
-    print(json.dumps({"cases": cases}, indent=1) if args.json else _table(cases))
+        write_json(args.out, doc)
+    print(json.dumps(doc, indent=1) if args.json else _table(results))
     return 0
+
+
+def _whole(text: str):
+    """An option's text as an int when it is a whole-number literal, else as is (the range check
+    that follows then refuses it, naming the option and its range)."""
+    try:
+        return int(text)
+    except ValueError:
+        return text
 
 
 if __name__ == "__main__":

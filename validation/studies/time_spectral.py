@@ -1,6 +1,8 @@
-"""Exudyn time integration on a random track against the spectral ride values of the full linear
+"""Exudyn time integration on random tracks against the spectral ride values of the full linear
 model (validation.timedomain does the work; one speed per study, so that --jobs runs the speeds
-in parallel)."""
+in parallel). Each speed runs REALISATIONS independent track realisations (QUICK_REALISATIONS
+with --quick) on the sweep's serial engine; the checks: the mean within the 1.2 % gates, the
+spectral value inside the 95 % interval of the mean, and each record against the linear model."""
 
 from __future__ import annotations
 
@@ -16,52 +18,80 @@ from ..checks import at_most
 from ..figures import COLOURS, figure, legend, png
 from ..registry import FULL
 from ..study import FIGURE_ONLY, Context, Figure, Study, Table
-from ..timedomain import DEFAULT_SPEEDS_KMH, run_case
+from ..timedomain import DEFAULT_SPEEDS_KMH, INTERVAL_LEVEL, realisations
 
-QUICK = dict(record_s=10.0, discard_s=6.0)  # shorter record for --quick (one speed)
+QUICK = dict(record_s=10.0, discard_s=10.0)  # shorter record for --quick (one speed)
+"""The quick run's record and start-up [s]: 10 s of discard leave e^{-10/2.8} = 3 % of the bars'
+start-up transient (ζ = 0.0025 at 22.5 Hz), whose phase the step's warp shifts; 6 s left 12 %
+and a 1.3 % time-vs-linear difference at the bar centre at STEP."""
+REALISATIONS = 4
+QUICK_REALISATIONS = 3
+"""Track realisations per speed (seeds 0, 1, …): at least 3, so that the Student-t interval of the
+mean (t = 4.30 at 2 degrees of freedom, 3.18 at 3) has a width worth reporting."""
 PSD_GRID_HZ = np.geomspace(0.5, 100.0, 3000)
 
 
 @dataclass(frozen=True)
 class TimeData:
-    """One speed [km/h]: validation.timedomain.run_case's record (``case``, JSON-able) and, for
-    the figure, the record's histories and the linear model's spectral acceleration PSD
-    [(m/s²)²/Hz] on PSD_GRID_HZ at each point."""
+    """One speed [km/h]: validation.timedomain.realisations' ``summary`` and ``cases`` (JSON-able;
+    ``case``: the first realisation's) and, for the figure, the first record's histories and the
+    linear model's spectral acceleration PSD [(m/s²)²/Hz] on PSD_GRID_HZ at each point."""
 
     speed_kmh: float
     track: str
     case: dict
+    cases: list
+    summary: dict
     series: dict = field(metadata=FIGURE_ONLY)
     psd: dict = field(metadata=FIGURE_ONLY)
 
     @property
     def worst_comfort_error(self) -> float:
-        return max(abs(r["comfort_rel_error"]) for r in self.case["points"].values())
+        """The largest |relative error| of the realisations' mean comfort index."""
+        return max(abs(q["comfort"]["mean_rel_error"]) for q in self.summary.values())
 
 
 def compute(ctx: Context, speed: float) -> TimeData:
     cat = ctx.catalogue
     v = cat.vehicles("time", False)[0]
     lin = ctx.models(FULL, v)
-    case = run_case(v, speed, series=True, track=cat.track, lin=lin, **(QUICK if ctx.quick else {}))
-    series = case.pop("series")
+    res = realisations(v, speed, QUICK_REALISATIONS if ctx.quick else REALISATIONS, series=True, track=cat.track,
+                       lin=lin, **(QUICK if ctx.quick else {}))
+    cases = res["cases"]
+    series = cases[0]["series"]
+    for c in cases:
+        c.pop("series")
     pts = [p for p in ("body-centre", "bar-centre") if p in series["exudyn"]]
     f = PSD_GRID_HZ
     w = 2 * np.pi * f
     H = track_frf(lin, f, pts, speed_kmh=speed).response
     ga = 2 * np.pi * (w**4 * track_psd_time(w, speed, cat.track))[:, None] * np.abs(H) ** 2
-    return TimeData(speed, cat.track.name, case, series, {p: ga[:, k] for k, p in enumerate(pts)})
+    return TimeData(speed, cat.track.name, cases[0], cases, res["summary"], series,
+                    {p: ga[:, k] for k, p in enumerate(pts)})
+
+
+def _interval_distance(iv: dict) -> float:
+    """|spectral − interval centre| / half-width, the interval divided by 1 + the quadrature term
+    (validation.timedomain.interval): ≤ 1 when the spectral value lies inside."""
+    centre, half = 0.5 * (iv["low"] + iv["high"]), 0.5 * (iv["high"] - iv["low"])
+    q = 1 + iv["quadrature"]
+    return abs(iv["spectral"] - centre / q) / (half / q) if half > 0 else float("inf")
 
 
 def checks(d: TimeData, th: dict) -> list:
     t, name, out = th["timedomain"], f"time vs spectral, {d.speed_kmh:g} km/h", []
-    for p, r in d.case["points"].items():
-        out.append(at_most(f"{name}, {p}: r.m.s. acceleration, time vs spectral", abs(r["rms_rel_error"]), t["rms_rel"],
-                           f"time {r['rms_time']:.5g}, spectral {r['rms_spectral']:.5g} m/s²"))
-        out.append(at_most(f"{name}, {p}: comfort index 6·aw, time vs spectral", abs(r["comfort_rel_error"]),
-                           t["comfort_rel"], f"time {r['comfort_rms_time']:.4g}, spectral {r['comfort_spectral']:.4g}"))
-        out.append(at_most(f"{name}, {p}: Exudyn vs linear model, relative r.m.s. difference",
-                           r["time_vs_linear_rel_rms_error"], t["time_vs_linear_rel"]))
+    for p, qs in d.summary.items():
+        for q, what, key in (("rms", "r.m.s. acceleration", "rms_rel"), ("comfort", "comfort index 6·aw", "comfort_rel")):
+            iv = qs[q]
+            out.append(at_most(f"{name}, {p}: {what}, mean of {iv['n']} realisations vs spectral",
+                               abs(iv["mean_rel_error"]), t[key], f"mean {iv['mean']:.5g}, spectral {iv['spectral']:.5g}"))
+            out.append(at_most(f"{name}, {p}: {what}, spectral value inside the {100 * INTERVAL_LEVEL:g} % interval "
+                               "of the mean (distance / half-width)", _interval_distance(iv), 1.0,
+                               f"interval [{iv['low']:.5g}, {iv['high']:.5g}] (width {100 * iv['width_rel']:.3f} %), "
+                               f"quadrature term {100 * iv['quadrature']:+.3f} %, spectral {iv['spectral']:.5g}"))
+        worst = max(c["points"][p]["time_vs_linear_rel_rms_error"] for c in d.cases)
+        out.append(at_most(f"{name}, {p}: Exudyn vs linear model, relative r.m.s. difference (worst realisation)",
+                           worst, t["time_vs_linear_rel"]))
     return out
 
 
@@ -76,13 +106,31 @@ def tables(d: TimeData) -> list:
                   ["point", "rms time [m/s²]", "rms spectral", "Δ [%]", "6·aw time", "6·aw spectral", "Δ [%]",
                    "N (EN 12299, 95th pct.)", "budget: quadrature [%]", "budget: transient [%]",
                    "Exudyn vs linear [%]"], rows,
-                  note=f"Track: one period of a spectral-representation {d.track} realisation; the budget terms are "
-                       "the deterministic differences the linear model predicts (see validation/timedomain.py).")]
+                  note=f"Track: one period of a spectral-representation {d.track} realisation (seed {c['seed']}); "
+                       "the budget terms are the deterministic differences the linear model predicts (see "
+                       "validation/timedomain.py)."),
+            _summary_table(d)]
+
+
+def _summary_table(d: TimeData) -> Table:
+    rows = [[p, q, iv["n"], iv["mean"], iv["low"], iv["high"], round(100 * iv["width_rel"], 3), iv["spectral"],
+             round(100 * iv["mean_rel_error"], 3), round(100 * iv["quadrature"], 3), "yes" if iv["spectral_inside"] else "no"]
+            for p, qs in d.summary.items() for q, iv in qs.items()]
+    walls = [c["wall_s"] for c in d.cases]
+    return Table(f"Realisations at {d.speed_kmh:g} km/h: mean and {100 * INTERVAL_LEVEL:g} % interval of the mean "
+                 f"against the spectral value (wall {min(walls):.1f}–{max(walls):.1f} s a realisation)",
+                 ["point", "quantity", "N", "mean", "interval low", "interval high", "width [%]", "spectral",
+                  "mean − spectral [%]", "quadrature term [%]", "spectral inside"], rows,
+                 note="Student-t interval of the mean over independent track realisations (seeds 0, 1, …); the "
+                      "interval is compared after division by 1 + the quadrature term (the one-period harmonic sum "
+                      "against the spectral integral, the same for every seed).")
 
 
 def findings(d: TimeData) -> list:
-    return [f"Time vs spectral at {d.speed_kmh:g} km/h: comfort index within {100 * d.worst_comfort_error:.3f} % at "
-            "every point."]
+    widths = [iv["width_rel"] for qs in d.summary.values() for iv in qs.values()]
+    return [f"Time vs spectral at {d.speed_kmh:g} km/h, {len(d.cases)} track realisations: mean comfort index within "
+            f"{100 * d.worst_comfort_error:.3f} % at every point; {100 * INTERVAL_LEVEL:g} % intervals of the mean "
+            f"{100 * min(widths):.2f}–{100 * max(widths):.2f} % wide."]
 
 
 def figures(d: TimeData) -> list:
