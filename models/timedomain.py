@@ -56,7 +56,8 @@ SPECTRAL_RADIUS = 0.9
 INTEGRATIONS = ("fast", "reference")
 """simulate's ``integration``: "fast" (default) builds the K = ∞ fastening as a prismatic joint
 (models.builder: no memory allocation a step), the ANCF elements with reduced-order Gauss
-integration (exact for the linearised model) and reuses the Jacobian (modified Newton);
+integration (exact for the linearised model), reuses the Jacobian (modified Newton) and stops
+Newton at 30 N (see _NEWTON_ABSOLUTE_FAST);
 "reference" is the earlier run: the coordinate-vector constraint, full integration, full
 Newton (kept to measure the gain in benchmarks/bench_full.py). Both set the four wheelset
 offsets from the sampled profile in a pre-step function."""
@@ -67,6 +68,12 @@ offsets from the sampled profile in a pre-step function."""
 # to stop; the accuracy reached is shown by the tests (FRF at the warped frequency, 1e-4).
 _NEWTON_RELATIVE = 1e-6
 _NEWTON_ABSOLUTE = 1.0
+# "fast": absolute 30 N (1.5 % of the primary spring force for 1 mm of track, 2kzb·1 mm ≈ 2 kN):
+# 1.7 → ~1.1 iterations a step, 20 % less work; measured against the linear model integrated by
+# the same rule (validation.timedomain.trapezoidal_response, 2⁻¹⁰ s, 250 km/h, 15 s): 0.047 /
+# 0.020 / 0.015 / 0.195 % (body centre, bogies, bar centre) at 30 N, 0.042 / 0.018 / 0.013 /
+# 0.192 % at 1 N; 100 N degrades them (0.056 / 0.041 / 0.020 / 0.209 %).
+_NEWTON_ABSOLUTE_FAST = 30.0
 _PROGRESS_SECONDS = 2.0
 
 
@@ -231,14 +238,15 @@ def _settings(nsteps, h, integration="reference"):
     "fast": the Jacobian of the first step reused while Newton contracts (the model is linear
     for small motion, so it stays exact; a step then costs one residual and one solve)."""
     s = exu.SimulationSettings()
-    if integration == "fast":
-        s.timeIntegration.newton.useModifiedNewton = True
     s.solution.file.write = False
     s.timeIntegration.numberOfSteps = nsteps
     s.timeIntegration.endTime = nsteps * h
     s.timeIntegration.verboseMode = 0
     s.timeIntegration.newton.relativeTolerance = _NEWTON_RELATIVE
     s.timeIntegration.newton.absoluteTolerance = _NEWTON_ABSOLUTE
+    if integration == "fast":
+        s.timeIntegration.newton.useModifiedNewton = True
+        s.timeIntegration.newton.absoluteTolerance = _NEWTON_ABSOLUTE_FAST
     s.timeIntegration.generalizedAlpha.spectralRadius = SPECTRAL_RADIUS
     s.timeIntegration.generalizedAlpha.computeInitialAccelerations = True
     s.timeIntegration.adaptiveStep = False

@@ -7,8 +7,9 @@ seconds), and two comparisons are made on the last ``record_s`` seconds, exactly
 period of the track:
 
 1. time vs linear: the Exudyn acceleration history against the response of the same mesh's
-   linear model (models.build_linear) to the same, faded, input from rest (lsim): this
-   tests the time integration and the linearisation, and includes the start-up transient;
+   linear model (models.build_linear) to the same, faded, input from rest, integrated by the
+   trapezoidal rule on the same steps (below): this tests the time integration of the
+   nonlinear model and the linearisation, and includes the start-up transient;
 2. time vs spectral: plain r.m.s. and the Wb-weighted r.m.s. (×6: the quantity spectral
    N = 6 aw estimates) against carriage.ride.spectral_ride on the linear model. EN 12299's
    N = 6·a95 (95th percentile of 5-s window r.m.s. values) is reported alongside: it is a
@@ -28,15 +29,40 @@ model alone:
 - "transient": the linear response from rest against the steady state over the record
   (start-up decay e^{−ζωt} of the lightly damped modes, t ≥ discard_s).
 
-Measured (new ABB model, kz = 1 GN/m, K = ∞, default mesh; 100/160/250 km/h, 25 s records
-after 15 s, step STEP = 2⁻¹³ s): time vs spectral within 0.005 % (r.m.s. and 6 aw) at all four
-points, budget terms ≤ 0.003 %; Exudyn vs linear ≤ 0.05 % on the body, 0.03/0.28/0.23 % at the
-bar centre. The bar-centre figure is the integrator's period error (ωh)²/12 at the bars'
-bounce (22.5 Hz) amplified by its resonance (1/2ζ = 200); it converges at second order
-(250 km/h: 2.9/0.8/0.2 % at h = 0.5/0.25/0.125 ms; at 0.25 ms it reached 1.11 % at 160 km/h).
+Measured (paper's vehicle, ABB, K = ∞, default mesh; 100/160/250 km/h, 25 s records after
+15 s, seed 0): at the earlier step 2⁻¹³ s time vs spectral within 0.005 % (r.m.s. and 6 aw) at
+all four points; at STEP = 2⁻¹⁰ s within 0.18 %, Exudyn vs linear (warped) ≤ 0.24 %.
+
+Time vs linear: the reference is the linear model integrated from rest by the trapezoidal
+rule on Exudyn's steps (the bilinear map of its state space; :func:`trapezoidal_response`):
+the integrator reproduces the FRF at the warped ω̃ = (2/h) tan(ωh/2) (tests/test_full_timedomain.py),
+and so does the trapezoidal rule, in steady state and in the start-up transient alike. So the
+comparison tests the time integration of the nonlinear model and the linearisation, not the
+step's known frequency warp, which the convergence study of STEP measures on the ride values
+instead; what remains is generalized-α's numerical damping at ρ∞ = 0.9 (O((ωh)³)). Measured at
+STEP, 250 km/h, 5 s start-up: 0.04 % body centre, 0.19 % bar centre, where the exact lsim
+differs by 5 % (the warp of the bars' lightly damped bounce, 22.5 Hz, ζ = 0.0025, shifting the
+phase of its start-up transient). The lsim difference ("time_vs_lsim_*") is reported too.
+
+Realisations (--realisations N): N seeds (seed, seed + 1, …), each an independent set of random
+phases; the amplitudes are the spectrum's, so every realisation's one-period mean square differs
+from the spectral integral by the same quadrature term, and the realisations differ by their
+start-up transients. Reported: mean and 95 % Student-t interval of the mean of the r.m.s. and
+6 aw at each point, and whether the spectral value lies in the interval divided by 1 + the
+deterministic budget (quadrature and step, from the linear model). With 25-s records after 15 s
+the interval is 0.002–0.03 % wide (the transients are small), narrower than what the budget
+leaves (generalized-α's damping, the Newton tolerance: 0.02–0.04 % at the bar centre), so the
+spectral value can lie outside it with a correct model: reported, not a gate. They run on the
+sweep's engine (validation.sweep.engine: serial, or Dask with --workers).
 """
 
 from __future__ import annotations
+
+if __name__ == "__main__":  # one BLAS thread, before numpy loads (as validation.run_all): threaded
+    import os  # BLAS on shared cores made the linear model's eigenproblem 70× slower (3.5 s vs 0.05 s)
+
+    for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(_var, "1")
 
 import argparse
 import json
@@ -56,13 +82,17 @@ from carriage.track import random_track, track_spectrum
 from carriage.validate import integer, non_negative, number, parse_float, positive
 
 DEFAULT_SPEEDS_KMH = (100.0, 160.0, 250.0)
-STEP = 2.0**-13
-"""Time step of these comparisons [s] (0.122 ms, exact in binary). The integrator reproduces
-the FRF at the warped frequency ω(1 + (ωh)²/12); near a lightly damped peak the response
-changes by about that shift over ζ. At the models' default 0.25 ms this is 1.1 % in r.m.s.
-at the bar centre (the bars' bounce, 22.5 Hz, ζ = 0.0025), above the 1 % time-vs-linear gate
-on step error alone; 2⁻¹³ s cuts it fourfold (0.29 % at 160 km/h). Fs = 8192 Hz also keeps
-the digital Wb within 0.1 % of the analogue up to 80 Hz."""
+STEP = 2.0**-10
+"""Time step of these comparisons [s] (0.977 ms, exact in binary), chosen by the convergence
+study of docs/model.md §3.10 (steps 2⁻¹⁰ … 2⁻¹³ s, 100/160/250 km/h, both shipped vehicles, 25 s
+records after 15 s): the step moves the comfort index and r.m.s. by at most 0.18 % against the
+finest step (paper's vehicle, bar centre, 160 km/h; 0.09 % on the regional vehicle), second order
+in h, a sixth of the 1.2 % gate, and every value stays within 0.19 % of the spectral one; the
+Exudyn history against the linear model at the integrator's warped frequencies stays within
+0.24 % (the 1 % gate). The unwarped lsim differs by up to 16 % at the bar centre: the warp
+ω(1 + (ωh)²/12) at the bars' bounce (22.5 Hz, ζ = 0.0025) shifts the phase of a lightly damped
+response, not its mean square. 2⁻¹¹ s cuts the step's share fourfold (0.04 %) at twice the cost.
+Fs = 1024 Hz: the digital Wb's warp is inside those figures."""
 
 
 def fade_window(t, T):
@@ -134,7 +164,33 @@ def _rebuilt_inputs(lin, track, t, V, fade, sim):
     return z, zd
 
 
-def _point_record(a, a_lin, a_ss, a_warp, spec_rms, spec_n, fs, i0, n_rec, fade, discard_s):
+def trapezoidal_response(lin, t, z, points) -> np.ndarray:
+    """Acceleration (nt, p) [m/s²] of the linear model integrated from rest by the trapezoidal
+    rule on the step grid t [s] (uniform), for the wheelset displacements z (nt, 4) [m], their
+    velocities being the rule's own derivative of z (ż_{n+1} = 2(z_{n+1} − z_n)/h − ż_n, ż_0 = 0:
+    the faded input starts at rest), as the integrator derives the prescribed wheelsets'.
+
+    The trapezoidal rule on M q̈ + C q̇ + K q = P ż + R z is the bilinear (Tustin) map of the
+    state space: it answers a harmonic ω at the warped ω̃ = (2/h) tan(ωh/2) in steady state and
+    in the free decay alike. Generalized-α at ρ∞ = 0.9 is the same to O((ωh)³) (its numerical
+    damping), so against this the Exudyn history shows its nonlinear model and implementation,
+    not the step's warp (which the convergence study of STEP measures on the ride values)."""
+    from scipy import signal
+
+    h = float(t[1] - t[0])
+    z = np.asarray(z, dtype=float)
+    zd = np.zeros_like(z)
+    for n in range(z.shape[0] - 1):  # a recurrence; ~1e4 short rows
+        zd[n + 1] = 2.0 * (z[n + 1] - z[n]) / h - zd[n]
+    rows, _ = lin.output_rows(points)
+    ss = lin.state_space()
+    Cq, D = ss.outputs(rows, "acceleration")
+    Ad, Bd, Cd, Dd, _ = signal.cont2discrete((ss.A, ss.B, Cq, D), h, method="bilinear")
+    _, y, _ = signal.dlsim((Ad, Bd, Cd, Dd, h), np.hstack([z, zd]))
+    return np.asarray(y).reshape(len(t), -1)
+
+
+def _point_record(a, a_lin, a_ss, a_trap, spec_rms, spec_n, fs, i0, n_rec, fade, discard_s):
     """One point's comparisons of the Exudyn acceleration history ``a`` [m/s²]."""
     rec = slice(i0, i0 + n_rec)
     tr = time_ride(a[: i0 + n_rec], fs, discard_s=discard_s)  # Wb runs from t = 0
@@ -144,13 +200,13 @@ def _point_record(a, a_lin, a_ss, a_warp, spec_rms, spec_n, fs, i0, n_rec, fade,
     # steady state (Wb's slowest pole, 0.4 Hz at ζ = 0.71, decays by e^{-1.8 T} over T ≥ 5 s)
     n_ss = 6 * float(np.sqrt(np.mean(wb_weight(np.concatenate([a_ss, a_ss]), fs)[a_ss.size:] ** 2)))
     i_f = int(round(fade * fs))
-    # reference of the time integration: the linear response from rest with its steady part
-    # taken at the integrator's warped frequencies (lsim + warped − exact steady state)
-    ref = a_lin[rec] + (a_warp - a_ss)
+    # the step's share of the ride values, from the linear model alone: the trapezoidal rule's
+    # record against the exact (lsim) one, both weighted from t = 0 by the same digital Wb
+    n_trap = 6 * float(np.sqrt(np.mean(wb_weight(a_trap[: i0 + n_rec], fs)[rec] ** 2)))
     return {
-        "time_vs_linear_rel_rms_error": _rel_rms(a[rec], ref),
+        "time_vs_linear_rel_rms_error": _rel_rms(a[rec], a_trap[rec]),
+        "time_vs_linear_rel_rms_error_from_fade": _rel_rms(a[i_f:i0 + n_rec], a_trap[i_f:i0 + n_rec]),
         "time_vs_lsim_rel_rms_error": _rel_rms(a[rec], a_lin[rec]),
-        "time_vs_lsim_rel_rms_error_from_fade": _rel_rms(a[i_f:i0 + n_rec], a_lin[i_f:i0 + n_rec]),
         "rms_time": tr.rms_acceleration,
         "rms_spectral": spec_rms,
         "rms_rel_error": tr.rms_acceleration / spec_rms - 1,
@@ -162,6 +218,8 @@ def _point_record(a, a_lin, a_ss, a_warp, spec_rms, spec_n, fs, i0, n_rec, fade,
         "budget_quadrature": rms_ss / spec_rms - 1,
         "budget_quadrature_comfort": n_ss / spec_n - 1,
         "budget_transient": float(np.sqrt(np.mean(a_lin[rec] ** 2))) / rms_ss - 1,
+        "budget_step": float(np.sqrt(np.mean(a_trap[rec] ** 2) / np.mean(a_lin[rec] ** 2))) - 1,
+        "budget_step_comfort": n_trap / (6 * float(np.sqrt(np.mean(aw_lin**2)))) - 1,
     }
 
 
@@ -174,9 +232,9 @@ def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: fl
 
     Returns a dict per point with the r.m.s. acceleration [m/s²] and comfort indices of the
     Exudyn record, the spectral values, the linear budget terms and the relative errors
-    ("time_vs_linear": against the linear model's steady state at the integrator's warped
-    frequencies; "time_vs_lsim": against its response from rest, lsim, which also holds the
-    step's frequency warp); with ``series``, also "series": the record's t [s], fs [Hz] and,
+    ("time_vs_linear": against the linear model integrated by the trapezoidal rule on the same
+    steps, :func:`trapezoidal_response`; "time_vs_lsim": against its exact response from rest,
+    lsim, which also holds the step's frequency warp); with ``series``, also "series": the record's t [s], fs [Hz] and,
     per point, the Exudyn and linear (lsim) accelerations [m/s²] (arrays: not for JSON).
     ``spectral``: carriage.ride.spectral_ride's result for these points and this speed, if
     already computed (it does not depend on the seed).
@@ -202,14 +260,14 @@ def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: fl
     z, zd = _rebuilt_inputs(lin, track, t, V, fade, sim)
     a_lin = lsim_response(lin, t, z, zd, points)  # from rest, same input
     a_ss = steady_state_response(lin, track, t[rec], points, speed_kmh=speed_kmh)
-    a_warp = steady_state_response(lin, track, t[rec], points, speed_kmh=speed_kmh, warp_step=h)
+    a_trap = trapezoidal_response(lin, t, z, points)
     spec = spectral_ride(lin, points, [speed_kmh], track=spectrum) if spectral is None else spectral
     out = {"speed_kmh": float(speed_kmh), "track": spectrum.name, "record_s": record_s, "discard_s": discard_s,
            "fade_s": fade, "step_s": h, "integration": integration, "seed": seed, "track_period_m": track.period,
            "harmonics": int(track.harmonic.size), "wall_s": wall,
            "realtime_factor": (discard_s + record_s) / wall, "points": {}}
     for j, p in enumerate(points):
-        out["points"][p] = _point_record(sim.acceleration[p], a_lin[:, j], a_ss[:, j], a_warp[:, j],
+        out["points"][p] = _point_record(sim.acceleration[p], a_lin[:, j], a_ss[:, j], a_trap[:, j],
                                          float(spec.rms_acceleration[0, j]), float(spec.comfort_index[0, j]),
                                          fs, i0, n_rec, fade, discard_s)
     if series:
@@ -221,9 +279,9 @@ def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: fl
 MAX_REALISATIONS = 1000
 """Upper bound of --realisations (each is one full simulation)."""
 INTERVAL_LEVEL = 0.95
-QUANTITIES = (("rms", "rms_time", "rms_spectral", "budget_quadrature"),
-              ("comfort", "comfort_rms_time", "comfort_spectral", "budget_quadrature_comfort"))
-"""(name, time key, spectral key, quadrature key) of the quantities whose realisations are summarised."""
+QUANTITIES = (("rms", "rms_time", "rms_spectral", ("budget_quadrature", "budget_step")),
+              ("comfort", "comfort_rms_time", "comfort_spectral", ("budget_quadrature_comfort", "budget_step_comfort")))
+"""(name, time key, spectral key, deterministic budget keys) of the quantities summarised."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -264,10 +322,10 @@ def interval(values, spectral: float, quadrature: float = 0.0, level: float = IN
     """Mean and ``level`` confidence interval of the mean (Student t, N − 1 degrees of freedom)
     of the realisations' ``values``, against the ``spectral`` value: relative error of the mean,
     the interval's width relative to the spectral value, and whether it holds the spectral value
-    ("spectral_inside") once the interval is divided by 1 + ``quadrature``, the one-period
-    harmonic sum's relative difference from the spectral integral (the same for every seed: the
-    track's amplitudes are deterministic, only its phases random; computed exactly from the
-    linear model, "budget_quadrature"); "spectral_inside_raw": without that division.
+    ("spectral_inside") once the interval is divided by 1 + ``quadrature``, the deterministic
+    budget the linear model predicts for every seed (:func:`_deterministic`: the one-period
+    harmonic sum against the spectral integral, the track's amplitudes being the spectrum's, and
+    the step's share); "spectral_inside_raw": without that division.
     N = 1: no interval (None)."""
     from scipy.stats import t as student
 
@@ -282,6 +340,14 @@ def interval(values, spectral: float, quadrature: float = 0.0, level: float = IN
         out.update(low=lo, high=hi, width_rel=2 * half / spectral, spectral_inside_raw=bool(lo <= spectral <= hi),
                    spectral_inside=bool(lo / (1 + quadrature) <= spectral <= hi / (1 + quadrature)))
     return out
+
+
+def _deterministic(cases, point, keys) -> float:
+    """(1 + quadrature)(1 + step) − 1 at ``point``: the budget terms every seed shares (the
+    quadrature, the same amplitudes for every seed; the step's, the mean over the seeds)."""
+    q = cases[0]["points"][point][keys[0]]
+    step = float(np.mean([c["points"][point][keys[1]] for c in cases]))
+    return (1 + q) * (1 + step) - 1
 
 
 def realisations(vehicle, speed_kmh: float, n: int, *, seed: int = 0, workers=None, lin=None,
@@ -311,7 +377,7 @@ def realisations(vehicle, speed_kmh: float, n: int, *, seed: int = 0, workers=No
         raise RuntimeError(f"realisation {bad[0]['point_key']} failed: {bad[0]['error']}")
     cases = [{k: v for k, v in rows[t.key].items() if k not in ("point_key", "error")} for t in tasks]
     summary = {p: {q: interval([c["points"][p][tk] for c in cases], cases[0]["points"][p][sk],
-                               cases[0]["points"][p][qk]) for q, tk, sk, qk in QUANTITIES} for p in points}
+                               _deterministic(cases, p, keys)) for q, tk, sk, keys in QUANTITIES} for p in points}
     return {"speed_kmh": float(speed_kmh), "seeds": [t.seed for t in tasks], "cases": cases,
             "summary": summary, "wall_s": counts["seconds"]}
 
@@ -352,7 +418,7 @@ def _table(results) -> str:
                 for q, iv in qs.items():
                     lines.append(f"       {p:<12} {q:<8} mean {iv['mean']:.5g} [{iv['low']:.5g}, {iv['high']:.5g}] "
                                  f"width {100 * iv['width_rel']:.3f} %, spectral {iv['spectral']:.5g} "
-                                 f"({100 * iv['mean_rel_error']:+.3f} %; quadrature {100 * iv['quadrature']:+.3f} %) "
+                                 f"({100 * iv['mean_rel_error']:+.3f} %; deterministic budget {100 * iv['quadrature']:+.3f} %) "
                                  f"{'inside' if iv['spectral_inside'] else 'OUTSIDE'}")
     return "\n".join(lines)
 

@@ -2,7 +2,9 @@
 model (validation.timedomain does the work; one speed per study, so that --jobs runs the speeds
 in parallel). Each speed runs REALISATIONS independent track realisations (QUICK_REALISATIONS
 with --quick) on the sweep's serial engine; the checks: the mean within the 1.2 % gates, the
-spectral value inside the 95 % interval of the mean, and each record against the linear model."""
+whole 95 % interval of the mean within the 1.2 % gates, and each record against the linear model;
+whether the spectral value lies inside the interval is reported (docs/model.md §6.6: it is not a
+gate, the interval being narrower than the deterministic step and integrator terms)."""
 
 from __future__ import annotations
 
@@ -70,12 +72,11 @@ def compute(ctx: Context, speed: float) -> TimeData:
                     {p: ga[:, k] for k, p in enumerate(pts)})
 
 
-def _interval_distance(iv: dict) -> float:
-    """|spectral − interval centre| / half-width, the interval divided by 1 + the quadrature term
-    (validation.timedomain.interval): ≤ 1 when the spectral value lies inside."""
-    centre, half = 0.5 * (iv["low"] + iv["high"]), 0.5 * (iv["high"] - iv["low"])
-    q = 1 + iv["quadrature"]
-    return abs(iv["spectral"] - centre / q) / (half / q) if half > 0 else float("inf")
+def _interval_error(iv: dict) -> float:
+    """The largest |relative difference| from the spectral value over the interval of the mean
+    (its mean's with one realisation): the 1.2 % gate then holds at the interval's confidence."""
+    ends = [iv["mean"]] if iv["low"] is None else [iv["low"], iv["high"]]
+    return max(abs(x / iv["spectral"] - 1) for x in ends)
 
 
 def checks(d: TimeData, th: dict) -> list:
@@ -83,12 +84,12 @@ def checks(d: TimeData, th: dict) -> list:
     for p, qs in d.summary.items():
         for q, what, key in (("rms", "r.m.s. acceleration", "rms_rel"), ("comfort", "comfort index 6·aw", "comfort_rel")):
             iv = qs[q]
-            out.append(at_most(f"{name}, {p}: {what}, mean of {iv['n']} realisations vs spectral",
-                               abs(iv["mean_rel_error"]), t[key], f"mean {iv['mean']:.5g}, spectral {iv['spectral']:.5g}"))
-            out.append(at_most(f"{name}, {p}: {what}, spectral value inside the {100 * INTERVAL_LEVEL:g} % interval "
-                               "of the mean (distance / half-width)", _interval_distance(iv), 1.0,
-                               f"interval [{iv['low']:.5g}, {iv['high']:.5g}] (width {100 * iv['width_rel']:.3f} %), "
-                               f"quadrature term {100 * iv['quadrature']:+.3f} %, spectral {iv['spectral']:.5g}"))
+            inside = "inside" if iv["spectral_inside"] else "outside"
+            out.append(at_most(f"{name}, {p}: {what}, {100 * INTERVAL_LEVEL:g} % interval of the mean of {iv['n']} "
+                               "realisations vs spectral (farthest end)", _interval_error(iv), t[key],
+                               f"mean {iv['mean']:.5g} in [{iv['low']:.5g}, {iv['high']:.5g}] (width "
+                               f"{100 * iv['width_rel']:.3f} %), spectral {iv['spectral']:.5g}, {inside} the interval "
+                               f"after the deterministic budget {100 * iv['quadrature']:+.3f} %"))
         worst = max(c["points"][p]["time_vs_linear_rel_rms_error"] for c in d.cases)
         out.append(at_most(f"{name}, {p}: Exudyn vs linear model, relative r.m.s. difference (worst realisation)",
                            worst, t["time_vs_linear_rel"]))
@@ -120,10 +121,14 @@ def _summary_table(d: TimeData) -> Table:
     return Table(f"Realisations at {d.speed_kmh:g} km/h: mean and {100 * INTERVAL_LEVEL:g} % interval of the mean "
                  f"against the spectral value (wall {min(walls):.1f}–{max(walls):.1f} s a realisation)",
                  ["point", "quantity", "N", "mean", "interval low", "interval high", "width [%]", "spectral",
-                  "mean − spectral [%]", "quadrature term [%]", "spectral inside"], rows,
-                 note="Student-t interval of the mean over independent track realisations (seeds 0, 1, …); the "
-                      "interval is compared after division by 1 + the quadrature term (the one-period harmonic sum "
-                      "against the spectral integral, the same for every seed).")
+                  "mean − spectral [%]", "deterministic budget [%]", "spectral inside"], rows,
+                 note="Student-t interval of the mean over independent track realisations (seeds 0, 1, …); "
+                      "'spectral inside' compares it after division by 1 + the deterministic budget (the one-period "
+                      "harmonic sum against the spectral integral and the step's share, both from the linear "
+                      "model). The realisations differ only by their start-up transients (the amplitudes are "
+                      "the spectrum's), so the interval is narrow: the generalized-α damping and the solver's "
+                      "tolerance, a few 0.01 %, can put the spectral value outside it; the gate is on the "
+                      "interval's farthest end.")
 
 
 def findings(d: TimeData) -> list:
