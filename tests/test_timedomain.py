@@ -1,6 +1,6 @@
 """Full (Exudyn) model in the time domain against its linear model and the spectral ride values.
 
-One short honest case (250 km/h, 6 s start-up + a 10 s record at 0.122 ms steps);
+One short honest case (250 km/h, 6 s start-up + a 10 s record at validation.timedomain.STEP);
 the three-speed study with 25 s records is ``python -m validation.timedomain``.
 
 Track: a spectral-representation realisation whose period is the record (carriage.track):
@@ -21,27 +21,26 @@ from carriage.parameters import paper_vehicle
 from validation.timedomain import POINTS, run_case
 
 
-# Measured on this case (Exudyn at STEP = 2⁻¹³ s, default mesh), per point:
-#               rms_rel   comfort_rel  quadrature  transient  time-vs-linear  N_time/N_lsim−1
-# body-centre   +9.9e-4   +3.7e-4      −1.4e-3     +2.5e-3    4.0e-4          −2.6e-5
-# bogie1        +7.1e-4   +4.3e-4      −1.2e-5     +7.2e-4    1.6e-4          −2.7e-6
-# bogie2        −2.4e-4   −1.7e-4      −4.6e-4     +2.3e-4    1.3e-4          −8.7e-6
-# bar-centre    −6.7e-4   −1.8e-3      +4.6e-6     −8.0e-4    2.0e-3          +1.7e-4
-# rms_rel = (1 + quadrature)(1 + transient)(1 + e) − 1, |e| ≤ time-vs-linear (Minkowski):
-# the budget terms make it. Likewise for the Wb-weighted signals, comfort_rel =
-# (N_time/N_lsim)(N_lsim/N_spectral) − 1: Exudyn vs lsim, both weighted from t = 0 (last
-# column), and the weighted budget N_lsim/N_spectral − 1 = +4.0e-4, +4.4e-4, −1.6e-4 (body
-# centre, bogie 1, bogie 2) and −2.0e-3 at the bar centre, where the bars' bounce start-up
-# (ζω = 0.35 /s: e^{−0.35·6} ≈ 0.1 of it left at t = 6 s) is still in the record.
-BUDGET_TOL = 5e-3  # quadrature and transient, max 2.5e-3 (body centre's transient)
-RMS_TOL = 3e-3  # max 9.9e-4 (body centre)
-COMFORT_TOL = {"body-centre": 1.5e-3, "bogie1": 1.5e-3, "bogie2": 1.5e-3,  # max 4.3e-4
-               "bar-centre": 5e-3}  # 1.8e-3, the bars' start-up transient
-# Exudyn history through time_ride vs the lsim history weighted directly, same record: max
-# 2.6e-5 on the body, 1.7e-4 at the bar centre (the integrator's period error at the bars'
-# bounce, 2e-3 of its r.m.s. in time-vs-linear, mostly phase); restarting the Wb filter after
-# the discard gives +5.0e-3 / +2.0e-3 / +1.0e-3 / +4.0e-3
-TIME_VS_LSIM_COMFORT_TOL = {"body-centre": 2e-4, "bogie1": 2e-4, "bogie2": 2e-4, "bar-centre": 1e-3}
+# Measured on this case (Exudyn at STEP = 2⁻¹⁰ s, default mesh), per point:
+#               rms_rel   comfort_rel  quadrature  transient  step      time-vs-linear  N_time/N_trap−1
+# body-centre   +1.1e-3   +7.9e-4      −1.5e-3     +2.4e-3    +1.4e-4   4.7e-4          −1e-6
+# bogie1        +7.0e-4   +5.0e-4      −1.2e-5     +7.1e-4    +3.1e-5   2.0e-4          −1.3e-5
+# bogie2        −2.4e-4   −1.7e-4      −4.6e-4     +2.2e-4    +1.5e-5   1.5e-4          −1.6e-5
+# bar-centre    +1.1e-3   +8.3e-4      +4.6e-6     −9.4e-4    +1.9e-3   2.0e-3          +2.9e-4
+# rms_rel = (1 + quadrature)(1 + transient)(1 + step)(1 + e) − 1, |e| ≤ time-vs-linear
+# (Minkowski): the budget terms make it ("step": the linear model's trapezoidal-rule record
+# against its exact one, the step's frequency warp, largest at the bars' lightly damped bounce).
+# Likewise for the Wb-weighted signals: comfort_rel = (N_time/N_trap)(N_trap/N_spectral) − 1
+# with Exudyn and the trapezoidal linear record both weighted from t = 0 (last column).
+BUDGET_TOL = 5e-3  # quadrature, transient and step, max 2.4e-3 (body centre's transient)
+RMS_TOL = 3e-3  # max 1.1e-3 (body and bar centre)
+COMFORT_TOL = {"body-centre": 1.5e-3, "bogie1": 1.5e-3, "bogie2": 1.5e-3,  # max 7.9e-4
+               "bar-centre": 5e-3}  # 8.3e-4; the bars' start-up transient and the step's warp
+# Exudyn history through time_ride vs the trapezoidal linear history weighted directly, same
+# record: max 1.6e-5 on the body and bogies, 2.9e-4 at the bar centre (generalized-α's damping
+# at ρ∞ = 0.9 on the bars' bounce); restarting the Wb filter after the discard gives
+# +5.0e-3 / +2.0e-3 / +1.0e-3 / +4.0e-3
+TIME_VS_TRAP_COMFORT_TOL = {"body-centre": 2e-4, "bogie1": 2e-4, "bogie2": 2e-4, "bar-centre": 1e-3}
 
 
 @pytest.fixture(scope="module")
@@ -51,12 +50,13 @@ def case():
 
 @pytest.mark.slow
 def test_time_vs_linear(case):
-    """Exudyn history vs lsim of models.build_linear from rest, same faded input, within 1 %.
+    """Exudyn history vs the linear model (models.build_linear) integrated from rest by the
+    trapezoidal rule on the same steps, same faded input, within 1 %.
 
-    At the models' default step 0.25 ms: ≤ 0.07 % on the body; 0.8 % at the bar centre,
-    the generalized-α period error (ωh)²/12 at the bars' bounce (22.5 Hz) amplified by its
-    resonance (1/2ζ = 200): 2.9 / 0.8 / 0.2 % at h = 0.5 / 0.25 / 0.125 ms (second order).
-    run_case uses validation.timedomain.STEP = 2⁻¹³ s, where this error is ~4× below 1 %.
+    Measured ≤ 0.05 % on the body, 0.2 % at the bar centre (generalized-α's numerical damping at
+    ρ∞ = 0.9 on the bars' bounce, ζ = 0.0025); the exact lsim differs by 11 % there (the step's
+    frequency warp (ωh)²/12 at 22.5 Hz over ζ): the trapezoidal reference is what separates
+    the time integration of the nonlinear model from the step's known warp.
     """
     assert set(case["points"]) == set(POINTS)
     for p, r in case["points"].items():
@@ -72,10 +72,12 @@ def test_time_vs_spectral(case):
         # transient left after 6 s (measured values above the fixture)
         assert abs(r["budget_quadrature"]) < BUDGET_TOL, p
         assert abs(r["budget_transient"]) < BUDGET_TOL, p
+        assert abs(r["budget_step"]) < BUDGET_TOL, p
         assert abs(r["rms_rel_error"]) < RMS_TOL, p
         # 6 × Wb-weighted r.m.s. over the record against spectral N = 6 aw (digital Wb within
-        # 0.1 % of the analogue at 8192 Hz up to 80 Hz)
+        # the analogue's within the step's budget at 1024 Hz)
         assert abs(r["comfort_rel_error"]) < COMFORT_TOL[p], p
-        assert abs(r["comfort_rms_time"] / r["comfort_linear_lsim"] - 1) < TIME_VS_LSIM_COMFORT_TOL[p], p
+        n_trap = r["comfort_linear_lsim"] * (1 + r["budget_step_comfort"])
+        assert abs(r["comfort_rms_time"] / n_trap - 1) < TIME_VS_TRAP_COMFORT_TOL[p], p
         # EN 12299's 6·a95 over the two whole 5-s windows is a different statistic: reported
         assert np.isfinite(r["comfort_en12299_time"]) and r["comfort_en12299_time"] > 0

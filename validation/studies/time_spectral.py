@@ -22,10 +22,7 @@ from ..registry import FULL
 from ..study import FIGURE_ONLY, Context, Figure, Study, Table
 from ..timedomain import DEFAULT_SPEEDS_KMH, INTERVAL_LEVEL, realisations
 
-QUICK = dict(record_s=10.0, discard_s=10.0)  # shorter record for --quick (one speed)
-"""The quick run's record and start-up [s]: 10 s of discard leave e^{-10/2.8} = 3 % of the bars'
-start-up transient (ζ = 0.0025 at 22.5 Hz), whose phase the step's warp shifts; 6 s left 12 %
-and a 1.3 % time-vs-linear difference at the bar centre at STEP."""
+QUICK = dict(record_s=10.0, discard_s=6.0)  # shorter record for --quick (one speed)
 REALISATIONS = 4
 QUICK_REALISATIONS = 3
 """Track realisations per speed (seeds 0, 1, …): at least 3, so that the Student-t interval of the
