@@ -99,3 +99,21 @@ def test_sum_of_sinusoids_after_a_discarded_start_up(standard):
     assert r.weighted_rms == pytest.approx(aw, rel=WB_TOL)
     np.testing.assert_allclose(r.comfort.window_rms, aw, rtol=WB_TOL)
     assert r.comfort_index == pytest.approx(6 * aw, rel=WB_TOL)
+
+
+# At the time domain's sampling rate 1/STEP (1024 Hz, validation.timedomain.STEP) the digital Wb's
+# error grows as (f/fs)²: measured 1.3e-6 / 1.4e-6 / 5.2e-5 / 3.0e-5 at 1 / 4 / 10 / 16 Hz, then
+# −3.0e-3 at 40 Hz and −1.3e-2 at 80 Hz, where |Wb| is 0.39 and 0.16 of its peak: the
+# comfort index, carried by 1–16 Hz, moves by less (docs/model.md §3.10, the step study).
+TIME_DOMAIN_WB_TOL = {1.0: 1e-4, 4.0: 1e-4, 10.0: 1.5e-4, 16.0: 1e-4, 40.0: 6e-3, 80.0: 2.5e-2}
+
+
+@pytest.mark.parametrize("f", list(TIME_DOMAIN_WB_TOL))
+def test_sinusoid_at_the_time_domain_rate(f):
+    from validation.timedomain import STEP
+
+    fs = 1.0 / STEP
+    t = np.arange(int(round((DISCARD_S + RECORD_S) * fs))) / fs
+    A = 0.8
+    r = time_ride(A * np.sin(2 * math.pi * f * t + 0.7), fs, discard_s=DISCARD_S)
+    assert r.weighted_rms == pytest.approx(wb_abs(f) * A / math.sqrt(2), rel=TIME_DOMAIN_WB_TOL[f])

@@ -81,3 +81,44 @@ def test_time_vs_spectral(case):
         assert abs(r["comfort_rms_time"] / n_trap - 1) < TIME_VS_TRAP_COMFORT_TOL[p], p
         # EN 12299's 6·a95 over the two whole 5-s windows is a different statistic: reported
         assert np.isfinite(r["comfort_en12299_time"]) and r["comfort_en12299_time"] > 0
+
+
+def test_interval_of_the_mean():
+    """Student-t interval of the mean typed out: values 1, 2, 3, 4 → mean 2.5, s = √(5/3),
+    t(0.975, 3) = 3.182446; the spectral value inside after the deterministic budget only."""
+    from validation.timedomain import interval
+
+    iv = interval([1.0, 2.0, 3.0, 4.0], spectral=2.0)
+    half = 3.182446305284263 * np.sqrt(5.0 / 3.0) / 2.0
+    assert iv["mean"] == 2.5 and iv["n"] == 4
+    assert iv["low"] == pytest.approx(2.5 - half, rel=1e-12) and iv["high"] == pytest.approx(2.5 + half, rel=1e-12)
+    assert iv["width_rel"] == pytest.approx(half, rel=1e-12) and iv["spectral_inside"]
+    # a narrow interval: 10.0 ± 0.0127 (t(0.975, 1) = 12.706 · 0.001): 10.02 outside, inside once
+    # the interval is divided by 1 + a budget of −0.2 %
+    tight = interval([9.999, 10.001], spectral=10.02)
+    assert not tight["spectral_inside"] and not tight["spectral_inside_raw"]
+    assert interval([9.999, 10.001], spectral=10.02, quadrature=-0.002)["spectral_inside"]
+    one = interval([3.0], spectral=3.0)
+    assert one["low"] is None and one["spectral_inside"] is None
+
+
+def test_realisations_are_independent_seeds_on_the_engine(monkeypatch):
+    """N realisations: seeds seed … seed+N−1 through the sweep's serial engine, each a different
+    track (different histories), summarised per point; a failing realisation stops the run (the
+    serial engine lets its exception through; on Dask its error row becomes a RuntimeError)."""
+    import validation.sweep.engine as engine
+    from validation import timedomain as vtd
+
+    calls = []
+    real_run = engine.run
+    monkeypatch.setattr(engine, "run", lambda tasks, *a, **k: calls.append(len(tasks)) or real_run(tasks, *a, **k))
+    v = paper_vehicle("none").like_for_like()
+    res = vtd.realisations(v, 200.0, 2, seed=7, record_s=5.0, discard_s=1.0, step=1e-3, points=["body-centre"])
+    assert calls == [2] and res["seeds"] == [7, 8] and [c["seed"] for c in res["cases"]] == [7, 8]
+    a, b = (c["points"]["body-centre"]["rms_time"] for c in res["cases"])
+    assert a != b  # other phases, other start-up transients
+    iv = res["summary"]["body-centre"]["rms"]
+    assert iv["n"] == 2 and iv["low"] <= iv["mean"] <= iv["high"]
+    monkeypatch.setattr(vtd, "run_case", lambda *a, **k: 1 / 0)
+    with pytest.raises(ZeroDivisionError):
+        vtd.realisations(v, 200.0, 1, seed=7, record_s=5.0, discard_s=1.0, step=1e-3)
