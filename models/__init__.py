@@ -4,8 +4,9 @@ API
 - ``build_linear(vehicle, body_elements=None, bar_elements=None, *, gravity=False)`` ->
   :class:`carriage.linear.LinearModel` from Exudyn's own linearisation (models.linearise).
 - ``simulate(vehicle, profile, *, speed_kmh, duration_s, step_s=DEFAULT_STEP, body_elements=None,
-  bar_elements=None, initial="rest"|"steady-state", fade=1.0, progress=False)`` ->
-  :class:`Simulation` (models.timedomain); :class:`HarmonicProfile` for harmonic tracks.
+  bar_elements=None, initial="rest"|"steady-state", fade=1.0, progress=False,
+  integration="fast"|"reference")`` -> :class:`Simulation` (models.timedomain);
+  :class:`HarmonicProfile` for harmonic tracks.
 - ``python -m models modes [--variant …] [--body-elements N] [--bar-elements N]``.
 
 Model (details and the reasons in models/builder.py): body and bar pair as ANCF cable

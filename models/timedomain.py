@@ -53,6 +53,13 @@ from .linearise import linearise, reduction
 
 DEFAULT_STEP = 2.5e-4  # [s]; see the module docstring
 SPECTRAL_RADIUS = 0.9
+INPUTS = ("pre-step", "symbolic")
+"""simulate's ``inputs``: "pre-step" (default) sets the four wheelset constraint offsets from the
+sampled profile in a Python pre-step function; "symbolic" gives each constraint an Exudyn
+symbolic offset function, the sampled profile as a tree of IfThenElse on k = round(t/h),
+evaluated in C++ with no Python in the step loop. Both impose the same samples (tests); the
+symbolic tree is evaluated at every residual, not once a step, and measured slower (ABB, 2⁻¹¹ s:
+~13 µs a step more than a constant offset, the pre-step ~5 µs), so the pre-step stays the default."""
 INTEGRATIONS = ("fast", "reference")
 """simulate's ``integration``: "fast" (default) builds the K = ∞ fastening as a prismatic joint
 (models.builder: no memory allocation a step), the ANCF elements with reduced-order Gauss
@@ -233,6 +240,35 @@ def _pre_step_offsets(fs: FullSystem, z, h, T, wall0, progress):
     return pre_step
 
 
+def _table_tree(esym, k, values, lo, hi):
+    """Symbolic values[k] for a symbolic index k in [lo, hi): a balanced tree of IfThenElse
+    (Exudyn's symbolic vectors take constant indices only), depth log2(hi − lo)."""
+    if hi - lo == 1:
+        return esym.Real(float(values[lo]))
+    mid = (lo + hi) // 2
+    return esym.IfThenElse(k < mid - 0.5, _table_tree(esym, k, values, lo, mid), _table_tree(esym, k, values, mid, hi))
+
+
+def _symbolic_offsets(fs: FullSystem, z, h):
+    """Each wheelset constraint's offset as an Exudyn symbolic user function z[round(t/h), j],
+    evaluated in C++ (no Python in the step loop). Returns the functions (keep them alive)."""
+    from exudyn.advancedUtilities import CreateSymbolicUserFunction
+
+    esym = exu.symbolic
+    keep = []
+    for j, oc in enumerate(fs.wheelset_constraints):
+        column = np.ascontiguousarray(z[:, j])
+
+        def offset(mbs, t, itemNumber, lOffset):  # the signature Exudyn records symbolically
+            k = esym.round(t * (1.0 / h))
+            return _table_tree(esym, k, column, 0, column.size)
+
+        f = CreateSymbolicUserFunction(fs.mbs, offset, "offsetUserFunction", oc)
+        fs.mbs.SetObjectParameter(oc, "offsetUserFunction", f)
+        keep.append(f)
+    return keep
+
+
 def _settings(nsteps, h, integration="reference"):
     """Exudyn settings of the run: generalized-α, fixed step h, sensors stored every step;
     "fast": the Jacobian of the first step reused while Newton contracts (the model is linear
@@ -279,14 +315,17 @@ def _read_sensors(mbs, sensors, ws_sensors, t, h):
 @quiet_stdout
 def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, step_s: float = DEFAULT_STEP,
              body_elements=None, bar_elements=None, initial: str = "rest", fade: float = 1.0,
-             progress: bool = False, integration: str = "fast") -> Simulation:
+             progress: bool = False, integration: str = "fast", inputs: str = "pre-step") -> Simulation:
     """Run the full model over ``duration_s`` [s] at ``speed_kmh`` [km/h] on ``profile``.
 
     profile: any object with vectorised elevation(ξ) [m] and slope(ξ) [m/m].
     initial: "rest" (profile faded in over ``fade`` s; fade = 0 is a step input) or
     "steady-state" (harmonic profiles only; see the module docstring). progress: report to stderr.
-    integration: one of INTEGRATIONS.
+    integration: one of INTEGRATIONS. inputs: one of INPUTS (how the wheelset offsets follow the
+    track; "symbolic" reports no progress).
     """
+    if inputs not in INPUTS:
+        raise ValueError(f"inputs = {inputs!r} must be one of {INPUTS}")
     V, T, h, fade = _check_simulate(profile, speed_kmh, duration_s, step_s, initial, fade, integration)
     fast = integration == "fast"
     fs = build_system(vehicle, body_elements, bar_elements, reduced_integration=fast,
@@ -296,11 +335,13 @@ def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, 
     nsteps = int(round(T / h))
     t, z, zd0 = _wheelset_inputs(vehicle, profile, V, h, nsteps, initial, fade)
     sensors, ws_sensors = _add_sensors(fs)
+    keep = _symbolic_offsets(fs, z, h) if inputs == "symbolic" else None
     mbs.Assemble()  # with the sensors; initial values are set afterwards (Assemble resets them)
     _set_initial_state(fs, lin, profile, V, z[0], zd0)
 
     wall0 = time.perf_counter()
-    mbs.SetPreStepUserFunction(_pre_step_offsets(fs, z, h, T, wall0, progress))
+    if keep is None:
+        mbs.SetPreStepUserFunction(_pre_step_offsets(fs, z, h, T, wall0, progress))
     ok = mbs.SolveDynamic(_settings(nsteps, h, integration), solverType=exu.DynamicSolverType.GeneralizedAlpha)
     wall = time.perf_counter() - wall0
     if not ok:
@@ -310,7 +351,7 @@ def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, 
         print(f"models.simulate: done, {T:.3f} s simulated in {wall:.1f} s wall", file=sys.stderr, flush=True)
     return Simulation(
         t=t, displacement=disp, acceleration=acc, inputs=z, wheelset_displacement=ws,
-        info={"step": h, "integration": integration, "wall_time": wall, "realtime_ratio": T / wall, "initial": initial,
+        info={"step": h, "integration": integration, "inputs": inputs, "wall_time": wall, "realtime_ratio": T / wall, "initial": initial,
               "fade": fade if initial == "rest" else 0.0, "spectral_radius": SPECTRAL_RADIUS,
               "body_elements": fs.body_x.size - 1,
               "bar_elements": None if fs.bar_x is None else fs.bar_x.size - 1},

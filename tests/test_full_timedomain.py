@@ -173,3 +173,22 @@ def test_no_memory_allocation_warning(capfd):
     simulate(v, prof, speed_kmh=KMH, duration_s=4.0, step_s=2.0**-13)
     out, err = capfd.readouterr()
     assert ALLOCATION_WARNING not in out + err, (out + err)[-500:]
+
+
+def test_symbolic_inputs_impose_the_same_samples():
+    """inputs="symbolic" (Exudyn symbolic offsets, no Python in the step loop) against the
+    pre-step function: the wheelsets follow the same samples to round-off, and the histories
+    agree to round-off of the solver (the same equations, the same steps); a one-step lag
+    (k = round(t/h) − 1) would differ by the profile's change over a step, ~3 % here."""
+    v = paper_vehicle("spring").like_for_like()
+    prof = HarmonicProfile(Z, V / 8.0)
+    a = simulate(v, prof, speed_kmh=KMH, duration_s=0.5, step_s=2.0**-11)
+    b = simulate(v, prof, speed_kmh=KMH, duration_s=0.5, step_s=2.0**-11, inputs="symbolic")
+    assert b.info["inputs"] == "symbolic"
+    np.testing.assert_allclose(b.wheelset_displacement, b.inputs, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(a.wheelset_displacement, b.wheelset_displacement, rtol=0, atol=1e-15)
+    for p in a.acceleration:
+        scale = np.max(np.abs(a.acceleration[p]))
+        assert np.max(np.abs(a.acceleration[p] - b.acceleration[p])) < 1e-9 * scale, p
+    with pytest.raises(ValueError, match="inputs = 'python' must be one of"):
+        simulate(v, prof, speed_kmh=KMH, duration_s=0.5, inputs="python")
