@@ -1,9 +1,11 @@
 """Time-domain simulation of the full model on a track profile.
 
 Axle j sees the track at ξ = V t + axle_offsets[j]; its wheelset's vertical coordinate is
-prescribed through its CoordinateConstraint, whose offset is set before every step from the
-profile sampled once (vectorised) on the step grid. No gravity (as :func:`build_linear` by
-default): displacements are about the reference state.
+prescribed through its CoordinateConstraint, whose offset follows the profile sampled once
+(vectorised) on the step grid: set before every step by a pre-step function, or (``inputs=
+"symbolic"``) read by an Exudyn symbolic function (INPUTS). No gravity (as :func:`build_linear`
+by default): displacements are about the reference state. ``integration`` (INTEGRATIONS): the
+fast run (default) or the earlier one; docs/model.md §3.10 has what a step costs and why.
 
 Integrator: Exudyn's implicit generalized-α (index 3), spectral radius SPECTRAL_RADIUS.
 Step DEFAULT_STEP = 0.25 ms, justified for content to 100 Hz as follows. In steady state the
