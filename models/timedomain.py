@@ -1,9 +1,11 @@
 """Time-domain simulation of the full model on a track profile.
 
 Axle j sees the track at ξ = V t + axle_offsets[j]; its wheelset's vertical coordinate is
-prescribed through its CoordinateConstraint, whose offset is set before every step from the
-profile sampled once (vectorised) on the step grid. No gravity (as :func:`build_linear` by
-default): displacements are about the reference state.
+prescribed through its CoordinateConstraint, whose offset follows the profile sampled once
+(vectorised) on the step grid: set before every step by a pre-step function, or (``inputs=
+"symbolic"``) read by an Exudyn symbolic function (INPUTS). No gravity (as :func:`build_linear`
+by default): displacements are about the reference state. ``integration`` (INTEGRATIONS): the
+fast run (default) or the earlier one; docs/model.md §3.10 has what a step costs and why.
 
 Integrator: Exudyn's implicit generalized-α (index 3), spectral radius SPECTRAL_RADIUS.
 Step DEFAULT_STEP = 0.25 ms, justified for content to 100 Hz as follows. In steady state the
@@ -53,6 +55,21 @@ from .linearise import linearise, reduction
 
 DEFAULT_STEP = 2.5e-4  # [s]; see the module docstring
 SPECTRAL_RADIUS = 0.9
+INPUTS = ("pre-step", "symbolic")
+"""simulate's ``inputs``: "pre-step" (default) sets the four wheelset constraint offsets from the
+sampled profile in a Python pre-step function; "symbolic" gives each constraint an Exudyn
+symbolic offset function, the sampled profile as a tree of IfThenElse on k = round(t/h),
+evaluated in C++ with no Python in the step loop. Both impose the same samples (tests); the
+symbolic tree is evaluated at every residual, not once a step, and measured slower (ABB, 2⁻¹¹ s:
+~13 µs a step more than a constant offset, the pre-step ~5 µs), so the pre-step stays the default."""
+INTEGRATIONS = ("fast", "reference")
+"""simulate's ``integration``: "fast" (default) builds the K = ∞ fastening as a prismatic joint
+(models.builder: no memory allocation a step), the ANCF elements with reduced-order Gauss
+integration (exact for the linearised model), reuses the Jacobian (modified Newton) and stops
+Newton at 30 N (see _NEWTON_ABSOLUTE_FAST);
+"reference" is the earlier run: the coordinate-vector constraint, full integration, full
+Newton (kept to measure the gain in benchmarks/bench_full.py). Both set the four wheelset
+offsets from the sampled profile in a pre-step function."""
 # Newton: with the exact (for small motion constant) Jacobian one iteration solves a step
 # to round-off (1.2 iterations a step measured); the residual's round-off floor is ~0.1 N
 # with the body's EA = 1e13 N, so the default absolute 1e-10 cannot be met: absolute 1 N
@@ -60,6 +77,12 @@ SPECTRAL_RADIUS = 0.9
 # to stop; the accuracy reached is shown by the tests (FRF at the warped frequency, 1e-4).
 _NEWTON_RELATIVE = 1e-6
 _NEWTON_ABSOLUTE = 1.0
+# "fast": absolute 30 N (1.5 % of the primary spring force for 1 mm of track, 2kzb·1 mm ≈ 2 kN):
+# 1.7 → ~1.1 iterations a step, 20 % less work; measured against the linear model integrated by
+# the same rule (validation.timedomain.trapezoidal_response, 2⁻¹⁰ s, 250 km/h, 15 s): 0.047 /
+# 0.020 / 0.015 / 0.195 % (body centre, bogies, bar centre) at 30 N, 0.042 / 0.018 / 0.013 /
+# 0.192 % at 1 N; 100 N degrades them (0.056 / 0.041 / 0.020 / 0.209 %).
+_NEWTON_ABSOLUTE_FAST = 30.0
 _PROGRESS_SECONDS = 2.0
 
 
@@ -124,8 +147,10 @@ def _points(fs: FullSystem):
     return out
 
 
-def _check_simulate(profile, speed_kmh, duration_s, step_s, initial, fade):
+def _check_simulate(profile, speed_kmh, duration_s, step_s, initial, fade, integration="fast"):
     """simulate's arguments, before any work: (V [m/s], T [s], h [s], fade [s])."""
+    if integration not in INTEGRATIONS:
+        raise ValueError(f"integration = {integration!r} must be one of {INTEGRATIONS}")
     V = positive("speed_kmh", speed_kmh, "km/h") / 3.6
     T = positive("duration_s", duration_s, "s")
     h = positive("step_s", step_s, "s")
@@ -217,8 +242,39 @@ def _pre_step_offsets(fs: FullSystem, z, h, T, wall0, progress):
     return pre_step
 
 
-def _settings(nsteps, h):
-    """Exudyn settings of the run: generalized-α, fixed step h, sensors stored every step."""
+def _table_tree(esym, k, values, lo, hi):
+    """Symbolic values[k] for a symbolic index k in [lo, hi): a balanced tree of IfThenElse
+    (Exudyn's symbolic vectors take constant indices only), depth log2(hi − lo)."""
+    if hi - lo == 1:
+        return esym.Real(float(values[lo]))
+    mid = (lo + hi) // 2
+    return esym.IfThenElse(k < mid - 0.5, _table_tree(esym, k, values, lo, mid), _table_tree(esym, k, values, mid, hi))
+
+
+def _symbolic_offsets(fs: FullSystem, z, h):
+    """Each wheelset constraint's offset as an Exudyn symbolic user function z[round(t/h), j],
+    evaluated in C++ (no Python in the step loop). Returns the functions (keep them alive)."""
+    from exudyn.advancedUtilities import CreateSymbolicUserFunction
+
+    esym = exu.symbolic
+    keep = []
+    for j, oc in enumerate(fs.wheelset_constraints):
+        column = np.ascontiguousarray(z[:, j])
+
+        def offset(mbs, t, itemNumber, lOffset):  # the signature Exudyn records symbolically
+            k = esym.round(t * (1.0 / h))
+            return _table_tree(esym, k, column, 0, column.size)
+
+        f = CreateSymbolicUserFunction(fs.mbs, offset, "offsetUserFunction", oc)
+        fs.mbs.SetObjectParameter(oc, "offsetUserFunction", f)
+        keep.append(f)
+    return keep
+
+
+def _settings(nsteps, h, integration="reference"):
+    """Exudyn settings of the run: generalized-α, fixed step h, sensors stored every step;
+    "fast": the Jacobian of the first step reused while Newton contracts (the model is linear
+    for small motion, so it stays exact; a step then costs one residual and one solve)."""
     s = exu.SimulationSettings()
     s.solution.file.write = False
     s.timeIntegration.numberOfSteps = nsteps
@@ -226,6 +282,9 @@ def _settings(nsteps, h):
     s.timeIntegration.verboseMode = 0
     s.timeIntegration.newton.relativeTolerance = _NEWTON_RELATIVE
     s.timeIntegration.newton.absoluteTolerance = _NEWTON_ABSOLUTE
+    if integration == "fast":
+        s.timeIntegration.newton.useModifiedNewton = True
+        s.timeIntegration.newton.absoluteTolerance = _NEWTON_ABSOLUTE_FAST
     s.timeIntegration.generalizedAlpha.spectralRadius = SPECTRAL_RADIUS
     s.timeIntegration.generalizedAlpha.computeInitialAccelerations = True
     s.timeIntegration.adaptiveStep = False
@@ -258,26 +317,34 @@ def _read_sensors(mbs, sensors, ws_sensors, t, h):
 @quiet_stdout
 def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, step_s: float = DEFAULT_STEP,
              body_elements=None, bar_elements=None, initial: str = "rest", fade: float = 1.0,
-             progress: bool = False) -> Simulation:
+             progress: bool = False, integration: str = "fast", inputs: str = "pre-step") -> Simulation:
     """Run the full model over ``duration_s`` [s] at ``speed_kmh`` [km/h] on ``profile``.
 
     profile: any object with vectorised elevation(ξ) [m] and slope(ξ) [m/m].
     initial: "rest" (profile faded in over ``fade`` s; fade = 0 is a step input) or
     "steady-state" (harmonic profiles only; see the module docstring). progress: report to stderr.
+    integration: one of INTEGRATIONS. inputs: one of INPUTS (how the wheelset offsets follow the
+    track; "symbolic" reports no progress).
     """
-    V, T, h, fade = _check_simulate(profile, speed_kmh, duration_s, step_s, initial, fade)
-    fs = build_system(vehicle, body_elements, bar_elements)
+    if inputs not in INPUTS:
+        raise ValueError(f"inputs = {inputs!r} must be one of {INPUTS}")
+    V, T, h, fade = _check_simulate(profile, speed_kmh, duration_s, step_s, initial, fade, integration)
+    fast = integration == "fast"
+    fs = build_system(vehicle, body_elements, bar_elements, reduced_integration=fast,
+                      k_infinity_joint="prismatic" if fast else "coordinate-vector")
     mbs = fs.mbs
     lin = linearise(fs) if initial == "steady-state" else None
     nsteps = int(round(T / h))
     t, z, zd0 = _wheelset_inputs(vehicle, profile, V, h, nsteps, initial, fade)
     sensors, ws_sensors = _add_sensors(fs)
+    keep = _symbolic_offsets(fs, z, h) if inputs == "symbolic" else None
     mbs.Assemble()  # with the sensors; initial values are set afterwards (Assemble resets them)
     _set_initial_state(fs, lin, profile, V, z[0], zd0)
 
     wall0 = time.perf_counter()
-    mbs.SetPreStepUserFunction(_pre_step_offsets(fs, z, h, T, wall0, progress))
-    ok = mbs.SolveDynamic(_settings(nsteps, h), solverType=exu.DynamicSolverType.GeneralizedAlpha)
+    if keep is None:
+        mbs.SetPreStepUserFunction(_pre_step_offsets(fs, z, h, T, wall0, progress))
+    ok = mbs.SolveDynamic(_settings(nsteps, h, integration), solverType=exu.DynamicSolverType.GeneralizedAlpha)
     wall = time.perf_counter() - wall0
     if not ok:
         raise RuntimeError("time integration failed")
@@ -286,7 +353,7 @@ def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, 
         print(f"models.simulate: done, {T:.3f} s simulated in {wall:.1f} s wall", file=sys.stderr, flush=True)
     return Simulation(
         t=t, displacement=disp, acceleration=acc, inputs=z, wheelset_displacement=ws,
-        info={"step": h, "wall_time": wall, "realtime_ratio": T / wall, "initial": initial,
+        info={"step": h, "integration": integration, "inputs": inputs, "wall_time": wall, "realtime_ratio": T / wall, "initial": initial,
               "fade": fade if initial == "rest" else 0.0, "spectral_radius": SPECTRAL_RADIUS,
               "body_elements": fs.body_x.size - 1,
               "bar_elements": None if fs.bar_x is None else fs.bar_x.size - 1},
