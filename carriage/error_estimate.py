@@ -25,12 +25,8 @@ import numpy as np
 
 from .linear import LinearModel
 from .modes import Modes
-from .pairing import assign_modes
+from .pairing import MIN_MAC, PAIR_MARGIN, assign_modes
 
-MIN_MAC = 0.8
-"""A mode and its reference partner are the same physical mode at MAC ≥ this (the gate's value,
-validation/thresholds.toml [pairing])."""
-PAIR_MARGIN = 1.5
 FLOORS = {"frequency": (1e-4, 1.0), "comfort": (1e-4, 1.0), "frf": (1e-3, 2.0)}
 """(floor, factor) of δ per quantity: the reference against the full model on a calibration
 sample (16 Sobol points of the design space, seed 3, paper's vehicle) stayed below

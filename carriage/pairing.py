@@ -16,6 +16,13 @@ from scipy.optimize import linear_sum_assignment
 from .linear import LinearModel
 from .modes import Modes
 
+BAND_HZ = 30.0
+"""The harness's mode band [Hz]: modes are compared (and given error estimates) below it."""
+PAIR_MARGIN = 1.5
+"""A compared model's candidate partners lie below PAIR_MARGIN × band."""
+MIN_MAC = 0.8
+"""A mode and its partner are the same physical mode at MAC ≥ this: the gate's value
+(validation/thresholds.toml [pairing] min_mac, which the harness reads; a test keeps them equal)."""
 BODY_POINTS = 27  # points along the body: resolves bending shapes up to ~10 half-waves
 BAR_POINTS = 9
 

@@ -285,3 +285,17 @@ def test_bogie_rows_are_where_the_primary_springs_act(which):
     ends = observation_rows(m)[-4:]
     # round-off of 2kzb·ab / 2kzb, measured 6.7e-16 in both models
     np.testing.assert_allclose(ends, m.R.T / TWO_KZB, rtol=0, atol=4e-15)
+
+
+def test_the_models_own_minimum_mac_is_the_gates():
+    """reduced/ cannot read the harness's thresholds: carriage.pairing.MIN_MAC (the reduced CLI's
+    estimates) is the gate's [pairing] min_mac, and the harness's case evaluation uses the gate's."""
+    import tomllib
+    from pathlib import Path
+
+    from carriage.pairing import MIN_MAC
+    from validation.evaluation import Case, shipped_min_mac
+
+    gate = tomllib.loads((Path(__file__).resolve().parents[1] / "validation/thresholds.toml").read_text())
+    assert MIN_MAC == gate["pairing"]["min_mac"] == shipped_min_mac()
+    assert Case(paper_vehicle("none"), ()).min_mac == gate["pairing"]["min_mac"]

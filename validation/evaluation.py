@@ -33,7 +33,7 @@ from carriage import error_estimate as ee
 from carriage.frf import track_phases, wheelset_response
 from carriage.linear import LinearModel
 from carriage.modes import Modes, undamped_modes
-from carriage.pairing import assign_modes
+from carriage.pairing import BAND_HZ, PAIR_MARGIN, assign_modes
 from carriage.parameters import Vehicle
 from carriage.reference import PAPER_SPEED_KMH
 from carriage.ride import RideValues, spectral_ride
@@ -43,10 +43,6 @@ from carriage.validate import number
 from .registry import FULL, ModelCache, ModelSpec
 
 BENDING = "carriage body bending 1"
-BAND_HZ = 30.0
-"""Modes are compared below this frequency [Hz]."""
-PAIR_MARGIN = 1.5
-"""A compared model's candidate partners lie below PAIR_MARGIN × band (carriage.pairing)."""
 METRIC_BAND_HZ = (0.5, 30.0)
 METRIC_POINTS = 2951
 """The metric grid: 0.5–30 Hz every 0.01 Hz, a tenth of the body bending mode's half-power
