@@ -25,7 +25,7 @@ import numpy as np
 
 from .linear import LinearModel
 from .modes import Modes
-from .pairing import MIN_MAC, PAIR_MARGIN, assign_modes
+from .pairing import BAND_HZ, MIN_MAC, PAIR_MARGIN, assign_modes
 
 FLOORS = {"frequency": (1e-4, 1.0), "comfort": (1e-4, 1.0), "frf": (1e-3, 2.0)}
 """(floor, factor) of δ per quantity: the reference against the full model on a calibration
@@ -74,8 +74,8 @@ class ModeEstimate:
                 "mac": self.mac, "paired": self.paired, "error_estimate": self.estimate}
 
 
-def mode_estimates(model: LinearModel, modes: Modes, reference: LinearModel, ref_modes: Modes, below_hz: float,
-                   min_mac: float = MIN_MAC) -> list[ModeEstimate]:
+def mode_estimates(model: LinearModel, modes: Modes, reference: LinearModel, ref_modes: Modes,
+                   below_hz: float = BAND_HZ, min_mac: float = MIN_MAC) -> list[ModeEstimate]:
     """A :class:`ModeEstimate` for every mode of ``model`` below ``below_hz`` [Hz], assigned by MAC
     to the reference's modes below PAIR_MARGIN × below_hz (carriage.pairing)."""
     got = {p.j: p for p in assign_modes(reference, ref_modes, model, modes, below_hz=below_hz, margin=PAIR_MARGIN)}

@@ -21,7 +21,6 @@ import sys
 import numpy as np
 
 from carriage import error_estimate as ee
-from carriage.pairing import BAND_HZ
 from carriage.cli import (add_vehicle_arguments, check_output_file, parse_values, positive_int, print_modes, run,
                           vehicle_from_args)
 from carriage.frf import track_frf
@@ -34,7 +33,7 @@ from . import build
 from .bases import BASES
 from .estimator import reference_model
 
-ESTIMATE_BAND_HZ = BAND_HZ
+ESTIMATE_BAND_HZ = ee.BAND_HZ
 """Modes are given an error estimate below this frequency [Hz] (the harness's mode band)."""
 ESTIMATED_BASES = ("modal", "enriched")
 
