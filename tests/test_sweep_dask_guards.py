@@ -331,10 +331,11 @@ def test_tls_scheduler_with_dask_tls_configuration(tmp_path):
     sec = Security.temporary()
     config = {"distributed.comm.tls.ca-file": sec.tls_ca_file, "distributed.comm.tls.client.cert": sec.tls_client_cert,
               "distributed.comm.tls.client.key": sec.tls_client_key}
+    free = {"dashboard_address": "127.0.0.1:0"}  # the schedulers' HTTP servers: two clusters, no port 8787 clash
     with LocalCluster(n_workers=1, processes=False, dashboard_address=None, security=sec, protocol="tls://",
-                      host="127.0.0.1") as tls, \
+                      host="127.0.0.1", scheduler_kwargs=free) as tls, \
             LocalCluster(n_workers=0, processes=False, protocol="tcp://", host="127.0.0.1",
-                         dashboard_address=None) as plain:
+                         dashboard_address=None, scheduler_kwargs=free) as plain:
         address = tls.scheduler_address
         assert address.startswith("tls://")
         msg = refused_within(address.replace("tls://", "tcp://"), PROBE_S + HTTP_PROBE_S + MARGIN_S)
