@@ -33,6 +33,9 @@ sample (16 Sobol points of the design space, seed 3, paper's vehicle) stayed bel
 (2.5e-5 … 2.5e-4) for the frequency of body bending, 2.7e-4 for the comfort index and 1.4e-3
 for the FRF norm, each below floor + factor · a at every point (docs/model.md §2.10)."""
 BENDING = "carriage body bending 1"
+ESTIMATED_BASES = ("modal", "enriched")
+"""The bases whose models carry an estimate: the truncated ones (``fe`` is the truncation-free
+reference itself)."""
 
 
 def combine(e_h, quantity: str, axial=0.0):
@@ -105,6 +108,21 @@ def reference_modes(reference: LinearModel, below_hz: float) -> Modes:
 def largest_axial(estimates) -> float:
     """The largest ``a`` of the paired modes of :func:`mode_estimates` (0 if none)."""
     return max((m.axial for m in estimates if m.estimate is not None), default=0.0)
+
+
+def bending(estimates, index: int | None = None) -> ModeEstimate | None:
+    """Body bending 1 among :func:`mode_estimates`: the mode at ``index`` of the model's modes
+    (the one the full model's pairing names), else the one labelled BENDING; None without it."""
+    if index is None:
+        index = next((m.index for m in estimates if m.label == BENDING), None)
+    return next((m for m in estimates if m.index == index), None)
+
+
+def bending_axial(estimates, index: int | None = None) -> float:
+    """``a`` of the FRF and comfort estimates: body bending 1's (:func:`bending`), the largest of
+    the paired modes' when body bending has no estimate (module docstring)."""
+    bend = bending(estimates, index)
+    return largest_axial(estimates) if bend is None or bend.estimate is None else bend.axial
 
 
 def frf_estimate(h: np.ndarray, h_ref: np.ndarray, axial: float = 0.0, weight: np.ndarray | None = None) -> np.ndarray:

@@ -35,7 +35,6 @@ from .estimator import reference_model
 
 ESTIMATE_BAND_HZ = ee.BAND_HZ
 """Modes are given an error estimate below this frequency [Hz] (the harness's mode band)."""
-ESTIMATED_BASES = ("modal", "enriched")
 
 
 _count = positive_int("number of modes")
@@ -127,7 +126,7 @@ def main(argv=None) -> int:
             raise ValueError("--csv and --json: choose one output")
     model = build(vehicle, args.body_modes, args.bar_modes, basis=args.basis)
     ref, why = None, None
-    if args.json and args.basis in ESTIMATED_BASES:
+    if args.json and args.basis in ee.ESTIMATED_BASES:
         try:
             ref = reference_model(vehicle, args.body_modes or 1, args.bar_modes or 1)
         except (ValueError, np.linalg.LinAlgError) as e:  # the model stands; only its estimate is missing
@@ -196,7 +195,7 @@ def frf_json(model, H, ref, args, why=None) -> dict:
         h_ref = track_frf(ref, args.freq, args.point or ["body-centre"], speed_kmh=args.speed,
                           acceleration=args.acceleration)
         modes = undamped_modes(model, below_hz=ee.PAIR_MARGIN * ESTIMATE_BAND_HZ)
-        a = ee.largest_axial(_mode_estimates(model, modes, ref).values())
+        a = ee.bending_axial(list(_mode_estimates(model, modes, ref).values()))
         est = [None if not math.isfinite(x) else float(x)
                for x in ee.frf_estimate(H.response, h_ref.response, a)]
     points = [{"label": p, "magnitude": H.magnitude[:, k].tolist(), "phase_deg": H.phase_deg[:, k].tolist(),

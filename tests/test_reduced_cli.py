@@ -229,3 +229,22 @@ def test_frf_json_carries_an_error_estimate_per_point(capsys):
     assert all(m > 0.03 for m in e_modal) and all(0 < e < 0.03 for e in e_enriched)
     code, out, _ = run(argv + ["--basis", "fe"], capsys)
     assert code == 0 and json.loads(out)["points"][0]["error_estimate"] is None
+
+
+@pytest.mark.parametrize("basis, modes", [("modal", 1), ("enriched", None)])
+def test_frf_json_estimate_is_the_case_evaluations(capsys, basis, modes):
+    """`frf --json` on the metric grid gives the FRF-norm estimate the harness gives the same model
+    (validation.evaluation, the sweep, compare): both take body bending's axial share. The CLI took
+    the largest share of any mode and gave 0.0082 for the enriched basis where the harness gives
+    0.0021 (actual error against the full model: 0.0011)."""
+    from validation.evaluation import Case, evaluate
+    from validation.registry import ModelSpec
+
+    code, out, _ = run(["frf", "--variant", "abb", "--basis", basis, "--json", "--freq", "0.5:30:0.01",
+                        "--speed", "200"], capsys)
+    assert code == 0
+    cli_estimate = json.loads(out)["points"][0]["error_estimate"]
+    spec = ModelSpec(basis, modes, modal_values=None, jc=None)  # the vehicle's own choices, as the CLI builds it
+    case = Case(paper_vehicle("abb"), (spec,), reference=None, frf_speeds_kmh=(200.0,), estimates=True)
+    harness = float(evaluate(case).estimates[spec.name].frf_error[0, 0])
+    assert cli_estimate == pytest.approx(harness, rel=1e-9)  # same matrices and grid: round-off only

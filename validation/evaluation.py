@@ -114,7 +114,8 @@ class Case:
         object.__setattr__(self, "speeds_kmh", tuple(float(s) for s in self.speeds_kmh))
         object.__setattr__(self, "frf_speeds_kmh", tuple(float(s) for s in self.frf_speeds_kmh))
         if self.reference is not None and self.reference in self.models:
-            raise ValueError(f"the reference {self.reference.name!r} is not one of the compared models")
+            raise ValueError(f"the reference {self.reference.name!r} is what the models are compared with: "
+                             "leave it out of models")
         if len(set(self.models)) != len(self.models):
             raise ValueError(f"a model is named twice in {[m.name for m in self.models]}")
         number("min_mac", self.min_mac, "", high=1.0, high_inclusive=True)
@@ -311,7 +312,7 @@ def evaluate(case: Case, models: ModelCache | None = None, failures: tuple[type[
     return CaseResult(case, results, comparisons, failed, estimates, no_estimate)
 
 
-ESTIMATED = ("modal", "enriched")
+ESTIMATED = ee.ESTIMATED_BASES
 """The kinds of model that carry an error estimate (validation.registry)."""
 
 
@@ -320,15 +321,22 @@ REFERENCE_GRID = "fast"
 a tenth of the comfort estimate's floor)."""
 
 
+def reference_size(spec: ModelSpec, vehicle: Vehicle) -> tuple[Vehicle, int, int]:
+    """(vehicle, body modes, bar modes) of the estimates' reference of ``spec`` on ``vehicle``
+    (reduced.estimator.reference_model's arguments: the spec's own modelling choices, at least
+    as many modes as the spec)."""
+    opts = dict(spec.options)
+    return (spec.vehicle(vehicle), int(opts.get("body_modes", spec.modes or 1)),
+            int(opts.get("bar_modes", spec.modes or 1)))
+
+
 def estimate_reference(case: Case, spec: ModelSpec, refs: dict | None = None) -> ModelResult:
     """The estimates' reference of ``spec`` (reduced.estimator.reference_model on the spec's
     vehicle, at least as many modes as the spec): its modes below PAIR_MARGIN × band, ride values
     and metric-grid FRFs for ``case``; ``refs`` (a dict) shares one per vehicle and size."""
     from reduced.estimator import reference_model
 
-    opts = dict(spec.options)
-    v = spec.vehicle(case.vehicle)
-    key = (v, int(opts.get("body_modes", spec.modes or 1)), int(opts.get("bar_modes", spec.modes or 1)))
+    key = reference_size(spec, case.vehicle)
     refs = {} if refs is None else refs
     if key not in refs:
         model = reference_model(*key)
@@ -348,13 +356,8 @@ def estimate(case: Case, r: ModelResult, cmp: Comparison | None = None, refs: di
     see :func:`estimate_reference`."""
     ref = estimate_reference(case, r.spec, refs)
     modes = ee.mode_estimates(r.model, r.modes, ref.model, ref.modes, case.band_hz, case.min_mac)
-    index = None
-    if cmp is not None and cmp.pair(BENDING) is not None:
-        index = cmp.pair(BENDING).index
-    if index is None and BENDING in r.modes.labels:
-        index = r.modes.labels.index(BENDING)
-    bend = next((m for m in modes if m.index == index), None)
-    a = ee.largest_axial(modes) if bend is None or bend.estimate is None else bend.axial
+    index = None if cmp is None or cmp.pair(BENDING) is None else cmp.pair(BENDING).index
+    bend, a = ee.bending(modes, index), ee.bending_axial(modes, index)
     nv, npt = len(case.frf_speeds_kmh), len(case.frf_points)
     frf = ee.frf_estimate(r.frf, ref.frf, a) if r.frf is not None else np.full((nv, npt), np.nan)
     comfort = np.full((len(case.speeds_kmh), len(case.ride_points)), np.nan)

@@ -30,7 +30,7 @@ from reduced.bases import BASES
 from carriage import error_estimate as ee
 from carriage.modes import undamped_modes
 
-from .evaluation import BAND_HZ, ESTIMATED, check_track
+from .evaluation import BAND_HZ, ESTIMATED, check_track, reference_size
 from .registry import FULL, ModelSpec, build
 
 
@@ -116,15 +116,11 @@ def comfort_estimates(spec, vehicle, model, ride, point, speeds, band, track, st
     estimates' reference (reduced.estimator) with the same band, track and Wb (NaN at 0 km/h)."""
     from reduced.estimator import reference_model
 
-    opts = dict(spec.options)
-    ref = reference_model(spec.vehicle(vehicle), int(opts.get("body_modes", spec.modes or 1)),
-                          int(opts.get("bar_modes", spec.modes or 1)))
+    ref = reference_model(*reference_size(spec, vehicle))
     r_ref = spectral_ride(ref, point, speeds, band_hz=band, track=track, standard=standard)
     modes = ee.mode_estimates(model, undamped_modes(model, ee.PAIR_MARGIN * BAND_HZ), ref,
                               ee.reference_modes(ref, ee.PAIR_MARGIN * BAND_HZ), BAND_HZ)
-    bend = next((m for m in modes if m.label == ee.BENDING and m.estimate is not None), None)
-    a = ee.largest_axial(modes) if bend is None else bend.axial
-    return ee.comfort_estimate(ride.comfort_index[:, 0], r_ref.comfort_index[:, 0], a)
+    return ee.comfort_estimate(ride.comfort_index[:, 0], r_ref.comfort_index[:, 0], ee.bending_axial(modes))
 
 
 if __name__ == "__main__":
