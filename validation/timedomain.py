@@ -360,6 +360,7 @@ def realisations(vehicle, speed_kmh: float, n: int, *, seed: int = 0, workers=No
     import models
     from carriage.ride import spectral_ride as _spectral
     from .sweep.engine import run as run_engine
+    from .sweep.outcome import failed
 
     n = integer("realisations", n, 1, MAX_REALISATIONS)
     integer("seed + realisations − 1", seed + n - 1, 0, 2**32 - 1)
@@ -372,7 +373,7 @@ def realisations(vehicle, speed_kmh: float, n: int, *, seed: int = 0, workers=No
     store = _Collected()
     counts = run_engine(tasks, evaluate_realisation, store, workers=workers, progress=progress)
     rows = {r["point_key"]: r for r in store.rows}
-    bad = [r for r in rows.values() if r.get("error")]
+    bad = [r for r in rows.values() if failed([r])]
     if bad:
         raise RuntimeError(f"realisation {bad[0]['point_key']} failed: {bad[0]['error']}")
     cases = [{k: v for k, v in rows[t.key].items() if k not in ("point_key", "error")} for t in tasks]
