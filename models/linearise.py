@@ -13,7 +13,7 @@ import numpy as np
 import exudyn as exu
 
 from carriage.linear import LinearModel
-from carriage.parameters import Variant, Vehicle
+from carriage.parameters import Vehicle
 
 from .builder import FullSystem, axle_offsets, build_system
 from .console import quiet_stdout

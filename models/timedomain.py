@@ -68,7 +68,7 @@ INTEGRATIONS = ("fast", "reference")
 integration (exact for the linearised model), reuses the Jacobian (modified Newton) and stops
 Newton at 30 N (see _NEWTON_ABSOLUTE_FAST);
 "reference" is the earlier run: the coordinate-vector constraint, full integration, full
-Newton (kept to measure the gain in benchmarks/bench_full.py). Both set the four wheelset
+Newton (kept to measure the gain in benchmarks/bench_timedomain.py). Both set the four wheelset
 offsets from the sampled profile in a pre-step function."""
 # Newton: with the exact (for small motion constant) Jacobian one iteration solves a step
 # to round-off (1.2 iterations a step measured); the residual's round-off floor is ~0.1 N

@@ -79,7 +79,7 @@ from carriage.limits import MAX_SPEED_KMH, MAX_SPEEDS, MAX_TIME_STEPS
 from carriage.linear import POINTS
 from carriage.ride import lsim_response, spectral_ride, steady_state_response, time_ride
 from carriage.track import random_track, track_spectrum
-from carriage.validate import integer, non_negative, number, parse_float, positive
+from carriage.validate import integer, non_negative, number, parse_float
 
 DEFAULT_SPEEDS_KMH = (100.0, 160.0, 250.0)
 STEP = 2.0**-10
