@@ -299,15 +299,43 @@ def print_modes(modes: Modes, as_json: bool, damped: bool, file=None) -> None:
         file.write(f"({modes.overdamped} overdamped real eigenvalue pairs, without a frequency, left out)\n")
 
 
+class _AfterInterrupt:
+    """sys.unraisablehook while a command runs: the previous hook's, until Ctrl-C; after it, the
+    finalisers of objects the interrupt left half-built (a Dask Future stopped inside its
+    constructor fails in ``__del__`` when the traceback that holds it goes) are not reported."""
+
+    def __init__(self, previous):
+        self.previous, self.interrupted = previous, False
+
+    def __call__(self, unraisable) -> None:
+        if not self.interrupted:
+            self.previous(unraisable)
+
+
 def run(main, argv=None) -> int:
     """Run ``main(argv)``: a ValueError becomes a one-line message and exit code 2, Ctrl-C one
-    line and 130, a closed output pipe (``| head``) a quiet exit."""
+    line and 130 (and nothing more: see :class:`_AfterInterrupt`), a closed output pipe
+    (``| head``) a quiet exit."""
+    import gc
+
+    hook = _AfterInterrupt(sys.unraisablehook)
+    sys.unraisablehook = hook
+    try:
+        return _run(main, argv, hook)
+    finally:
+        if hook.interrupted:
+            gc.collect()  # the half-built objects in reference cycles too, while the hook is quiet
+        sys.unraisablehook = hook.previous
+
+
+def _run(main, argv, hook: _AfterInterrupt) -> int:
     try:
         return main(argv) or 0
     except ValueError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
+        hook.interrupted = True
         print("interrupted", file=sys.stderr)
         return 130
     except BrokenPipeError:

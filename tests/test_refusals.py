@@ -209,3 +209,36 @@ def test_run_all_refuses_a_bad_thresholds_file_before_any_study(tmp_path, capsys
     err = capsys.readouterr().err
     assert code == 2 and "min_maac" in err and "Traceback" not in err
     assert not (tmp_path / "o").exists()
+
+
+class _HalfBuilt:
+    """An object whose constructor Ctrl-C interrupts, its finaliser failing on the missing field
+    (as distributed's Future: AttributeError '_cleared' in __del__)."""
+
+    def __init__(self, interrupt: bool):
+        if interrupt:
+            raise KeyboardInterrupt
+        self.other = 1
+
+    def __del__(self):
+        self.field
+
+
+def test_ctrl_c_leaves_one_line_and_other_finaliser_errors_are_still_reported(monkeypatch, capsys):
+    """After Ctrl-C a sweep printed 'Exception ignored in: <function Future.__del__ ...>' with a
+    traceback: a Future stopped inside its constructor failed in its finaliser. After an
+    interrupt such reports are dropped; without one they reach the hook as before."""
+    from carriage.cli import run
+
+    seen = []
+    monkeypatch.setattr(sys, "unraisablehook", seen.append)
+    assert run(lambda argv: _HalfBuilt(True)) == 130
+    assert seen == [] and capsys.readouterr().err == "interrupted\n"
+    assert sys.unraisablehook == seen.append  # restored
+
+    def leaks(argv):
+        _HalfBuilt(False)  # its __del__ fails once the object goes, as it does here
+        return 0
+
+    assert run(leaks) == 0
+    assert len(seen) == 1 and isinstance(seen[0].exc_value, AttributeError)
