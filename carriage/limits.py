@@ -243,11 +243,13 @@ def vehicle_numbers(vehicle) -> dict:
         return None if x is None else float(x)
 
     p = {k: num(getattr(c, k)) for k in ("mc", "EcIc", "lc", "lc1", "lc2", "mb", "Jb", "ab", "hc", "hb", "kzc", "czc",
-                                         "kxc", "cxc", "kzb", "czb", "mmc", "kmc", "cmc", "zeta")}
+                                         "kxc", "cxc", "kzb", "czb", "mmc", "kmc", "cmc", "zeta",
+                                         "shear_stiffness", "rotary_inertia")}
     p.update(Jc=num(c.Jc), uniform_jc=vehicle.jc == "uniform" or c.Jc is None, variant=vehicle.variant.value,
              table=vehicle.modal_values == "table", kz=float(f.kz), K=float(f.K), bars=b is not None)
     if b is not None:
-        p.update({f"bar_{k}": num(getattr(b, k)) for k in ("E", "d", "rho", "l1", "l2", "h", "mm", "km", "cm", "zeta")})
+        p.update({f"bar_{k}": num(getattr(b, k)) for k in ("E", "d", "rho", "l1", "l2", "h", "mm", "km", "cm", "zeta",
+                                                                  "shear_stiffness", "rotary_inertia")})
     return p
 
 
@@ -538,7 +540,9 @@ FIELDS = {
     "kzb": ("kzb", "N/m"), "czb": ("czb", "N s/m"), "mmc": ("mmc", "kg"), "kmc": ("kmc", "N/m"), "cmc": ("cmc", "N s/m"),
     "zeta": ("zeta", ""), "bar_E": ("E", "Pa"), "bar_d": ("d", "m"), "bar_rho": ("rho", "kg/m"), "bar_l1": ("l1", "m"),
     "bar_l2": ("l2", "m"), "bar_h": ("h", "m"), "bar_mm": ("mm", "kg"), "bar_km": ("km", "N/m"), "bar_cm": ("cm", "N s/m"),
-    "bar_zeta": ("bar zeta", ""),
+    "bar_zeta": ("bar zeta", ""), "shear_stiffness": ("body shear_stiffness κGA", "N"),
+    "rotary_inertia": ("body rotary_inertia ρI", "kg m"), "bar_shear_stiffness": ("bar shear_stiffness κGA", "N"),
+    "bar_rotary_inertia": ("bar rotary_inertia ρI", "kg m"),
 }
 """Field of :func:`vehicle_numbers` → (its name in messages, the Carriage/Bars field; unit)."""
 NON_NEGATIVE = ("hc", "hb", "kxc", "cxc")

@@ -37,6 +37,7 @@ UNITS = {
     "ab": "m", "hc": "m", "hb": "m", "kzc": "N/m", "czc": "N s/m", "kxc": "N/m", "cxc": "N s/m", "kzb": "N/m",
     "czb": "N s/m", "mmc": "kg", "kmc": "N/m", "cmc": "N s/m",
     "E": "Pa", "d": "m", "rho": "kg/m", "l1": "m", "l2": "m", "h": "m", "mm": "kg", "km": "N/m", "cm": "N s/m",
+    "shear_stiffness": "N", "rotary_inertia": "kg m",
 }
 """The unit of every numeric parameter of :class:`Carriage` and :class:`Bars` (SI)."""
 
@@ -45,6 +46,15 @@ TABLE_TOLERANCE = 0.01
 """Tabulated modal values more than this far (relative) from the beam's own integrated values
 are refused unless declared deliberate: they would override the beam without a word (a changed
 EI would leave the bending frequency where the table puts it)."""
+
+
+def _section(obj, part: str) -> None:
+    """The shear-deformable section of a beam: κGA and ρI positive where given, and ρI only
+    with κGA (the Rayleigh beam, rotary inertia without shear, is not a model here)."""
+    _optional_positive(obj, ("shear_stiffness", "rotary_inertia"))
+    if obj.rotary_inertia is not None and obj.shear_stiffness is None:
+        raise ValueError(f"{part} rotary_inertia = {obj.rotary_inertia!r} kg m needs the {part}'s shear_stiffness "
+                         "κGA [N] as well: the section's rotary inertia belongs to the Timoshenko beam")
 
 
 def _optional_positive(obj, names):
@@ -92,8 +102,12 @@ class Carriage:
     cmc: float | None = 53.117e3  # modal damping [N s/m] (ratio 0.015)
     zeta: float | None = None  # structural damping ratio on bending 1, when cmc is not given
     table_deliberate: bool = False  # tabulated values kept even where they differ from the beam's
+    # shear-deformable (Timoshenko) body; both None: the Euler–Bernoulli beam
+    shear_stiffness: float | None = None  # κGA [N]
+    rotary_inertia: float | None = None  # ρI, the section's mass moment of inertia per length [kg m]
 
     def __post_init__(self):
+        _section(self, "body")
         for name in ("mc", "EcIc", "lc", "lc1", "lc2", "mb", "Jb", "ab", "kzc", "czc", "kzb", "czb"):
             positive(name, getattr(self, name), UNITS[name])
         for name in ("hc", "hb", "kxc", "cxc"):
@@ -134,8 +148,19 @@ class Carriage:
 
     @property
     def Jc_uniform(self) -> float:
-        """Pitch inertia of the uniform beam, mc lc²/12 [kg m²]."""
-        return self.mc * self.lc**2 / 12.0
+        """Pitch inertia of the uniform beam, mc lc²/12 + ρI lc [kg m²] (the sections' rotary
+        inertia turns with the body in rigid pitch; docs/model.md §1.10)."""
+        return self.mc * self.lc**2 / 12.0 + (self.rotary_inertia or 0.0) * self.lc
+
+    @property
+    def shear_parameter(self) -> float:
+        """s = EcIc / (κGA lc²) (0: no shear flexibility, the Euler–Bernoulli body)."""
+        return 0.0 if self.shear_stiffness is None else self.EcIc / (self.shear_stiffness * self.lc**2)
+
+    @property
+    def rotary_parameter(self) -> float:
+        """r² = ρI / (ρ lc²), the section's radius of gyration over the length, squared."""
+        return 0.0 if self.rotary_inertia is None else self.rotary_inertia / (self.rho_c * self.lc**2)
 
     @property
     def axle_offsets(self) -> tuple[float, float, float, float]:
@@ -170,8 +195,11 @@ class Bars:
     zeta: float | None = None  # structural damping ratio on bending 1, when cm is not given
     table_length: float | None = None  # bar length [m] the tabulated mm, km hold for (None: l)
     table_deliberate: bool = False
+    shear_stiffness: float | None = None  # κGA of one bar [N]; None (with rotary_inertia): Euler–Bernoulli
+    rotary_inertia: float | None = None  # ρI of one bar [kg m]
 
     def __post_init__(self):
+        _section(self, "bar")
         for name in ("E", "d", "rho", "l1", "l2", "h"):
             positive(name, getattr(self, name), UNITS[name])
         _optional_positive(self, ("mm", "km", "cm"))
@@ -204,6 +232,16 @@ class Bars:
     def J(self) -> float:
         """Pitch inertia of one bar about its centre, m l²/12 [kg m²] (not in the paper)."""
         return self.m * self.l**2 / 12.0
+
+    @property
+    def shear_parameter(self) -> float:
+        """s = EI / (κGA l²) of one bar (0: Euler–Bernoulli)."""
+        return 0.0 if self.shear_stiffness is None else self.EI / (self.shear_stiffness * self.l**2)
+
+    @property
+    def rotary_parameter(self) -> float:
+        """r² = ρI / (ρ l²) of one bar."""
+        return 0.0 if self.rotary_inertia is None else self.rotary_inertia / (self.rho * self.l**2)
 
     @property
     def I(self) -> float:
@@ -422,12 +460,28 @@ class Vehicle:
         if zeta is None:  # keep the bars' damping ratio on bending 1
             m, k = FreeFreeModes(b.l, 1).modal_mass(b.rho)[0], FreeFreeModes(b.l, 1).modal_stiffness(b.EI)[0]
             zeta = 0.5 * self.bar_eta * math.sqrt(k / m)
-        bars = replace(b, d=d, rho=b.rho * (d / b.d) ** 2, mm=None, km=None, cm=None, zeta=zeta, table_length=None)
+        r = d / b.d  # a solid section: κGA ∝ d², ρI ∝ d⁴
+        bars = replace(b, d=d, rho=b.rho * r**2, mm=None, km=None, cm=None, zeta=zeta, table_length=None,
+                       shear_stiffness=None if b.shear_stiffness is None else b.shear_stiffness * r**2,
+                       rotary_inertia=None if b.rotary_inertia is None else b.rotary_inertia * r**4)
         return replace(self, bars=bars, modal_values="integrated")
 
     def with_fastening(self, kz: float | None = None, K: float | None = None) -> "Vehicle":
         f = self.fastening
         return replace(self, fastening=Fastening(f.kz if kz is None else kz, f.K if K is None else K))
+
+    @property
+    def has_shear(self) -> bool:
+        """True when the body or the bars are shear-deformable (Timoshenko) beams."""
+        return self.carriage.shear_stiffness is not None or (self.bars is not None and
+                                                               self.bars.shear_stiffness is not None)
+
+    def euler_bernoulli(self) -> "Vehicle":
+        """The same vehicle with Euler–Bernoulli beams: no shear flexibility, no rotary inertia."""
+        if not self.has_shear:
+            return self
+        bars = None if self.bars is None else replace(self.bars, shear_stiffness=None, rotary_inertia=None)
+        return replace(self, carriage=replace(self.carriage, shear_stiffness=None, rotary_inertia=None), bars=bars)
 
     def like_for_like(self) -> "Vehicle":
         """The choices that a uniform-beam full model makes: integrated modal values, Jc = mc lc²/12."""

@@ -59,6 +59,10 @@ SCHEMA: dict[str, dict[str, Key]] = {
                              required=False),
         "damping_ratio": Key("-", "structural damping ratio on the first bending mode (or give "
                              "tabulated_first_mode.modal_damping)", "zeta", required=False, kind="ratio"),
+        "shear_stiffness": Key("N", "κGA: a shear-deformable (Timoshenko) body; absent: Euler–Bernoulli",
+                               "shear_stiffness", required=False),
+        "rotary_inertia": Key("kg m", "ρI, the sections' mass moment of inertia per length (with "
+                              "shear_stiffness)", "rotary_inertia", required=False),
     },
     "body.tabulated_first_mode": {
         "modal_mass": Key("kg", "tabulated modal mass of bending 1 (the normalisation of docs/model.md §2.2)", "mmc"),
@@ -100,6 +104,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "depth_below_body_axis": Key("m", "the bars' axis below the body's neutral axis", "h"),
         "damping_ratio": Key("-", "structural damping ratio on the bar's first bending mode (or give "
                              "tabulated_first_mode.modal_damping)", "zeta", required=False, kind="ratio"),
+        "shear_stiffness": Key("N", "κGA of one bar (Timoshenko bars); absent: Euler–Bernoulli",
+                               "shear_stiffness", required=False),
+        "rotary_inertia": Key("kg m", "ρI of one bar (with shear_stiffness)", "rotary_inertia", required=False),
     },
     "bars.tabulated_first_mode": {
         "modal_mass": Key("kg", "one bar, bending 1", "mm"),

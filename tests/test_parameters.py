@@ -92,7 +92,8 @@ def test_bar_length_keeps_supports_symmetric_and_rescales_k():
 BAD = [0.0, -1.0, math.nan, math.inf, "x"]
 
 
-POSITIVE = ("mc", "EcIc", "lc", "lc1", "lc2", "mb", "Jb", "ab", "kzc", "czc", "kzb", "czb", "Jc", "mmc", "kmc", "cmc")
+POSITIVE = ("mc", "EcIc", "lc", "lc1", "lc2", "mb", "Jb", "ab", "kzc", "czc", "kzb", "czb", "Jc", "mmc", "kmc", "cmc",
+            "shear_stiffness")
 NON_NEGATIVE = ("hc", "hb", "kxc", "cxc")  # 0: no traction rods, or a rod at the axis
 
 
@@ -113,7 +114,31 @@ def test_carriage_rejects_negative_or_non_finite(name, bad):
 
 
 def test_every_numeric_carriage_field_is_checked():
-    assert set(POSITIVE) | set(NON_NEGATIVE) | {"zeta", "table_deliberate"} == {f.name for f in fields(Carriage)}
+    assert (set(POSITIVE) | set(NON_NEGATIVE) | {"zeta", "table_deliberate", "rotary_inertia"}
+            == {f.name for f in fields(Carriage)})
+
+
+@pytest.mark.parametrize("bad", BAD)
+def test_rotary_inertia_must_be_positive(bad):
+    with pytest.raises(ValueError) as e:
+        Carriage(shear_stiffness=1e9, rotary_inertia=bad)
+    assert str(e.value) == f"rotary_inertia = {bad!r} kg m must be a finite number in (0, ∞)"
+
+
+@pytest.mark.parametrize("part, make", [("body", Carriage), ("bar", Bars)])
+def test_rotary_inertia_without_shear_is_refused(part, make):
+    """ρI alone would be the Rayleigh beam, which no model here is: refused, naming κGA."""
+    with pytest.raises(ValueError, match=f"{part} rotary_inertia = 100.0 kg m needs the {part}'s shear_stiffness"):
+        make(rotary_inertia=100.0)
+
+
+def test_shear_parameters():
+    """s = EI/(κGA L²) and r² = ρI/(ρ L²), typed from the paper's body (EI 3.158e9 N m², 26.4 m, 34 t)."""
+    c = Carriage(shear_stiffness=3.158e9 / (5e-3 * 26.4**2), rotary_inertia=34000 / 26.4 * 1.2**2)
+    assert c.shear_parameter == pytest.approx(5e-3, rel=1e-12)
+    assert c.rotary_parameter == pytest.approx((1.2 / 26.4) ** 2, rel=1e-12)
+    assert c.Jc_uniform == pytest.approx(34000 * 26.4**2 / 12 + 34000 / 26.4 * 1.2**2 * 26.4, rel=1e-12)
+    assert Carriage().shear_parameter == 0.0 and Carriage().Jc_uniform == 34000 * 26.4**2 / 12
 
 
 def test_carriage_without_traction_rods():
