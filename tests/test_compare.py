@@ -104,7 +104,10 @@ def test_attribution_closes_on_the_library_difference(run_ok):
     total = und["full"].frequency_hz[und["full"].find(BENDING)] - und["paper"].frequency_hz[und["paper"].find(BENDING)]
     parts = sum(s["delta_hz"] for s in row["steps"])
     assert abs(parts - total) < 1e-9 * abs(total), (parts, total)
-    assert [s["step"] for s in row["steps"]][2:5] == ["truncation 1→20", "truncation 20→80", "truncation 80→∞ (est.)"]
+    assert [s["step"] for s in row["steps"]][2:6] == ["Euler–Bernoulli → Timoshenko", "truncation 1→20",
+                                                      "truncation 20→80", "truncation 80→∞ (est.)"]
+    # the paper's body gives no shear stiffness: its beams are Euler–Bernoulli, the step is nothing
+    assert row["steps"][2]["delta_hz"] == 0.0
     m = re.search(r"closure error (\S+) Hz", _html(out))
     assert m and abs(float(m.group(1))) < 1e-3 * abs(total)
 

@@ -8,6 +8,11 @@ A :class:`ModelSpec` names a model and the modelling choices it is built with, e
 - ``full``: the full flexible multibody model (Exudyn);
 - ``paper``: ``modal-1`` with the vehicle's own choices — the paper-faithful model.
 
+A name ending in ``-eb`` (``full-eb``, ``fe-eb``, ``modal-20-eb``, ``paper-eb``) is the same model
+with Euler–Bernoulli beams: the vehicle's shear stiffness and rotary inertia left out (the same
+model as without the suffix where the vehicle gives none), so that a model with and without
+shear flexibility can be compared like any two models.
+
 Every other name is built *like-for-like*: integrated modal values and Jc = mc lc²/12, the
 choices the uniform-beam full model makes, so that what remains between two like-for-like
 models is truncation or discretisation, never a modelling choice. The fields ``modal_values``
@@ -29,7 +34,9 @@ KINDS = ("modal", "enriched", "fe", "full")
 OPTIONS = {"modal": ("bar_modes",), "enriched": ("body_modes", "bar_modes", "corrections"),
            "fe": ("max_element", "body_modes", "bar_modes"),
            "full": ("body_elements", "bar_elements", "body_axial_stiffness")}
-NAMES = "paper, modal-N (1 <= N <= %d), enriched, fe, full" % MAX_MODES
+NAMES = "paper, modal-N (1 <= N <= %d), enriched, fe, full, each also with -eb (Euler–Bernoulli beams)" % MAX_MODES
+BEAMS = (None, "euler-bernoulli")
+EB_SUFFIX = "-eb"
 
 
 @dataclass(frozen=True)
@@ -46,8 +53,11 @@ class ModelSpec:
     modal_values: str | None = "integrated"
     jc: str | None = "uniform"
     options: tuple[tuple[str, float], ...] = ()
+    beam: str | None = None  # None: the vehicle's beams; "euler-bernoulli": no shear, no rotary inertia
 
     def __post_init__(self):
+        if self.beam not in BEAMS:
+            raise ValueError(f"beam = {self.beam!r} must be None (the vehicle's own) or 'euler-bernoulli'")
         if self.kind not in KINDS:
             raise ValueError(f"model kind {self.kind!r} must be one of {', '.join(KINDS)}")
         if (self.kind == "modal") != (self.modes is not None):
@@ -71,11 +81,13 @@ class ModelSpec:
 
     @property
     def name(self) -> str:
-        """"paper", "modal-20", "enriched", "fe", "full"; a spec with other choices or options
-        says them ("modal-1 (jc uniform)", "full (body_elements 96, bar_elements 32)")."""
-        if self == PAPER:
-            return "paper"
-        base = f"modal-{self.modes}" if self.kind == "modal" else self.kind
+        """"paper", "modal-20", "enriched", "fe", "full" ("-eb" appended for Euler–Bernoulli beams);
+        a spec with other choices or options says them ("modal-1 (jc uniform)", "full (body_elements
+        96, bar_elements 32)")."""
+        eb = EB_SUFFIX if self.beam else ""
+        if replace(self, beam=None) == PAPER:
+            return "paper" + eb
+        base = (f"modal-{self.modes}" if self.kind == "modal" else self.kind) + eb
         extra = [] if self.like_for_like else [f"{k} {'own' if v is None else v}" for k, v in
                                                (("modal_values", self.modal_values), ("jc", self.jc))]
         extra += [f"{k} {v:g}" for k, v in self.options]
@@ -86,7 +98,12 @@ class ModelSpec:
 
     def vehicle(self, vehicle: Vehicle) -> Vehicle:
         """``vehicle`` with this spec's modelling choices applied."""
-        return replace(vehicle, modal_values=self.modal_values or vehicle.modal_values, jc=self.jc or vehicle.jc)
+        v = vehicle.euler_bernoulli() if self.beam else vehicle
+        return replace(v, modal_values=self.modal_values or v.modal_values, jc=self.jc or v.jc)
+
+    def euler_bernoulli(self) -> "ModelSpec":
+        """The same model with Euler–Bernoulli beams."""
+        return replace(self, beam="euler-bernoulli")
 
 
 PAPER = ModelSpec("modal", 1, modal_values=None, jc=None)
@@ -104,6 +121,14 @@ def parse(text: str) -> ModelSpec:
     """A model by its name (:data:`NAMES`); ValueError listing the names otherwise. ``modal-01``
     is ``modal-1`` (names are compared after parsing)."""
     name = text.strip() if isinstance(text, str) else text
+    if isinstance(name, str) and name.endswith(EB_SUFFIX) and name != EB_SUFFIX:
+        try:
+            base = parse(name[: -len(EB_SUFFIX)])
+        except ValueError:
+            base = None
+        if base is None or base.beam:
+            raise ValueError(f"model {text!r} is not a model; models: {NAMES}")
+        return base.euler_bernoulli()
     if name == "paper":
         return PAPER
     if name in ("enriched", "fe", "full"):

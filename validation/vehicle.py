@@ -69,9 +69,22 @@ def summary(vehicle: Vehicle, meta: dict | None = None) -> dict:
         "static_deflection_m": static_deflection(with_variant(vehicle, "none") if b is None else vehicle),
     }
     out["masses_kg"]["total"] = sum(out["masses_kg"].values())
+    out["body"]["beam"] = _beam(vehicle)
     if b is not None:
         out.update(_bars(vehicle))
     return out
+
+
+def _beam(vehicle: Vehicle) -> dict:
+    """The body's beam theory: s = EI/(κGA lc²), r² = ρI/(ρ lc²) and the expected shift of the
+    free-free bending frequencies from the Euler–Bernoulli body's (relative)."""
+    c = vehicle.carriage
+    if c.shear_stiffness is None:
+        return {"theory": "Euler–Bernoulli", "shear_parameter": 0.0, "rotary_parameter": 0.0}
+    eb = vehicle.euler_bernoulli().body_modes(3).frequencies(c.rho_c, c.EcIc)
+    own = vehicle.body_modes(3).frequencies(c.rho_c, c.EcIc)
+    return {"theory": "Timoshenko", "shear_parameter": c.shear_parameter, "rotary_parameter": c.rotary_parameter,
+            "euler_bernoulli_hz": [_hz(p) for p in eb], "shift_rel": [float(a / e - 1.0) for a, e in zip(own, eb)]}
 
 
 def _bars(vehicle: Vehicle) -> dict:
@@ -105,6 +118,14 @@ def _print(s: dict, file) -> None:
       f"pitch inertia {bo['pitch_inertia_kgm2']:.6g} kg m², traction rods: "
       f"{'yes' if bo['traction_rods'] else 'none'}\n")
     w("  body free-free bending: " + ", ".join(f"{f:.3f}" for f in bo["free_free_bending_hz"]) + " Hz\n")
+    beam = bo["beam"]
+    if beam["theory"] == "Euler–Bernoulli":
+        w("  body beam: Euler–Bernoulli (no shear_stiffness given)\n")
+    else:
+        w(f"  body beam: Timoshenko, s = EI/(κGA lc²) = {beam['shear_parameter']:.4g}, r² = ρI/(ρ lc²) = "
+          f"{beam['rotary_parameter']:.4g}; bending shifted from the Euler–Bernoulli body's "
+          + ", ".join(f"{e:.3f}" for e in beam["euler_bernoulli_hz"]) + " Hz by "
+          + ", ".join(f"{100 * x:+.2f}" for x in beam["shift_rel"]) + " %\n")
     line = f"  body bending 1 modal mass {bo['modal_mass_kg']:.6g} kg, stiffness {bo['modal_stiffness_N_m']:.6g} N/m"
     if bo["tabulated"]:
         t = bo["tabulated"]

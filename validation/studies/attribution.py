@@ -3,9 +3,11 @@
 For every mode below 30 Hz (paired by MAC with the full model's), the frequency difference
 f_full − f_paper is split along a chain of models, each aligning one choice:
 
-    paper-faithful (table values, Jc as printed, 1 mode)
+    paper-faithful (table values, Jc as printed, 1 mode, Euler–Bernoulli beams)
     → Jc = mc lc²/12                              modelling choice: Jc
     → modal values integrated from the shapes      modelling choice: table vs integrated
+    → the vehicle's beams (Timoshenko where it     modelling choice: Euler–Bernoulli → Timoshenko
+      gives shear stiffness; none: the same model)
     → N = 20 modes                                 truncation (1 → 20)
     → N = 80 modes                                 truncation (20 → 80)
     → N → ∞ (Richardson, observed order)           truncation (80 → ∞, estimated)
@@ -35,19 +37,23 @@ from ..study import Context, Figure, Table
 from .common import richardson
 from .mesh import finest, full_mesh
 
+SHEAR = "Euler–Bernoulli → Timoshenko"
 # (step, from, to) along the chain; "inf" is the Richardson limit of l20, l40, l80
-CHAIN = (("Jc", "paper", "jc"), ("table vs integrated", "jc", "l1"), ("truncation 1→20", "l1", "l20"),
+CHAIN = (("Jc", "paper", "jc"), ("table vs integrated", "jc", "l1"), (SHEAR, "l1", "t1"), ("truncation 1→20", "t1", "l20"),
          ("truncation 20→80", "l20", "l80"), ("truncation 80→∞ (est.)", "l80", "inf"),
          ("remainder", "inf", "ideal"), ("body axial stiffness", "ideal", "fine"),
          ("discretisation", "fine", "full"))
 STEPS = tuple(step for step, _, _ in CHAIN)
-MODELS = {"paper": "paper-faithful reduced model (table values, Jc as printed, 1 body mode)",
-          "jc": "the same with Jc = mc lc²/12", "l1": "like-for-like reduced, 1 mode (integrated modal values)",
+MODELS = {"paper": "paper-faithful reduced model (table values, Jc as printed, 1 body mode, Euler–Bernoulli)",
+          "jc": "the same with Jc = mc lc²/12", "l1": "like-for-like reduced, 1 mode (integrated modal values), "
+                                                        "Euler–Bernoulli beams",
+          "t1": "the same with the vehicle's beams (Timoshenko where it gives shear stiffness)",
           "l20": "like-for-like reduced, 20 modes", "l40": "like-for-like reduced, 40 modes",
           "l80": "like-for-like reduced, 80 modes", "inf": "reduced, N → ∞ (Richardson from N = 20, 40, 80)",
           "ideal": "full model, finest mesh, body axial stiffness ×100",
           "fine": "full model, finest mesh", "full": "full model, default mesh"}
-CLASS = {"Jc": "modelling choice", "table vs integrated": "modelling choice", "body axial stiffness":
+CLASS = {"Jc": "modelling choice", "table vs integrated": "modelling choice", SHEAR: "modelling choice",
+         "body axial stiffness":
          "modelling choice", "truncation 1→20": "truncation", "truncation 20→80": "truncation",
          "truncation 80→∞ (est.)": "truncation", "discretisation": "discretisation", "remainder": "unexplained"}
 AGREE = 1e-4  # |full − paper| below this fraction of f: nothing to attribute
@@ -57,8 +63,9 @@ RIGID_AXIAL_FACTOR = 100.0  # body axial stiffness ×100: "axially rigid" for th
 def chain_specs() -> dict[str, ModelSpec]:
     """The models of the chain (keys of :data:`MODELS` but "inf" and "full")."""
     fine = full_mesh(*finest())
-    return {"paper": PAPER, "jc": ModelSpec("modal", 1, modal_values=None, jc="uniform"), "l1": modal(1),
-            "l20": modal(20), "l40": modal(40), "l80": modal(80),
+    return {"paper": PAPER.euler_bernoulli(), "jc": ModelSpec("modal", 1, modal_values=None, jc="uniform",
+                                                             beam="euler-bernoulli"),
+            "l1": modal(1).euler_bernoulli(), "t1": modal(1), "l20": modal(20), "l40": modal(40), "l80": modal(80),
             "ideal": fine.with_options(body_axial_stiffness=RIGID_AXIAL_FACTOR * BODY_AXIAL_STIFFNESS), "fine": fine}
 
 
@@ -162,7 +169,7 @@ def _row(r: CaseResult, specs: dict, j: int) -> AttributionRow | Dropped:
         steps.append(Step(step, CLASS[step], a, b, g[a], g[b], parts[step], acc))
     big = max(parts, key=lambda k: abs(parts[k]))
     cls = CLASS[big] if abs(total) > AGREE * ff else f"agree (|Δ| ≤ {100 * AGREE:g} %)"
-    trunc = [abs(g[k] - ff) for k in ("l1", "l20", "l40", "l80")]
+    trunc = [abs(g[k] - ff) for k in ("t1", "l20", "l40", "l80")]
     return AttributionRow(label, {k: g[k] for k in MODELS}, parts, tuple(steps), total, sum(parts.values()) - total,
                           cls, big, tuple(by_label), bool(all(a >= b for a, b in zip(trunc, trunc[1:]))), order)
 
@@ -171,7 +178,8 @@ def attribute(v, *, min_mac: float, models: ModelCache | None = None, labels=Non
     """The attribution of f_full − f_paper for every full-model mode below 30 Hz (only those
     labelled ``labels`` when given) of vehicle ``v``; modes are paired by MAC (``min_mac``)."""
     specs = chain_specs()
-    r = evaluate(Case(v, tuple(specs.values()), reference=FULL, min_mac=min_mac, band_hz=BAND_HZ), models)
+    r = evaluate(Case(v, tuple(dict.fromkeys(specs.values())), reference=FULL, min_mac=min_mac, band_hz=BAND_HZ),
+                 models)
     rows, dropped = [], []
     for j, p in enumerate(next(iter(r.comparisons.values())).pairs):
         if labels is not None and p.label not in labels:
@@ -225,7 +233,8 @@ def tables(d: AttributionData) -> list:
         out.append(Table(f"Frequency differences full − paper-faithful, split by cause [Hz] — {a.vehicle}",
                          ["mode", "paper-faithful", "full", "full − paper"] + list(STEPS)
                          + ["class (largest share)", "truncation error shrinks with N", "paired by label (MAC < limit)"],
-                         rows, note="Steps: Jc → mc lc²/12; table → integrated modal values; 1 → 20 → 80 modes; 80 → ∞ "
+                         rows, note="Steps: Jc → mc lc²/12; table → integrated modal values; Euler–Bernoulli → the vehicle's beams "
+                                    "(Timoshenko where it gives shear stiffness, else 0); 1 → 20 → 80 modes; 80 → ∞ "
                                     "by Richardson extrapolation with the observed order; remainder: full model (finest "
                                     "mesh, body axial stiffness ×100) − reduced N→∞; body axial stiffness back to the "
                                     "full model's; finest → default mesh. Where a model's mode has no MAC partner, the "
