@@ -74,6 +74,9 @@ ROUND_OFF_FACTOR = 16.0
 MAX_BODY_ELEMENTS = 100
 """Full model: body elements, the finest mesh whose damped modes, FRF and ride values stay within
 ROUND_OFF_TOLERANCE (docs/model.md §3.13); the converged default is 24, the mesh study's finest 96."""
+MAX_TIMOSHENKO_BODY_ELEMENTS = 800
+"""Full model with a shear-deformable body: its Timoshenko (linear) elements, the finest mesh whose
+damped modes stay within ROUND_OFF_TOLERANCE (docs/model.md §3.13)."""
 MAX_BAR_ELEMENTS = 64
 """Full model: bar elements (default 8, mesh study's finest 32); the fastening limits above are
 computed for this finest mesh."""

@@ -1,4 +1,4 @@
-"""Exudyn multibody system of the carriage: ANCF body and bars, rigid bogies, wheelsets.
+"""Exudyn multibody system of the carriage: ANCF (or Timoshenko) body, ANCF bars, rigid bogies, wheelsets.
 
 Plane x (forward, from the body's rear end) – y (up). Heights: wheelset centres at y = 0,
 bogie centres at Y_BOGIE, the body's neutral axis at Y_BOGIE + hb + hc (the traction rods
@@ -10,6 +10,14 @@ Modelling choices (docs/model.md §3; their measured influence in §3.8 and mode
 - body: ObjectANCFCable2D, line density mc/lc, EcIc, axial stiffness BODY_AXIAL_STIFFNESS
   (an "axially rigid" body); bending damping η EcIc with η = cmc/kmc (c_n = η k_n on every
   bending mode, the reduced model's convention); no axial damping (the reduced model has none).
+- a shear-deformable body (``vehicle.carriage.shear_stiffness``): ObjectBeamGeometricallyExact2D
+  (Reissner/Timoshenko, linear interpolation of position and section rotation ψ) on
+  NodeRigidBody2D nodes [x, y, ψ], the same mesh nodes, ρI as the sections' rotary inertia,
+  bendingDamping η EcIc and shearDamping η κGA (again c_n = η k_n on every mode). The element
+  accepts markers on its axis only: a point off the axis (a support's lower end, a traction
+  rod's end) is a massless ObjectRigidBody2D sharing the attachment node, which carries the
+  point rigidly with ψ. Without rotary inertia the sections' rotations would be massless (a
+  singular mass matrix): refused.
 - bar pair: ObjectANCFCable2D with 2ρ, 2EI, 2EA (the real bars' axial stiffness), bending
   damping η 2EI with η = cm/km. Unlike the paper's (reduced) bars, these have longitudinal
   inertia: in body pitch the bars move by h·θ, adding 2m h² to Jc (body pitch 1.5199 against
@@ -43,7 +51,8 @@ import numpy as np
 import exudyn as exu
 import exudyn.itemInterface as ei
 
-from carriage.limits import MAX_BAR_ELEMENTS, MAX_BODY_ELEMENTS, check_fastening, check_vehicle, mesh_inverse_mass
+from carriage.limits import (MAX_BAR_ELEMENTS, MAX_BODY_ELEMENTS, MAX_TIMOSHENKO_BODY_ELEMENTS, check_fastening,
+                             check_vehicle, mesh_inverse_mass)
 from carriage.parameters import Variant, Vehicle
 from carriage.validate import positive
 
@@ -61,10 +70,10 @@ class FullSystem:
     """An assembled Exudyn system and the bookkeeping to read it.
 
     Index arrays are global ODE2 coordinate indices. ``body_q[i]`` = [x, y, x', y'] of body
-    node i at xc = body_x[i]; ``bar_q`` likewise for the bars at x = bar_x (x from the bar's
+    node i at xc = body_x[i] ([x, y, ψ] on a Timoshenko body, ``timoshenko``); ``bar_q`` likewise for the bars at x = bar_x (x from the bar's
     rear end, at xc = l2); ``bogie_q[i]`` = [x, y, θ] of bogie i+1; ``wheelset_q[j]`` = [x, y].
     ``wheelset_nodes``: the wheelsets' node numbers (axle 1 first), ``wheelset_constraints``
-    their prescribed-y CoordinateConstraints; ``held``: coordinates held at zero (longitudinal rigid motions, wheelset x);
+    their prescribed-y CoordinateConstraints; ``body_nodes`` the body's node numbers; ``held``: coordinates held at zero (longitudinal rigid motions, wheelset x);
     ``slaves``: {coordinate: {master: factor}} for the K = ∞ constraint.
     """
 
@@ -85,6 +94,12 @@ class FullSystem:
     bar_elements: list
     gravity: bool
     info: dict = field(default_factory=dict)
+    body_nodes: list = field(default_factory=list)
+
+    @property
+    def timoshenko(self) -> bool:
+        """True when the body is built from Timoshenko elements (``body_q`` rows [x, y, ψ])."""
+        return self.body_q.shape[1] == 3
 
     @property
     def n_ode2(self) -> int:
@@ -134,25 +149,71 @@ def add_beam(mbs, x0: float, y: float, xn: np.ndarray, rho: float, EI: float, EA
     return nodes, elems
 
 
-def check_elements(body_elements=None, bar_elements=None) -> None:
-    """ValueError for element counts above :data:`carriage.limits.MAX_BODY_ELEMENTS` /
-    :data:`~carriage.limits.MAX_BAR_ELEMENTS` (work and memory; the lower bounds are models.mesh's)."""
-    for name, n, high in (("body_elements", body_elements, MAX_BODY_ELEMENTS),
-                          ("bar_elements", bar_elements, MAX_BAR_ELEMENTS)):
+def add_timoshenko_beam(mbs, x0: float, y: float, xn: np.ndarray, rho: float, rhoI: float, EI: float, EA: float,
+                        kGA: float, eta: float):
+    """ObjectBeamGeometricallyExact2D elements along x = x0 + xn at height y on NodeRigidBody2D
+    nodes [x, y, ψ]; line density ρ [kg/m], rotary inertia ρI [kg m]; bending damping η·EI,
+    shear damping η·κGA, no axial damping. Returns (node indices, element indices)."""
+    nodes = [mbs.AddNode(ei.NodeRigidBody2D(referenceCoordinates=[x0 + x, y, 0.0])) for x in xn]
+    elems = []
+    for i in range(xn.size - 1):
+        elems.append(mbs.AddObject(ei.ObjectBeamGeometricallyExact2D(
+            nodeNumbers=[nodes[i], nodes[i + 1]], length=float(xn[i + 1] - xn[i]), massPerLength=rho,
+            crossSectionInertia=rhoI, bendingStiffness=EI, axialStiffness=EA, shearStiffness=kGA,
+            bendingDamping=eta * EI, axialDamping=0.0, shearDamping=eta * kGA)))
+    return nodes, elems
+
+
+def check_shear(vehicle) -> None:
+    """ValueError for the shear-deformable sections the full model cannot build: a shear body
+    without rotary inertia (massless section rotations, a singular mass matrix) and Timoshenko
+    bars (the full model's bars are ANCF, Euler–Bernoulli)."""
+    c, b = vehicle.carriage, vehicle.bars
+    if c.shear_stiffness is not None and c.rotary_inertia is None:
+        raise ValueError(f"[body] rotary_inertia must be given (a positive ρI in kg m) with [body] shear_stiffness = "
+                         f"{c.shear_stiffness!r} N in the full model: its Timoshenko elements carry the sections' "
+                         "rotations, which without rotary inertia would be massless (a singular mass matrix)")
+    if b is not None and b.shear_stiffness is not None:
+        raise ValueError(f"[bars] shear_stiffness = {b.shear_stiffness!r} N: the full model's bars are Euler–Bernoulli "
+                         "(ANCF) elements only; leave [bars] shear_stiffness and rotary_inertia out "
+                         "(vehicle.euler_bernoulli() for both beams) or use the reduced model")
+
+
+def is_timoshenko(vehicle) -> bool:
+    """True when the full model builds the body from Timoshenko elements (the body has shear)."""
+    return vehicle.carriage.shear_stiffness is not None
+
+
+def check_elements(body_elements=None, bar_elements=None, *, timoshenko: bool = False) -> None:
+    """ValueError for element counts above :data:`carriage.limits.MAX_BODY_ELEMENTS` (Timoshenko
+    body: :data:`~carriage.limits.MAX_TIMOSHENKO_BODY_ELEMENTS`) / :data:`~carriage.limits.MAX_BAR_ELEMENTS`
+    (round-off, work and memory; the lower bounds are models.mesh's)."""
+    body_limit = ("MAX_TIMOSHENKO_BODY_ELEMENTS", MAX_TIMOSHENKO_BODY_ELEMENTS) if timoshenko else \
+        ("MAX_BODY_ELEMENTS", MAX_BODY_ELEMENTS)
+    for name, n, (const, high) in (("body_elements", body_elements, body_limit),
+                                   ("bar_elements", bar_elements, ("MAX_BAR_ELEMENTS", MAX_BAR_ELEMENTS))):
         if isinstance(n, (int, float)) and not isinstance(n, bool) and n > high:
-            raise ValueError(f"{name} = {n!r} must be an integer in [1, {high}] (the limit of work and "
-                             f"memory, carriage.limits.MAX_{name.split('_')[0].upper()}_ELEMENTS)")
+            raise ValueError(f"{name} = {n!r} must be an integer in [1, {high}] (the limit of round-off, work and "
+                             f"memory, carriage.limits.{const})")
 
 
 @quiet_stdout
 def build_free_body(vehicle: Vehicle, body_elements=None, *, body_axial_stiffness: float = BODY_AXIAL_STIFFNESS):
-    """The body alone, free-free, on the model's body mesh: (SC, mbs, node x [m], nodes)."""
+    """The body alone, free-free, on the model's body mesh (Timoshenko elements if the body has
+    shear): (SC, mbs, node x [m], nodes)."""
     c = vehicle.carriage
-    check_elements(body_elements)
+    timo = is_timoshenko(vehicle)
+    check_shear(vehicle)
+    check_elements(body_elements, timoshenko=timo)
     xb = body_nodes(vehicle, body_elements)
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
-    nodes, _ = add_beam(mbs, 0.0, 0.0, xb, c.rho_c, c.EcIc, body_axial_stiffness, damping_factors(vehicle)[0])
+    eta = damping_factors(vehicle)[0]
+    if timo:
+        nodes, _ = add_timoshenko_beam(mbs, 0.0, 0.0, xb, c.rho_c, c.rotary_inertia, c.EcIc, body_axial_stiffness,
+                                       c.shear_stiffness, eta)
+    else:
+        nodes, _ = add_beam(mbs, 0.0, 0.0, xb, c.rho_c, c.EcIc, body_axial_stiffness, eta)
     mbs.Assemble()
     return SC, mbs, xb, nodes
 
@@ -164,7 +225,9 @@ class _Assembly:
         self.mbs, self.gravity, self.reduced = mbs, gravity, reduced_integration
         ground = mbs.AddNode(ei.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
         self.m_ground = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
-        self.xb = self.body_e = None
+        self.xb = self.body_e = self.body_n = None
+        self.timoshenko = False
+        self.offset_bodies = {}  # Timoshenko body: node -> massless rigid body carrying off-axis points
 
     def hold(self, node, coordinate, offset=0.0):
         """CoordinateConstraint of a node's coordinate to the ground (= offset)."""
@@ -184,13 +247,28 @@ class _Assembly:
 
     def body_point(self, xc, yoff):
         """Marker at xc on the body, yoff above its axis (follows the section rotation)."""
+        if self.timoshenko:
+            return self._timoshenko_marker(xc, yoff, ei.MarkerNodePosition, ei.MarkerBodyPosition)
         i, s = _element_at(self.xb, xc)
         return self.mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=self.body_e[i], localPosition=[s, yoff, 0.0]))
 
     def body_section(self, xc, yoff=0.0):
         """Rigid marker (position and section rotation) at xc on the body, yoff above its axis."""
+        if self.timoshenko:
+            return self._timoshenko_marker(xc, yoff, ei.MarkerNodeRigid, ei.MarkerBodyRigid)
         i, s = _element_at(self.xb, xc)
         return self.mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=self.body_e[i], localPosition=[s, yoff, 0.0]))
+
+    def _timoshenko_marker(self, xc, yoff, on_node, on_body):
+        """A Timoshenko body's marker at the node at xc: on the node itself on the axis; off it,
+        on a massless rigid body sharing the node (the element takes markers on its axis only),
+        which holds the point at yoff rigidly to the section rotation ψ."""
+        node = self.node_at(self.xb, self.body_n, xc)
+        if yoff == 0.0:
+            return self.mbs.AddMarker(on_node(nodeNumber=node))
+        if node not in self.offset_bodies:
+            self.offset_bodies[node] = self.mbs.AddObject(ei.ObjectRigidBody2D(nodeNumber=node, mass=0.0, inertia=0.0))
+        return self.mbs.AddMarker(on_body(bodyNumber=self.offset_bodies[node], localPosition=[0.0, yoff, 0.0]))
 
     @staticmethod
     def node_at(xn, nodes, x):
@@ -242,7 +320,8 @@ def _add_running_gear(a: _Assembly, c, y_body, body_n):
 
 def _rigid_fastening(a: _Assembly, xs, h, body_node, bar_node, m_bar_section, joint: str):
     """K = ∞ at the support at xs: x of the bar end = x of the support's lower end, linearised
-    x_body + h·y'_body (the exact rigid limit at the straight reference).
+    x_body + h·y'_body (Timoshenko body: x_body + h·ψ_body; the exact rigid limit at the straight
+    reference).
 
     joint "prismatic": ObjectJointPrismatic2D from the support's lower end (a rigid marker h
     below the body axis) to the bar end section, sliding along the support (y of the body
@@ -257,11 +336,12 @@ def _rigid_fastening(a: _Assembly, xs, h, body_node, bar_node, m_bar_section, jo
         return
     mc_ = mbs.AddMarker(ei.MarkerNodeCoordinates(nodeNumber=body_node))
     mr_ = mbs.AddMarker(ei.MarkerNodeCoordinates(nodeNumber=bar_node))
-    # x_body + h y'_body − x_bar = 0: Exudyn's equation is s0·q0 − s1·q1 = offset
-    # (so s1 = +1; tests check the constraint Jacobian against the reduction);
+    # x_body + h y'_body − x_bar = 0 (Timoshenko body: x_body + h ψ_body): Exudyn's equation is
+    # s0·q0 − s1·q1 = offset (so s1 = +1; tests check the constraint Jacobian against the reduction);
     # marker coordinates include the reference values, x_s + 0 − x_s = 0
+    s0 = [1.0, 0.0, h] if a.timoshenko else [1.0, 0.0, 0.0, h]
     mbs.AddObject(ei.ObjectConnectorCoordinateVector(
-        markerNumbers=[mc_, mr_], scalingMarker0=[[1.0, 0.0, 0.0, h]],
+        markerNumbers=[mc_, mr_], scalingMarker0=[s0],
         scalingMarker1=[[1.0, 0.0, 0.0, 0.0]], offset=[0.0]))
 
 
@@ -301,8 +381,9 @@ def _check_build(vehicle, body_elements, bar_elements, body_axial_stiffness):
     """build_system's arguments, before any Exudyn item; returns (body mesh, bar mesh or None)."""
     if not isinstance(vehicle, Vehicle):
         raise ValueError(f"vehicle = {vehicle!r} must be a carriage.parameters.Vehicle")
+    check_shear(vehicle)
     positive("body_axial_stiffness", body_axial_stiffness, "N")
-    check_elements(body_elements, bar_elements)
+    check_elements(body_elements, bar_elements, timoshenko=is_timoshenko(vehicle))
     check_vehicle(vehicle)  # every number within its range (carriage/limits.py), as Vehicle() checks
     xb = body_nodes(vehicle, body_elements)
     xr = bar_nodes(vehicle, bar_elements) if vehicle.variant is Variant.ABB else None
@@ -331,6 +412,7 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
         raise ValueError(f"k_infinity_joint = {k_infinity_joint!r} must be one of {K_INFINITY_JOINTS}")
     xb, xr = _check_build(vehicle, body_elements, bar_elements, body_axial_stiffness)
     v, c, b = vehicle, vehicle.carriage, vehicle.bars
+    timo = is_timoshenko(v)
     with_bars = xr is not None
     y_body = Y_BOGIE + c.hb + c.hc
     y_bar = None if b is None else y_body - b.h
@@ -339,8 +421,14 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
     mbs = SC.AddSystem()
     a = _Assembly(mbs, gravity, reduced_integration)
     eta_body, eta_bar = damping_factors(v)
-    body_n, body_e = a.beam(0.0, y_body, xb, c.rho_c, c.EcIc, body_axial_stiffness, eta_body)
-    a.xb, a.body_e = xb, body_e
+    if timo:
+        body_n, body_e = add_timoshenko_beam(mbs, 0.0, y_body, xb, c.rho_c, c.rotary_inertia, c.EcIc,
+                                             body_axial_stiffness, c.shear_stiffness, eta_body)
+        for e in body_e:
+            a.weight(e)
+    else:
+        body_n, body_e = a.beam(0.0, y_body, xb, c.rho_c, c.EcIc, body_axial_stiffness, eta_body)
+    a.xb, a.body_e, a.body_n, a.timoshenko = xb, body_e, body_n, timo
     bar_n, bar_e = a.beam(b.l2, y_bar, xr, 2 * b.rho, 2 * b.EI, 2 * b.EA, eta_bar) if with_bars else ([], [])
     bogie_nodes, wheelset_nodes, ws_constraints, held_items = _add_running_gear(a, c, y_body, body_n)
     kinf_pairs = _add_underframe(a, v, xr, y_bar, body_n, bar_n, bar_e, k_infinity_joint)
@@ -354,16 +442,18 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
 
     held = sorted(int(mbs.GetNodeODE2Index(n)) + k for n, k in held_items)
     slaves = {}
+    per_node, rotation = (3, 2) if timo else (4, 3)  # [x, y, ψ] or [x, y, x', y']; the section rotation's index
     for body_node, bar_node in kinf_pairs:
         ib, ir = mbs.GetNodeODE2Index(body_node), mbs.GetNodeODE2Index(bar_node)
-        slaves[int(ir)] = {int(ib): 1.0, int(ib) + 3: float(b.h)}
+        slaves[int(ir)] = {int(ib): 1.0, int(ib) + rotation: float(b.h)}
     return FullSystem(
-        SC=SC, mbs=mbs, vehicle=v, body_x=xb, bar_x=xr, body_q=np.array([q_of(n, 4) for n in body_n]),
+        SC=SC, mbs=mbs, vehicle=v, body_x=xb, bar_x=xr, body_q=np.array([q_of(n, per_node) for n in body_n]),
         bar_q=np.array([q_of(n, 4) for n in bar_n]) if with_bars else None,
         bogie_q=np.array([q_of(n, 3) for n in bogie_nodes]),
         wheelset_q=np.array([q_of(n, 2) for n in wheelset_nodes]), held=held, slaves=slaves,
         wheelset_constraints=ws_constraints, wheelset_nodes=wheelset_nodes, body_elements=body_e, bar_elements=bar_e,
-        gravity=gravity,
+        gravity=gravity, body_nodes=list(body_n),
         info={"body_axial_stiffness": body_axial_stiffness, "y_body": y_body, "eta_body": eta_body,
-              "eta_bars": eta_bar if with_bars else None},
+              "eta_bars": eta_bar if with_bars else None,
+              "body_beam": "timoshenko" if timo else "euler-bernoulli"},
     )

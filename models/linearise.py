@@ -3,7 +3,7 @@
 ``mbs.ComputeLinearizedSystem()`` gives M, K, D over all ODE2 coordinates (constraints
 left out). The constraints are then applied exactly: held coordinates (longitudinal rigid
 motions, wheelset x) are deleted, the K = ∞ bar-end x coordinates are eliminated through
-x_bar = x_body + h·y'_body (q_all = T q), and the wheelset y coordinates become the inputs:
+x_bar = x_body + h·y'_body (Timoshenko body: x_body + h·ψ_body; q_all = T q), and the wheelset y coordinates become the inputs:
 P = −Tᵀ D[:, wheelset y], R = −Tᵀ K[:, wheelset y], so that M q̈ + C q̇ + K q = P ż + R z.
 """
 
@@ -17,7 +17,7 @@ from carriage.parameters import Vehicle
 
 from .builder import FullSystem, axle_offsets, build_system
 from .console import quiet_stdout
-from .shape import HermiteRows
+from .shape import HermiteRows, TimoshenkoRows
 
 # Static solve with gravity: the weights are O(1e5) N; the residual's round-off floor is
 # set by the body's axial force EA·(|r'| − 1) with EA = 1e13 N, about 0.4 N. An absolute
@@ -26,6 +26,10 @@ from .shape import HermiteRows
 # Jacobian diverges on the stiff axial terms.
 _STATIC_RELATIVE_TOLERANCE = 1e-8
 _STATIC_ABSOLUTE_TOLERANCE = 1.0
+# A Timoshenko body has more, shorter elements: the floor grows with their count (measured
+# 1.7–2.4 N on 144 elements, 14 N on 576 with the bars), so 0.1 N per body element: on 576
+# elements 58 N, 5e-5 m through the softest spring — still negligible for the linearisation point.
+_STATIC_ABSOLUTE_PER_TIMOSHENKO_ELEMENT = 0.1
 # Asymmetry of M, K, C before symmetrisation (see :func:`asymmetry`): round-off, measured
 # 1.4e-16–4e-16 in all variants with and without gravity (absolute: 7e-4–1e-3 N/m on K,
 # cancellation in the EA = 1e13 N axial terms). A follower stiffness of the gravity preloads
@@ -40,7 +44,8 @@ def static_equilibrium(fs: FullSystem) -> None:
     s = exu.SimulationSettings()
     s.solution.file.write = False
     s.staticSolver.newton.relativeTolerance = _STATIC_RELATIVE_TOLERANCE
-    s.staticSolver.newton.absoluteTolerance = _STATIC_ABSOLUTE_TOLERANCE
+    s.staticSolver.newton.absoluteTolerance = (_STATIC_ABSOLUTE_PER_TIMOSHENKO_ELEMENT * (fs.body_x.size - 1)
+                                               if fs.timoshenko else _STATIC_ABSOLUTE_TOLERANCE)
     s.staticSolver.newton.maxIterations = 30
     s.staticSolver.newton.useModifiedNewton = False
     s.staticSolver.numberOfLoadSteps = 1
@@ -102,16 +107,19 @@ def linearise(fs: FullSystem) -> LinearModel:
     def remap(idx):
         return np.array([pos[int(i)] for i in np.ravel(idx) if int(i) in pos])
 
-    def local(node_q):
-        """node_q in the model's coordinates; x, x' columns (never used by the vertical
-        rows, and possibly held or eliminated) set to −1."""
+    def local(node_q, free_columns=(1, 3)):
+        """node_q in the model's coordinates; the columns other than y and y' (or ψ) — never used
+        by the vertical rows, and possibly held or eliminated — set to −1."""
         out = -np.ones_like(node_q)
-        for k in (1, 3):  # y and y' are always free coordinates
+        for k in free_columns:  # y and y' (ψ) are always free coordinates
             out[:, k] = [pos[int(i)] for i in node_q[:, k]]
         return out
 
     n = free.size
-    body_rows = HermiteRows(fs.body_x.copy(), local(fs.body_q), n, "body position xc")
+    if fs.timoshenko:
+        body_rows = TimoshenkoRows(fs.body_x.copy(), local(fs.body_q, (1, 2)), n, "body position xc")
+    else:
+        body_rows = HermiteRows(fs.body_x.copy(), local(fs.body_q), n, "body position xc")
     bar_rows = None if fs.bar_q is None else HermiteRows(fs.bar_x.copy(), local(fs.bar_q), n, "bar position x")
 
     components = {"body": remap(fs.body_q), "bogie1": remap(fs.bogie_q[0]), "bogie2": remap(fs.bogie_q[1])}
@@ -126,8 +134,9 @@ def linearise(fs: FullSystem) -> LinearModel:
     for part, xs, q in (("body", fs.body_x, fs.body_q), ("bars", fs.bar_x, fs.bar_q)):
         if q is None:
             continue
+        names = ("x", "y", "ψ") if q.shape[1] == 3 else ("x", "y", "x'", "y'")
         for x, row in zip(xs, q):
-            for name, i in zip(("x", "y", "x'", "y'"), row):
+            for name, i in zip(names, row):
                 labels_all[int(i)] = f"{part} {name}({x:.4g})"
     for i in range(2):
         for name, j in zip(("xb", "zb", "θb"), fs.bogie_q[i]):
@@ -144,7 +153,7 @@ def linearise(fs: FullSystem) -> LinearModel:
         bogie_rows=bogie_rows,
         geometry=v.geometry,
         line_density={"body": c.rho_c, **({"bars": 2 * v.bars.rho} if fs.bar_q is not None else {})},
-        name=f"full ({v.variant.value}, {nb}+{nr} ANCF elements)",
+        name=f"full ({v.variant.value}, {nb}+{nr} {'Timoshenko/ANCF' if fs.timoshenko else 'ANCF'} elements)",
         info={
             "body_elements": nb, "bar_elements": nr, "body_nodes": fs.body_x.copy(),
             "bar_nodes": None if fs.bar_x is None else fs.bar_x.copy(),

@@ -13,7 +13,14 @@ import numpy as np
 from carriage.validate import integer
 
 DEFAULT_BODY_ELEMENTS = 24
+DEFAULT_TIMOSHENKO_BODY_ELEMENTS = 144
 DEFAULT_BAR_ELEMENTS = 8
+
+
+def default_body_elements(vehicle) -> int:
+    """The body's default element count: DEFAULT_TIMOSHENKO_BODY_ELEMENTS for a shear-deformable
+    body (its linear Timoshenko elements converge at second order), else DEFAULT_BODY_ELEMENTS."""
+    return DEFAULT_TIMOSHENKO_BODY_ELEMENTS if vehicle.carriage.shear_stiffness is not None else DEFAULT_BODY_ELEMENTS
 
 
 def body_breakpoints(vehicle) -> np.ndarray:
@@ -59,8 +66,8 @@ def graded_nodes(breaks: np.ndarray, n: int, name: str = "elements") -> np.ndarr
 
 
 def body_nodes(vehicle, n: int | None = None) -> np.ndarray:
-    """Body node positions xc [m] for ``n`` elements (None: DEFAULT_BODY_ELEMENTS)."""
-    n = DEFAULT_BODY_ELEMENTS if n is None else n
+    """Body node positions xc [m] for ``n`` elements (None: :func:`default_body_elements`)."""
+    n = default_body_elements(vehicle) if n is None else n
     return graded_nodes(body_breakpoints(vehicle), n, "body_elements")
 
 

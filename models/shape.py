@@ -1,4 +1,5 @@
-"""Cubic Hermite shape functions of ObjectANCFCable2D, as output rows over node coordinates.
+"""Output rows over node coordinates: the cubic Hermite shape functions of ObjectANCFCable2D and
+the linear interpolation of the Timoshenko elements (:func:`timoshenko_rows`).
 
 An element of length L between nodes i and j interpolates the position r(ξ), ξ = s/L ∈ [0, 1],
 from the nodal positions and slopes: r = S1 r_i + S2 r'_i + S3 r_j + S4 r'_j with
@@ -68,3 +69,45 @@ class HermiteRows:
 
     def __call__(self, x, order: int = 0) -> np.ndarray:
         return vertical_rows(self.nodes_x, self.node_q, self.n, x, name=self.name, order=order)
+
+
+def timoshenko_rows(nodes_x: np.ndarray, node_q: np.ndarray, n_total: int, x, *, name: str = "position",
+                    order: int = 0) -> np.ndarray:
+    """Rows (m, n_total) of a Timoshenko (linear-element) mesh at positions x [m]: the vertical
+    displacement (``order`` 0) [m] and the section rotation ψ (1) [rad] interpolated linearly
+    from the nodes' y and ψ, and the curvature (2) [1/m] (ψ_j − ψ_i)/L, constant within an
+    element. node_q (nodes, 3): indices of each node's [x, y, ψ]. At a node the element to its
+    right is used (the last node: the last element). Positions outside the beam raise ValueError."""
+    if order not in (0, 1, 2):
+        raise ValueError(f"derivative order = {order!r} must be 0, 1 or 2")
+    x = np.atleast_1d(np.asarray(x, dtype=float))
+    lo, hi = nodes_x[0], nodes_x[-1]
+    tol = 1e-9 * (hi - lo)
+    if x.ndim != 1 or not np.all(np.isfinite(x)) or np.any(x < lo - tol) or np.any(x > hi + tol):
+        raise ValueError(f"{name} = {x!r} must be finite and in [{lo:g}, {hi:g}] m")
+    x = np.clip(x, lo, hi)
+    e = np.clip(np.searchsorted(nodes_x, x, side="right") - 1, 0, nodes_x.size - 2)
+    L = nodes_x[e + 1] - nodes_x[e]
+    xi = (x - nodes_x[e]) / L
+    coord = 1 if order == 0 else 2
+    weights = (1.0 - xi, xi) if order < 2 else (-1.0 / L, 1.0 / L)
+    rows = np.zeros((x.size, n_total))
+    m = np.arange(x.size)
+    for node_off, w in zip((0, 1), weights):
+        np.add.at(rows, (m, node_q[e + node_off, coord]), w)
+    return rows
+
+
+@dataclass(frozen=True, eq=False)
+class TimoshenkoRows:
+    """A Timoshenko body's output rows (:data:`carriage.linear.RowMap`) of the mesh at ``nodes_x``
+    [m]: :func:`timoshenko_rows` over the model's ``n`` coordinates, ``node_q`` the indices of each
+    node's [x, y, ψ]; the "slope" (order 1) is the section rotation ψ. Data, not a closure."""
+
+    nodes_x: np.ndarray
+    node_q: np.ndarray
+    n: int
+    name: str = "position"
+
+    def __call__(self, x, order: int = 0) -> np.ndarray:
+        return timoshenko_rows(self.nodes_x, self.node_q, self.n, x, name=self.name, order=order)

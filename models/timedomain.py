@@ -192,8 +192,16 @@ def _add_sensors(fs: FullSystem):
     and the wheelsets' displacement sensors (what Exudyn imposes, to check against the profile)."""
     mbs = fs.mbs
     sensors = {}
+    body_elements = set(fs.body_elements)
     for name, elem, s in _points(fs):
         for kind, ovt in (("d", exu.OutputVariableType.Displacement), ("a", exu.OutputVariableType.Acceleration)):
+            if fs.timoshenko and elem in body_elements:
+                # the Timoshenko element has no acceleration output; the body's points (lc/2, lc1,
+                # lc2) are mesh nodes: the node's sensor (s is 0 or the element's length there)
+                i = fs.body_elements.index(elem) + (1 if s > 0 else 0)
+                sensors[(name, kind)] = mbs.AddSensor(ei.SensorNode(
+                    nodeNumber=fs.body_nodes[i], storeInternal=True, writeToFile=False, outputVariableType=ovt))
+                continue
             sensors[(name, kind)] = mbs.AddSensor(ei.SensorBody(
                 bodyNumber=elem, localPosition=[s, 0.0, 0.0], storeInternal=True,
                 writeToFile=False, outputVariableType=ovt))

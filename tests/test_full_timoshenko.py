@@ -1,0 +1,256 @@
+"""The full model with a shear-deformable (Timoshenko) body: the body alone against the closed-form
+frequency equation, its Euler–Bernoulli limit, the whole carriage against the Euler–Bernoulli full
+model, the rows over [x, y, ψ], the fastenings (K = ∞ and finite), the time domain, and refusals.
+
+Vehicle: the paper's (like-for-like) with s = EcIc/(κGA lc²) = 5e-3 and ρI = ρ·(1.2 m)², the radius
+of gyration the shear specification names for the paper's body.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+
+import models
+import models.builder as builder
+from carriage.frf import track_frf
+from carriage.limits import MAX_TIMOSHENKO_BODY_ELEMENTS
+from carriage.modes import undamped_modes
+from carriage.pairing import pair_modes
+from carriage.parameters import paper_vehicle
+from models.builder import build_free_body, build_system
+from models.linearise import ASYMMETRY_BOUND
+from models.mesh import DEFAULT_TIMOSHENKO_BODY_ELEMENTS, body_nodes
+from models.shape import timoshenko_rows
+from models.timedomain import HarmonicProfile, simulate
+from timoshenko_closed_form import free_free_frequencies_hz
+
+S, RADIUS = 5e-3, 1.2  # shear parameter, radius of gyration of the section [m]
+
+
+def shear(v, s=S, radius=RADIUS):
+    c = v.carriage
+    return replace(v, carriage=replace(c, shear_stiffness=c.EcIc / (s * c.lc**2), rotary_inertia=c.rho_c * radius**2))
+
+
+def free_bending(v, n):
+    """Bending 1–3 [Hz] of the free–free body alone on the model's mesh of n elements."""
+    _, mbs, _, _ = build_free_body(v, n)
+    M, K, _ = mbs.ComputeLinearizedSystem()
+    return np.sqrt(np.abs(sla.eigh(K, M, eigvals_only=True)[3:6])) / (2 * np.pi)  # after x, y, pitch
+
+
+@pytest.fixture(scope="module")
+def closed_form():
+    c = shear(paper_vehicle("none")).carriage
+    return np.array(free_free_frequencies_hz(c.lc, c.rho_c, c.EcIc, c.shear_stiffness, c.rotary_inertia, 3), float)
+
+
+@pytest.fixture(scope="module")
+def none_models():
+    """(Timoshenko, Euler–Bernoulli) full models of the variant without bars, default meshes."""
+    v = shear(paper_vehicle("none").like_for_like())
+    return models.build_linear(v), models.build_linear(v.euler_bernoulli())
+
+
+# --- the body alone ----------------------------------------------------------------------------
+
+ORDER = 2.0  # the linear (Reissner) element: frequency error ∝ h²
+
+
+def test_free_body_against_closed_form_and_its_order(closed_form):
+    """Bending 1–3 of the free body on 288 elements within 0.05 % of the closed form (measured
+    1.7e-5 / 5.8e-5 / 1.1e-4: 4.5× below), and the error falls at the declared order 2 from 144 to
+    288 elements (measured 2.04 / 2.03 / 2.02 on the graded mesh; ±0.25 allows the grading). A body
+    without its rotary inertia, or with κGA doubled, is off by ~4 % / ~3 % and fails."""
+    v = shear(paper_vehicle("none"))
+    e144 = free_bending(v, 144) / closed_form - 1
+    e288 = free_bending(v, 288) / closed_form - 1
+    assert np.all(np.abs(e288) < 5e-4), e288
+    assert np.all(e288 > 0) and np.all(e144 > e288)  # converging from above (consistent mass, stiff mesh)
+    order = np.log(e144 / e288) / np.log(2.0)
+    assert np.all(np.abs(order - ORDER) < 0.25), order
+
+
+def test_small_shear_approaches_the_ancf_body():
+    """s = 1e-7 and ρI = ρ·(0.01 m)² (r²/L² = 1.4e-7): the Timoshenko body tends to the
+    Euler–Bernoulli ANCF body (48 elements, within 2e-6 of its closed form) within the Timoshenko
+    mesh's own error, which falls at the element's second order against the closed form of the same
+    section (measured orders 1.97–2.0 from 144 to 288 elements; errors on 288: 1.5e-5 / 5.9e-5 /
+    1.3e-4, the ANCF body 1.4e-5 / 5.7e-5 / 1.2e-4 below): no shear locking, which would stiffen
+    the body as 1/(s n²), by orders of magnitude here."""
+    v = paper_vehicle("none")
+    ancf = free_bending(v, 48)
+    vs = shear(v, 1e-7, 0.01)
+    c = vs.carriage
+    exact = np.array(free_free_frequencies_hz(c.lc, c.rho_c, c.EcIc, c.shear_stiffness, c.rotary_inertia, 3), float)
+    e144, e288 = free_bending(vs, 144) / exact - 1, free_bending(vs, 288) / exact - 1
+    assert np.all(np.abs(np.log(e144 / e288) / np.log(2.0) - ORDER) < 0.25), (e144, e288)
+    d288 = free_bending(vs, 288) / ancf - 1
+    assert np.all(d288 > 0) and np.all(d288 < 1.5 * e288), (d288, e288)
+
+
+def test_body_damping_is_eta_times_bending_and_shear_stiffness():
+    """Kelvin–Voigt: bendingDamping = η EI and shearDamping = η κGA, no axial damping, so the
+    damping matrix is η K on the y and ψ coordinates (c_n = η k_n on every bending mode) and zero on
+    x. Shear damping left at 0 would leave D ≠ η K on the shear terms and fail."""
+    v = shear(paper_vehicle("none"))
+    eta = builder.damping_factors(v)[0]
+    _, mbs, _, nodes = build_free_body(v, 24)
+    M, K, D = mbs.ComputeLinearizedSystem()
+    x = np.arange(0, M.shape[0], 3)
+    yp = np.setdiff1d(np.arange(M.shape[0]), x)
+    bending = K[np.ix_(yp, yp)]
+    # round-off of the axial terms (EA/h ~ 1e13 N/m) reaches the y–ψ entries of K at ~1e-5 N/m
+    # (measured 5e-6); 1e-14 max|K| allows it, the shear terms η κGA/h are ~1e4 N s/m
+    np.testing.assert_allclose(D[np.ix_(yp, yp)], eta * bending, rtol=1e-12, atol=1e-14 * eta * np.abs(K).max())
+    assert np.abs(D[np.ix_(x, x)]).max() == 0.0
+
+
+# --- the whole carriage ------------------------------------------------------------------------
+
+def test_carriage_builds_symmetric_and_says_timoshenko(none_models):
+    t, eb = none_models
+    n = DEFAULT_TIMOSHENKO_BODY_ELEMENTS
+    assert t.name == f"full (none, {n}+0 Timoshenko/ANCF elements)" and t.info["body_beam"] == "timoshenko"
+    assert eb.info["body_beam"] == "euler-bernoulli" and "Timoshenko" not in eb.name
+    assert max(t.info["asymmetry"].values()) < ASYMMETRY_BOUND
+    for A in (t.M, t.K, t.C):
+        assert np.array_equal(A, A.T)
+    # everything else the LinearModel promises, as the Euler–Bernoulli model's
+    assert set(t.components) == set(eb.components) and t.bogie_rows.shape == (2, 2, t.n)
+    for i in range(2):  # bogie i's bounce and pitch rows: one coordinate each, the same as EB's
+        for k in range(2):
+            assert t.dof_labels[int(np.argmax(t.bogie_rows[i, k]))] == eb.dof_labels[int(np.argmax(eb.bogie_rows[i, k]))]
+    assert t.line_density == eb.line_density and t.geometry == eb.geometry
+    assert np.array_equal(t.axle_offsets, eb.axle_offsets) and t.P.shape == (t.n, 4)
+    assert t.body_rows(0.5 * t.geometry["lc"], 2).shape == (1, t.n)
+
+
+def test_carriage_modes_pair_with_euler_bernoulli_and_shift_as_the_closed_form(none_models, closed_form):
+    """Every mode below 25 Hz pairs by MAC (≥ 0.99) with the Euler–Bernoulli model's; body bending 1
+    and 2 are lower by the free body's closed-form shift within 1 percentage point (measured
+    −6.81 % against −7.09 %, −16.36 % against −16.36 %: the suspension's share); body pitch by
+    √(Jc/(Jc + ρI lc)) within 0.1 point (measured −1.232 % against −1.217 %: the sections' rotary
+    inertia in the pitch inertia)."""
+    t, eb = none_models
+    c = paper_vehicle("none").carriage
+    eb_free = np.array(free_free_frequencies_hz(c.lc, c.rho_c, c.EcIc, c.EcIc * 1e12 / c.lc**2, 0.0, 2), float)
+    shift = closed_form[:2] / eb_free - 1
+    mt, me = undamped_modes(t, below_hz=40.0), undamped_modes(eb, below_hz=25.0)
+    pairs = pair_modes(t, mt, eb, me, below_hz=25.0, min_mac=0.99)
+    assert len(pairs) == me.frequency_hz.size
+    by = {p.label: p for p in pairs}
+    for k, lab in enumerate(("carriage body bending 1", "carriage body bending 2")):
+        assert abs(by[lab].rel_error - shift[k]) < 0.01, (lab, by[lab].rel_error, shift[k])
+    jc = c.mc * c.lc**2 / 12
+    pitch = math.sqrt(jc / (jc + c.rho_c * RADIUS**2 * c.lc)) - 1
+    assert abs(by["carriage body pitch"].rel_error - pitch) < 1e-3
+
+
+def test_traction_rods_act_on_the_section_rotation():
+    """The rod from hc below the body axis to hb above the bogie centre, x only: its extension is
+    (x_b − hb θ_b) − (x + hc ψ) to first order (a point at height a above a section at rotation φ
+    moves by −a φ in x), so 2kxc couples the body's section rotation ψ at lc1 with the bogie's
+    pitch by +2kxc·hc·hb (hand-typed). A rod end on the axis (not following ψ) would give 0, one
+    following the displacement's slope instead of ψ would put it on the y coordinates."""
+    v = shear(paper_vehicle("none").like_for_like())
+    fs = build_system(v)
+    _, K, _ = fs.mbs.ComputeLinearizedSystem()
+    c = v.carriage
+    k = int(np.argmin(np.abs(fs.body_x - c.lc1)))
+    psi, theta_b = int(fs.body_q[k, 2]), int(fs.bogie_q[0, 2])
+    assert K[psi, theta_b] == pytest.approx(2 * c.kxc * c.hc * c.hb, rel=1e-12)
+    assert K[theta_b, psi] == pytest.approx(2 * c.kxc * c.hc * c.hb, rel=1e-12)
+
+
+@pytest.mark.parametrize("K", [math.inf, 5.0])
+def test_abb_builds_with_the_fastenings(K):
+    """New ABB model: K = ∞ eliminates the bar ends' x through x_bar = x_body + h ψ_body (the
+    reduction's T holds 1 and h at the support node's x and ψ); finite K keeps them. Both
+    symmetric; body bending 1 stiffened by the bars as in the Euler–Bernoulli model (EB: 8.149 →
+    9.999 Hz, Timoshenko 7.594 → 9.126 Hz at K = ∞)."""
+    v = shear(paper_vehicle("abb", K=K).like_for_like())
+    m = models.build_linear(v)
+    assert m.name.startswith("full (abb, 144+8 Timoshenko/ANCF") and max(m.info["asymmetry"].values()) < ASYMMETRY_BOUND
+    fs = build_system(v)
+    if math.isinf(K):
+        assert len(fs.slaves) == 2
+        for masters in fs.slaves.values():
+            (ix, f1), (ipsi, fh) = sorted(masters.items())
+            assert (f1, fh) == (1.0, v.bars.h) and ipsi == ix + 2  # [x, y, ψ]: ψ two after x
+    else:
+        assert fs.slaves == {}
+    f = undamped_modes(m, below_hz=30.0)
+    f1 = f.frequency_hz[f.find("carriage body bending 1")]
+    assert 8.9 < f1 < 9.3 if math.isinf(K) else 8.6 < f1 < 9.3
+
+
+def test_rows_interpolate_y_and_psi_linearly():
+    """Displacement and ψ linear between nodes, curvature (ψ_j − ψ_i)/L, on a synthetic field."""
+    xn = np.array([0.0, 1.0, 3.0])
+    q = np.arange(9).reshape(3, 3)  # [x, y, ψ] indices
+    y, psi = np.array([0.0, 2.0, 6.0]), np.array([1.0, -1.0, 3.0])
+    state = np.zeros(9)
+    state[q[:, 1]], state[q[:, 2]] = y, psi
+    x = np.array([0.25, 1.0, 2.0, 3.0])
+    np.testing.assert_allclose(timoshenko_rows(xn, q, 9, x) @ state, [0.5, 2.0, 4.0, 6.0])
+    np.testing.assert_allclose(timoshenko_rows(xn, q, 9, x, order=1) @ state, [0.5, -1.0, 1.0, 3.0])
+    np.testing.assert_allclose(timoshenko_rows(xn, q, 9, x, order=2) @ state, [-2.0, 2.0, 2.0, 2.0])
+    with pytest.raises(ValueError, match="position"):
+        timoshenko_rows(xn, q, 9, [3.5])
+
+
+# --- time domain -------------------------------------------------------------------------------
+
+KMH, Z = 200.0, 1e-3
+
+
+@pytest.mark.parametrize("K,f", [(5.0, 7.5), (math.inf, 18.0)])
+def test_time_domain_rms_agrees_with_the_frf(K, f):
+    """Exudyn's run with the Timoshenko body, started on the linear steady state, over four
+    periods: the r.m.s. acceleration over the last two at the four points equals |H| Z/√2 of the
+    same mesh's LinearModel within 1e-3, the tolerance of the Euler–Bernoulli model's harmonic test
+    (the step's frequency warp; measured ≤ 2.4e-4 at 7.5 Hz, near body bending 1). Sensors at the
+    body's nodes (the element has no acceleration output)."""
+    v = shear(paper_vehicle("abb", K=K).like_for_like())
+    lin = models.build_linear(v)
+    sim = simulate(v, HarmonicProfile(Z, KMH / 3.6 / f, phase=0.3), speed_kmh=KMH, duration_s=4.0 / f,
+                   initial="steady-state")
+    pts = list(sim.acceleration)
+    H = track_frf(lin, [f], pts, speed_kmh=KMH, acceleration=True).response[0]
+    sel = sim.t >= sim.t[-1] - 2.0 / f - 1e-9
+    for i, p in enumerate(pts):
+        rms = np.sqrt(np.mean(sim.acceleration[p][sel][:-1] ** 2))  # two whole periods
+        assert abs(rms / (abs(H[i]) * Z / math.sqrt(2)) - 1) < 1e-3, (p, rms)
+
+
+# --- refusals ----------------------------------------------------------------------------------
+
+def test_shear_without_rotary_inertia_is_refused_before_any_exudyn_item(monkeypatch):
+    c = paper_vehicle("none").carriage
+    v = replace(paper_vehicle("none"), carriage=replace(c, shear_stiffness=1e9))
+
+    def no_exudyn():
+        raise AssertionError("an Exudyn system was created")
+
+    monkeypatch.setattr(builder.exu, "SystemContainer", no_exudyn)
+    for build in (build_system, build_free_body, models.build_linear):
+        with pytest.raises(ValueError, match=r"\[body\] rotary_inertia"):
+            build(v)
+
+
+def test_timoshenko_bars_and_too_fine_meshes_are_refused():
+    v = paper_vehicle("abb")
+    b = v.bars
+    with pytest.raises(ValueError, match=r"\[bars\] shear_stiffness"):
+        build_system(replace(v, bars=replace(b, shear_stiffness=1e8, rotary_inertia=1.0)))
+    vs = shear(v)
+    with pytest.raises(ValueError, match="MAX_TIMOSHENKO_BODY_ELEMENTS"):
+        build_system(vs, MAX_TIMOSHENKO_BODY_ELEMENTS + 1)
+    assert body_nodes(vs).size == DEFAULT_TIMOSHENKO_BODY_ELEMENTS + 1
+    assert body_nodes(v).size == 25  # the Euler–Bernoulli default unchanged
