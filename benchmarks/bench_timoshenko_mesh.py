@@ -127,7 +127,7 @@ def main(argv=None) -> None:
             carriage_gate(v, (48, 96) if a.quick else (72, 96, 120, 144, 192))
     if "3" in a.part:
         for v in (v_abb, v_none) if "abb-first" in a.part else (v_none, v_abb):
-            damped_round_off(v, (144, 288) if a.quick else (144, 288, 576, 800))
+            damped_round_off(v, (144, 288) if a.quick else (144, 288, 576))
 
 
 if __name__ == "__main__":

@@ -74,9 +74,13 @@ ROUND_OFF_FACTOR = 16.0
 MAX_BODY_ELEMENTS = 100
 """Full model: body elements, the finest mesh whose damped modes, FRF and ride values stay within
 ROUND_OFF_TOLERANCE (docs/model.md §3.13); the converged default is 24, the mesh study's finest 96."""
-MAX_TIMOSHENKO_BODY_ELEMENTS = 800
-"""Full model with a shear-deformable body: its Timoshenko (linear) elements, the finest mesh whose
-damped modes stay within ROUND_OFF_TOLERANCE (docs/model.md §3.13)."""
+MAX_TIMOSHENKO_BODY_ELEMENTS = 600
+"""Full model with a shear-deformable body: its Timoshenko (linear) elements. Round-off allows more
+(damped modes below 30 Hz against the same matrices' damped modes in the undamped modal basis,
+paper's vehicle with s = 5e-3, ρI = ρ·1.2², none / new ABB: 144 elements 5.8e-7 / 2.7e-7, 288
+1.5e-7 / 3.7e-7, 576 1.3e-6 / 7.5e-7, 800 2.2e-6 / 3.3e-6 — all within ROUND_OFF_TOLERANCE); the
+limit is work: the dense damped eigen-solution takes ~15 s at 576 elements (the mesh study's
+finest, 4 × the default 144) and ~40 s at 800 (benchmarks/bench_timoshenko_mesh.py)."""
 MAX_BAR_ELEMENTS = 64
 """Full model: bar elements (default 8, mesh study's finest 32); the fastening limits above are
 computed for this finest mesh."""
@@ -109,15 +113,19 @@ def _bounce_pitch_omega2(vehicle) -> float:
 
 def mesh_inverse_mass(vehicle, body_elements=None, bar_elements=None) -> tuple[float, float]:
     """(t [1/kg], r [1/(kg m²)]) of the full model's fastening: one element of each beam at each
-    end (module docstring); None: the finest mesh accepted."""
+    end (module docstring); None: the finest mesh accepted. A Timoshenko body's section rotation
+    is its own coordinate: its element contributes 1/(ρI s), the inverse of its sections' rotary
+    inertia, instead of the Hermite element's 12/(m_e s²)."""
     c, b = vehicle.carriage, vehicle.bars
+    timoshenko = c.shear_stiffness is not None
+    finest_body = MAX_TIMOSHENKO_BODY_ELEMENTS if timoshenko else MAX_BODY_ELEMENTS
     out = [0.0, 0.0]
-    for n, length, rho in ((body_elements or MAX_BODY_ELEMENTS, c.lc, c.rho_c),
-                           (bar_elements or MAX_BAR_ELEMENTS, b.l, 2 * b.rho)):
+    for n, length, rho, rho_i in ((body_elements or finest_body, c.lc, c.rho_c, c.rotary_inertia if timoshenko else None),
+                                  (bar_elements or MAX_BAR_ELEMENTS, b.l, 2 * b.rho, None)):
         s = length / n
         m_e = rho * s
         out[0] += 1.0 / m_e
-        out[1] += 12.0 / (m_e * s**2)
+        out[1] += 12.0 / (m_e * s**2) if rho_i is None else 1.0 / (rho_i * s)
     return out[0], out[1]
 
 
@@ -207,6 +215,28 @@ RANGE_MESH = (24, 8)
 """(body, bar) elements of the full model the vehicle's ranges assume: its default mesh
 (models.mesh.DEFAULT_BODY_ELEMENTS, DEFAULT_BAR_ELEMENTS; tests keep them equal). Finer meshes
 are not covered (docs/model.md §3.13); the fastening is checked on the mesh a model is built on."""
+RANGE_MESH_TIMOSHENKO = (144, 8)
+"""(body, bar) elements the ranges assume for a vehicle whose body has shear: the full model's
+default Timoshenko mesh (models.mesh.DEFAULT_TIMOSHENKO_BODY_ELEMENTS; tests keep them equal)."""
+TIMOSHENKO_BENDING = 12.0
+"""λ_max ρI s²/EI of one Timoshenko (linear, consistent-mass) element's section rotations under
+bending: the antisymmetric ψ of a free element (measured on Exudyn's element: exact)."""
+TIMOSHENKO_SHEAR = 12.0
+"""λ_max ρ s²/κGA of its translations under (one-point) shear; with TIMOSHENKO_SHEAR_ROTARY the
+rank-one shear term's eigenvalue κGA s bᵀM⁻¹b = 12 κGA/(ρ s²) + κGA/ρI (measured: exact)."""
+TIMOSHENKO_SHEAR_ROTARY = 1.0
+"""λ ρI/κGA of the shear term's section-rotation part (the thickness-shear cut-off)."""
+TIMOSHENKO_AXIAL = 12.0
+"""λ_max ρ s²/EA of one linear element's axial motion."""
+TIMOSHENKO_DAMPED_WEIGHT = 80.0
+"""C_d of a Timoshenko body's shear damping (η κGA on its stiff shear modes, Γ = η·12 κGA/(ρ s²))
+over DAMPED_FACTOR: its C_d = 0.04, 1.5 times the largest measured (0.006–0.028: the paper's
+vehicle, none and new ABB, s = 1e-7 and 1e-6, ρI = ρ·(0.01 m)² and ρ·(1.2 m)², 144 body
+elements; state-space eig against the damped modes in the undamped modal basis)."""
+TIMOSHENKO_NODE_INVERSE_MASS = 4.0
+"""m_e (M_e⁻¹)_ww of a linear element at its node (consistent mass ρs/6·[[2, 1], [1, 2]])."""
+TIMOSHENKO_NODE_INVERSE_ROTARY = 4.0
+"""ρI s (M_e⁻¹)_ψψ of a linear element at its node (a point spring on a section rotation)."""
 FULL_MODEL_BODY_AXIAL_STIFFNESS = 1.0e13
 """[N] models.builder.BODY_AXIAL_STIFFNESS, the full model's axially rigid body (tests keep them
 equal): its axial elements are among the model's stiffest parts."""
@@ -229,12 +259,14 @@ class NumericRangeError(ValueError):
 class Term(NamedTuple):
     """One closed-form estimate: value [rad²/s² for eigenvalues, 1/s for damping rates], what it
     is, the fields it depends on (the first is the one it is named after) and, for a damping
-    rate, the largest eigenvalue of the parts it acts on [rad²/s²]."""
+    rate, the largest eigenvalue of the parts it acts on [rad²/s²] and its weight (C_d of its kind
+    over DAMPED_FACTOR)."""
 
     value: float
     name: str
     fields: tuple[str, ...]
     stiffness: float = 0.0
+    weight: float = 1.0  # a damping rate's factor over DAMPED_FACTOR (TIMOSHENKO_DAMPED_WEIGHT)
 
 
 def vehicle_numbers(vehicle) -> dict:
@@ -298,19 +330,74 @@ def _value(f) -> float:
     return v if v == v else math.inf
 
 
+def range_mesh(p: dict) -> tuple[int, int]:
+    """(body, bar) elements the ranges of the vehicle ``p`` (:func:`vehicle_numbers`) assume: the
+    full model's default mesh, :data:`RANGE_MESH_TIMOSHENKO` for a body with shear and rotary
+    inertia (the full model's Timoshenko body; shear alone it refuses, :func:`spectrum` then bounds
+    the Hermite mesh with the shear term)."""
+    timoshenko = p.get("shear_stiffness") is not None and p.get("rotary_inertia") is not None
+    return RANGE_MESH_TIMOSHENKO if timoshenko else RANGE_MESH
+
+
+def _body_bending_1(g, rho) -> Term:
+    """The body's first free–free bending eigenvalue [rad²/s²]: Euler–Bernoulli's (β₁/lc)⁴ EI/ρ;
+    with shear the Dunkerley-type estimate 1/ω² = 1/ω_EB² + ρ lc²/(π² κGA) + ρI lc²/(π² EI) (for the
+    paper's body with s = 5e-3 and ρI = ρ·1.2²: 6.86 Hz against the closed form's 7.43 Hz, an
+    estimate from below; exact in the Euler–Bernoulli limit), which falls with κGA or 1/ρI."""
+    V = _value
+    eb = V(lambda: (_BETA1 / g["lc"]) ** 4 * g["EcIc"] / rho)
+    if g.get("shear_stiffness") is None:
+        return Term(eb, "body bending 1", ("EcIc", "mc", "lc"))
+    kga, rho_i = g["shear_stiffness"], g["rotary_inertia"] or 0.0
+    est = V(lambda: 1.0 / (1.0 / eb + rho * g["lc"] ** 2 / (math.pi**2 * kga)
+                           + rho_i * g["lc"] ** 2 / (math.pi**2 * g["EcIc"])))
+    return Term(est, "body bending 1 (Timoshenko estimate)", ("shear_stiffness", "rotary_inertia", "EcIc", "mc"))
+
+
+def _body_elements(g, rho, s, near, body_axial_stiffness):
+    """(w [1/kg], r [1/(kg m²)], bending bound [rad²/s²], axial bound [rad²/s²], bending Term) of the
+    full model's body elements of shortest length s: a node's inverse mass and rotary inertia and
+    the element eigenvalue bounds — Hermite (ANCF) elements, or with shear and rotary inertia the
+    Timoshenko elements, 12 EI/(ρI s²) + 12 κGA/(ρ s²) + κGA/ρI (the sum of the bending and the
+    shear bounds, a Rayleigh bound; measured 0.71 of it on the paper's section). Shear without
+    rotary inertia (a reduced-model body; the full model refuses it): the Hermite terms and the
+    shear term 12 κGA/(ρ s²)."""
+    V = _value
+    kga, rho_i, EI = g.get("shear_stiffness"), g.get("rotary_inertia"), g["EcIc"]
+    if kga is None or rho_i is None:
+        w = V(lambda: NODE_INVERSE_MASS / (rho * s))  # a body node's inverse mass [1/kg]
+        r = V(lambda: NODE_INVERSE_ROTARY / (rho * s * s * s))  # and inverse rotary inertia [1/(kg m²)]
+        bend = V(lambda: ELEMENT_BENDING * EI / (rho * s * s * s * s))
+        axial = V(lambda: ELEMENT_AXIAL * body_axial_stiffness / (rho * s * s))
+        if kga is None:
+            return w, r, bend, axial, Term(bend, "body bending elements", near + ("EcIc", "mc", "lc"))
+        bend = V(lambda: bend + TIMOSHENKO_SHEAR * kga / (rho * s * s))
+        return w, r, bend, axial, Term(bend, "body bending and shear elements",
+                                       ("shear_stiffness",) + near + ("EcIc", "mc", "lc"))
+    w = V(lambda: TIMOSHENKO_NODE_INVERSE_MASS / (rho * s))
+    r = V(lambda: TIMOSHENKO_NODE_INVERSE_ROTARY / (rho_i * s))
+    bending = V(lambda: TIMOSHENKO_BENDING * EI / (rho_i * s * s))
+    shear = V(lambda: kga * (TIMOSHENKO_SHEAR / (rho * s * s) + TIMOSHENKO_SHEAR_ROTARY / rho_i))
+    axial = V(lambda: TIMOSHENKO_AXIAL * body_axial_stiffness / (rho * s * s))
+    first = ("shear_stiffness", "rotary_inertia") if not shear < bending else ("rotary_inertia", "EcIc")
+    fields = tuple(dict.fromkeys(first + near + ("shear_stiffness", "rotary_inertia", "EcIc", "mc", "lc")))
+    return w, r, V(lambda: bending + shear), axial, Term(V(lambda: bending + shear), "body Timoshenko elements", fields)
+
+
 def spectrum(p: dict, mesh=None, body_axial_stiffness: float = FULL_MODEL_BODY_AXIAL_STIFFNESS):
     """(stiff, damping, low): lists of :class:`Term` — closed-form bounds of the eigenvalues the
     models carry [rad²/s²] and of their damping rates [1/s] (the full model on ``mesh``, (body,
     bar) element counts; None: :data:`RANGE_MESH`), and the closed forms of the lowest modes the
     harness reports [rad²/s²] (docs/model.md §3.13). ``p``: :func:`vehicle_numbers`."""
-    nb, nr = RANGE_MESH if mesh is None else mesh
+    nb, nr = range_mesh(p) if mesh is None else mesh
     g = p
     V = _value
     ks = V(lambda: 1.0 / (1.0 / (2 * g["kzc"]) + 1.0 / (4 * g["kzb"])))  # one bogie: secondary, primary in series
     rho = V(lambda: g["mc"] / g["lc"])
     p1c = V(lambda: g["kmc"] / g["mmc"] if g["table"] else (_BETA1 / g["lc"]) ** 4 * g["EcIc"] / rho)
     mass = g["mc"]
-    inertia = V(lambda: g["mc"] * g["lc"] ** 2 / 12.0) if g["uniform_jc"] else g["Jc"]
+    inertia = V(lambda: g["mc"] * g["lc"] ** 2 / 12.0 + (g["rotary_inertia"] or 0.0) * g["lc"]) if g["uniform_jc"] \
+        else g["Jc"]
     if p["bars"] and p["variant"] == "abb":  # the bar pair moves with the body in bounce and pitch
         l, off = g["bar_l1"] - g["bar_l2"], 0.5 * (g["bar_l1"] + g["bar_l2"] - g["lc1"] - g["lc2"])
         m_bars = V(lambda: 2 * g["bar_rho"] * l)
@@ -321,32 +408,34 @@ def spectrum(p: dict, mesh=None, body_axial_stiffness: float = FULL_MODEL_BODY_A
            Term(V(lambda: (2 * g["kzc"] + 4 * g["kzb"]) / g["mb"]), "bogie bounce", ("mb", "kzb", "kzc")),
            Term(V(lambda: (4 * g["kzb"] * g["ab"] * g["ab"] + 2 * g["kxc"] * g["hb"] * g["hb"]) / g["Jb"]),
                 "bogie pitch", ("Jb", "ab", "kzb")),
-           Term(V(lambda: (_BETA1 / g["lc"]) ** 4 * g["EcIc"] / rho), "body bending 1", ("EcIc", "mc", "lc"))]
+           _body_bending_1(g, rho)]
     if g["table"]:  # the reduced model's, from the table (the full model's is the beam's own)
         low.append(Term(p1c, "body bending 1 (table)", ("kmc", "mmc")))
     s, near = _shortest_body_element(p, nb)
-    w = V(lambda: NODE_INVERSE_MASS / (rho * s))  # a body node's inverse mass [1/kg]
-    r = V(lambda: NODE_INVERSE_ROTARY / (rho * s * s * s))  # and inverse rotary inertia [1/(kg m²)]
-    bend = V(lambda: ELEMENT_BENDING * g["EcIc"] / (rho * s * s * s * s))
+    w, r, bend, axial, bend_term = _body_elements(g, rho, s, near, body_axial_stiffness)
     rod = V(lambda: w + r * g["hc"] * g["hc"] + g["hb"] * g["hb"] / g["Jb"])
-    axial = V(lambda: ELEMENT_AXIAL * body_axial_stiffness / (rho * s * s))
     secondary = V(lambda: 2 * g["kzc"] * (w + 1.0 / g["mb"]))
     rods = V(lambda: 2 * g["kxc"] * rod)
-    stiff = [*low,
-             Term(bend, "body bending elements", near + ("EcIc", "mc", "lc")),
+    stiff = [*low, bend_term,
              Term(axial, "body axial elements", near + ("mc", "lc")),
              Term(secondary, "secondary springs", ("kzc",)),
              Term(rods, "traction rods", ("kxc", "hc", "hb"))]
     eta_c = V(lambda: _eta(g["cmc"], g["kmc"], g["zeta"], p1c))
     bogie = max(low[2].value, low[3].value)
+    shear_first = ("shear_stiffness", "rotary_inertia") if g.get("shear_stiffness") is not None else ()
     damp = [Term(V(lambda: eta_c * bend), "body structural damping",
-                 ("cmc" if g["cmc"] is not None else "zeta", "EcIc") + near, bend),
+                 shear_first + ("cmc" if g["cmc"] is not None else "zeta", "EcIc") + near, bend),
             Term(V(lambda: 2 * g["czc"] * (w + 1.0 / g["mb"])), "secondary dampers", ("czc",),
                  max(bend, secondary, bogie)),
             Term(V(lambda: 4 * g["czb"] * max(1.0 / g["mb"], g["ab"] * g["ab"] / g["Jb"])), "primary dampers", ("czb",),
                  bogie),
             Term(V(lambda: 2 * g["cxc"] * rod), "traction-rod dampers", ("cxc", "hc", "hb"),
                  max(bend, axial, rods, bogie))]
+    if g.get("shear_stiffness") is not None and g.get("rotary_inertia") is not None:
+        shear_t = V(lambda: TIMOSHENKO_SHEAR * g["shear_stiffness"] / (rho * s * s))
+        damp.append(Term(V(lambda: eta_c * shear_t), "body shear damping (Timoshenko elements)",
+                         ("shear_stiffness", "cmc" if g["cmc"] is not None else "zeta") + near, shear_t,
+                         TIMOSHENKO_DAMPED_WEIGHT))
     if p["bars"] and p["variant"] != "none":
         _bar_terms(g, nr, (w, r), stiff, damp)
     if p["bars"] and not _bar_sizes_in_range(g):  # every variant computes the bars' own modal values
@@ -419,6 +508,7 @@ class Resolution:
     lam: Term
     gamma: Term
     low: Term
+    mesh: tuple = RANGE_MESH
 
     @property
     def dominant(self) -> Term:
@@ -435,7 +525,7 @@ class Resolution:
             return (f"{bad.name} ({bad.value:.3g} in SI units) is outside the floating-point range the models "
                     f"compute in, [{lo:g}, {hi:g}] (carriage/limits.py)")
         f0 = math.sqrt(self.low.value) / (2 * math.pi)
-        return (f"its full model ({RANGE_MESH[0]}+{RANGE_MESH[1]} elements) carries eigenvalues up to "
+        return (f"its full model ({self.mesh[0]}+{self.mesh[1]} elements) carries eigenvalues up to "
                 f"{self.lam.value:.3g} rad²/s² ({self.lam.name}) and damping rates of {self.gamma.value:.3g} 1/s "
                 f"({self.gamma.name}, on eigenvalues up to {self.gamma.stiffness:.3g} rad²/s²) against its lowest "
                 f"reported mode, {self.low.name} at ~{f0:.3g} Hz: the "
@@ -463,12 +553,12 @@ def resolution(p: dict, mesh=None, body_axial_stiffness: float = FULL_MODEL_BODY
     w2 = float(w0.value)
     eigen = 0.5 * EIGEN_FACTOR * ROUND_OFF * float(lam.value) / w2
     damped = DAMPED_FACTOR * ROUND_OFF * _product(gamma) / w2
-    return Resolution(eigen + damped, eigen, damped, lam, gamma, w0)
+    return Resolution(eigen + damped, eigen, damped, lam, gamma, w0, range_mesh(p) if mesh is None else tuple(mesh))
 
 
 def _product(t: Term) -> float:
-    """Γ √Λ of a damping term [rad²/s²] (inf where it overflows)."""
-    return _value(lambda: t.value * math.sqrt(t.stiffness))
+    """Γ √Λ of a damping term [rad²/s²], times its weight (inf where it overflows)."""
+    return _value(lambda: t.weight * t.value * math.sqrt(t.stiffness))
 
 
 def _key(v) -> float:
@@ -634,4 +724,4 @@ def check_vehicle(vehicle) -> None:
     if not res.delta <= ROUND_OFF_TOLERANCE:
         raise refusal(p, res, lambda f: field_knob(p, f))
     if vehicle.variant.has_bar_dofs:
-        check_fastening(vehicle, mesh_inverse_mass(vehicle, *RANGE_MESH))
+        check_fastening(vehicle, mesh_inverse_mass(vehicle, *range_mesh(p)))

@@ -17,8 +17,8 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from .beam import free_free_roots
-from .limits import (RANGE_MESH, Knob, NumericRangeError, fastening_limits, format_range, mesh_inverse_mass,
-                     numeric_range, plain, refusal, vehicle_numbers)
+from .limits import (Knob, NumericRangeError, fastening_limits, format_range, mesh_inverse_mass,
+                     numeric_range, plain, range_mesh, refusal, vehicle_numbers)
 from .parameters import Bars, Carriage, Fastening, Variant, Vehicle
 from .validate import number, read_text
 
@@ -422,7 +422,7 @@ def key_ranges(path) -> dict[str, tuple[float, str]]:
         out[k.name] = (k.value, format_range(*rng, unit, zero_allowed=k.zero_allowed, high_open=open_high)
                        if rng else "none")
     if vehicle.bars is not None:
-        lim = fastening_limits(vehicle, mesh_inverse_mass(vehicle, *RANGE_MESH))
+        lim = fastening_limits(vehicle, mesh_inverse_mass(vehicle, *range_mesh(p)))
         out["[fastening] vertical_stiffness"] = (vehicle.fastening.kz, f"(0, {lim['kz']:.2g}] N/m")
         out["[fastening] longitudinal_ratio"] = (vehicle.fastening.K, f'(0, {lim["K"]:.2g}] or "inf"')
     return dict(sorted(out.items(), key=lambda kv: _schema_position(kv[0])))

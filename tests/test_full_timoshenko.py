@@ -77,21 +77,23 @@ def test_free_body_against_closed_form_and_its_order(closed_form):
 
 
 def test_small_shear_approaches_the_ancf_body():
-    """s = 1e-7 and ρI = ρ·(0.01 m)² (r²/L² = 1.4e-7): the Timoshenko body tends to the
-    Euler–Bernoulli ANCF body (48 elements, within 2e-6 of its closed form) within the Timoshenko
-    mesh's own error, which falls at the element's second order against the closed form of the same
-    section (measured orders 1.97–2.0 from 144 to 288 elements; errors on 288: 1.5e-5 / 5.9e-5 /
-    1.3e-4, the ANCF body 1.4e-5 / 5.7e-5 / 1.2e-4 below): no shear locking, which would stiffen
-    the body as 1/(s n²), by orders of magnitude here."""
+    """s = 1e-5 and ρI = ρ·(0.1 m)² (smaller s or ρI are refused by the vehicle's numerical range:
+    the damped modes' round-off on the default mesh, measured 1.2e-5 at s = 1e-5, ρI = ρ·(0.01 m)²):
+    the Timoshenko body equals the Euler–Bernoulli ANCF body (48 elements, within 2e-6 of its
+    closed form) times the closed-form shift of the section (−4.2e-4 / −1.0e-3 / −1.8e-3) up to
+    its own mesh error, which falls at the element's second order (measured on 288 elements
+    1.8e-5 / 6.8e-5 / 1.5e-4, orders 2.00–2.03 from 144): no shear locking, which would stiffen
+    the body as 1/(s n²), by orders of magnitude at this s."""
     v = paper_vehicle("none")
     ancf = free_bending(v, 48)
-    vs = shear(v, 1e-7, 0.01)
+    vs = shear(v, 1e-5, 0.1)
     c = vs.carriage
-    exact = np.array(free_free_frequencies_hz(c.lc, c.rho_c, c.EcIc, c.shear_stiffness, c.rotary_inertia, 3), float)
-    e144, e288 = free_bending(vs, 144) / exact - 1, free_bending(vs, 288) / exact - 1
+    shift = (np.array(free_free_frequencies_hz(c.lc, c.rho_c, c.EcIc, c.shear_stiffness, c.rotary_inertia, 3), float)
+             / np.array(free_free_frequencies_hz(c.lc, c.rho_c, c.EcIc, c.EcIc * 1e12 / c.lc**2, 0.0, 3), float))
+    assert np.all(np.abs(shift - 1) < 2.5e-3)  # the limit approached: the section's own shift (4e-4 … 1.8e-3)
+    e144, e288 = free_bending(vs, 144) / (ancf * shift) - 1, free_bending(vs, 288) / (ancf * shift) - 1
+    assert np.all(e288 > 0) and np.all(e288 < 2e-4), e288
     assert np.all(np.abs(np.log(e144 / e288) / np.log(2.0) - ORDER) < 0.25), (e144, e288)
-    d288 = free_bending(vs, 288) / ancf - 1
-    assert np.all(d288 > 0) and np.all(d288 < 1.5 * e288), (d288, e288)
 
 
 def test_body_damping_is_eta_times_bending_and_shear_stiffness():
@@ -254,3 +256,54 @@ def test_timoshenko_bars_and_too_fine_meshes_are_refused():
         build_system(vs, MAX_TIMOSHENKO_BODY_ELEMENTS + 1)
     assert body_nodes(vs).size == DEFAULT_TIMOSHENKO_BODY_ELEMENTS + 1
     assert body_nodes(v).size == 25  # the Euler–Bernoulli default unchanged
+
+
+# --- numerical range of the section values -----------------------------------------------------
+
+@pytest.mark.parametrize("key,value,name", [
+    ("shear_stiffness", 1e300, "[body] shear_stiffness"), ("shear_stiffness", 1e-300, "[body] shear_stiffness"),
+    ("rotary_inertia", 1e300, "[body] rotary_inertia"), ("rotary_inertia", 1e-300, "[body] rotary_inertia"),
+    ("shear_stiffness", 1e13, "[body] shear_stiffness")])
+def test_hostile_section_values_are_refused_with_a_range(tmp_path, capsys, key, value, name):
+    """κGA or ρI at 1e±300 (and κGA = 1e13 N, s = 5e-8: damped round-off ~1e-3 measured) in a
+    vehicle file: `validation.vehicle check` refuses it naming the key and the range the
+    Timoshenko elements resolve (the paper's section, s = 5e-3 and ρI = ρ·1.44 m², inside it), exit
+    2, no traceback. Without the Timoshenko elements' terms in carriage.limits (12 EI/(ρI s²) +
+    12 κGA/(ρ s²) + κGA/ρI, the estimate of bending 1 with shear, the shear damping) these were
+    accepted."""
+    from validation import vehicle as vehicle_cli
+    from carriage.cli import run
+    from carriage.vehicle_file import PAPER_FILE
+
+    c = paper_vehicle("abb").carriage
+    paper = {"shear_stiffness": c.EcIc / (S * c.lc**2), "rotary_inertia": c.rho_c * RADIUS**2}
+    values = {**paper, key: value}
+    text = PAPER_FILE.read_text(encoding="utf-8").replace(
+        "[body]\n", f"[body]\nshear_stiffness = {values['shear_stiffness']!r}\nrotary_inertia = {values['rotary_inertia']!r}\n", 1)
+    path = tmp_path / "hostile.toml"
+    path.write_text(text, encoding="utf-8")
+    assert run(vehicle_cli.main, ["check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and f"{name} = " in err and "must be in [" in err, err
+    lo, hi = (float(x) for x in err.split("must be in [")[1].split("]")[0].split(","))
+    assert lo < paper[key] < hi and not lo <= value <= hi
+
+
+def test_the_ranges_assume_the_default_timoshenko_mesh_and_bound_its_eigenvalues():
+    """carriage.limits takes the Timoshenko body's ranges on its default mesh, and its element
+    bound 12 EI/(ρI s²) + 12 κGA/(ρ s²) + κGA/ρI bounds the free body's largest bending/shear
+    eigenvalue (axial stiffness 0 here, so that it is not masked): measured 0.707 of the bound on
+    144 elements (each part alone is exact for one element); a bound that forgot a term or a
+    constant off by 2 would fail one side."""
+    from carriage.limits import RANGE_MESH_TIMOSHENKO, range_mesh, spectrum, vehicle_numbers
+    from models.mesh import DEFAULT_BAR_ELEMENTS
+
+    assert RANGE_MESH_TIMOSHENKO == (DEFAULT_TIMOSHENKO_BODY_ELEMENTS, DEFAULT_BAR_ELEMENTS)
+    v = shear(paper_vehicle("none"))
+    p = vehicle_numbers(v)
+    assert range_mesh(p) == RANGE_MESH_TIMOSHENKO
+    term = next(t for t in spectrum(p)[0] if t.name == "body Timoshenko elements")
+    _, mbs, _, _ = build_free_body(v, DEFAULT_TIMOSHENKO_BODY_ELEMENTS, body_axial_stiffness=1e-9)
+    M, K, _ = mbs.ComputeLinearizedSystem()
+    lam = sla.eigh(K, M, eigvals_only=True)[-1]
+    assert 0.6 * term.value < lam <= term.value, lam / term.value
