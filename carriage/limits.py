@@ -359,7 +359,7 @@ def _body_elements(g, rho, s, near, body_axial_stiffness):
     full model's body elements of shortest length s: a node's inverse mass and rotary inertia and
     the element eigenvalue bounds — Hermite (ANCF) elements, or with shear and rotary inertia the
     Timoshenko elements, 12 EI/(ρI s²) + 12 κGA/(ρ s²) + κGA/ρI (the sum of the bending and the
-    shear bounds, a Rayleigh bound; measured 0.71 of it on the paper's section). Shear without
+    shear bounds, a Rayleigh bound; measured 0.67–0.77 of it on 144 elements). Shear without
     rotary inertia (a reduced-model body; the full model refuses it): the Hermite terms and the
     shear term 12 κGA/(ρ s²)."""
     V = _value

@@ -289,21 +289,31 @@ def test_hostile_section_values_are_refused_with_a_range(tmp_path, capsys, key, 
     assert lo < paper[key] < hi and not lo <= value <= hi
 
 
-def test_the_ranges_assume_the_default_timoshenko_mesh_and_bound_its_eigenvalues():
+@pytest.mark.parametrize("s,radius", [(S, RADIUS), (1e-6, 0.01)])
+def test_the_ranges_assume_the_default_timoshenko_mesh_and_bound_its_eigenvalues(s, radius):
     """carriage.limits takes the Timoshenko body's ranges on its default mesh, and its element
     bound 12 EI/(ρI s²) + 12 κGA/(ρ s²) + κGA/ρI bounds the free body's largest bending/shear
-    eigenvalue (axial stiffness 0 here, so that it is not masked): measured 0.707 of the bound on
-    144 elements (each part alone is exact for one element); a bound that forgot a term or a
-    constant off by 2 would fail one side."""
+    eigenvalue (axial stiffness 0 here, so that it is not masked; each part alone is exact for one
+    element, the bound is on the mesh's shortest element): measured 0.670 of it for the paper's
+    section (the first two terms lead) and 0.765 at s = 1e-6, ρI = ρ·(0.01 m)² (κGA/ρI leads: a
+    section the vehicle check refuses, built here directly), on 144 elements. A bound that forgot a term or had a constant off by 2 fails."""
+    import exudyn as exu
+
     from carriage.limits import RANGE_MESH_TIMOSHENKO, range_mesh, spectrum, vehicle_numbers
     from models.mesh import DEFAULT_BAR_ELEMENTS
 
     assert RANGE_MESH_TIMOSHENKO == (DEFAULT_TIMOSHENKO_BODY_ELEMENTS, DEFAULT_BAR_ELEMENTS)
-    v = shear(paper_vehicle("none"))
-    p = vehicle_numbers(v)
+    v = paper_vehicle("none")
+    c = v.carriage
+    kga, rho_i = c.EcIc / (s * c.lc**2), c.rho_c * radius**2
+    p = {**vehicle_numbers(v), "shear_stiffness": kga, "rotary_inertia": rho_i}
     assert range_mesh(p) == RANGE_MESH_TIMOSHENKO
     term = next(t for t in spectrum(p)[0] if t.name == "body Timoshenko elements")
-    _, mbs, _, _ = build_free_body(v, DEFAULT_TIMOSHENKO_BODY_ELEMENTS, body_axial_stiffness=1e-9)
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    builder.add_timoshenko_beam(mbs, 0.0, 0.0, body_nodes(v, DEFAULT_TIMOSHENKO_BODY_ELEMENTS), c.rho_c, rho_i,
+                                c.EcIc, 0.0, kga, 0.0)
+    mbs.Assemble()
     M, K, _ = mbs.ComputeLinearizedSystem()
     lam = sla.eigh(K, M, eigvals_only=True)[-1]
     assert 0.6 * term.value < lam <= term.value, lam / term.value
