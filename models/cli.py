@@ -13,7 +13,7 @@ from carriage.cli import add_vehicle_arguments, positive_int, print_modes, run, 
 from carriage.modes import damped_modes, undamped_modes
 
 from .linearise import build_linear
-from .mesh import DEFAULT_BAR_ELEMENTS, DEFAULT_BODY_ELEMENTS
+from .mesh import DEFAULT_BAR_ELEMENTS, DEFAULT_BODY_ELEMENTS, DEFAULT_TIMOSHENKO_BODY_ELEMENTS
 
 
 _count = positive_int("number of elements")
@@ -26,8 +26,8 @@ def build_parser() -> argparse.ArgumentParser:
     add_vehicle_arguments(p)
     g = p.add_argument_group("full model")
     g.add_argument("--body-elements", type=_count, default=None, metavar="N",
-                   help=f"ANCF elements of the body (default {DEFAULT_BODY_ELEMENTS}; at least one "
-                        "between attachment points)")
+                   help=f"elements of the body (default {DEFAULT_BODY_ELEMENTS} ANCF; a body with shear: "
+                        f"{DEFAULT_TIMOSHENKO_BODY_ELEMENTS} Timoshenko; at least one between attachment points)")
     g.add_argument("--bar-elements", type=_count, default=None, metavar="N",
                    help=f"ANCF elements of the bar pair (default {DEFAULT_BAR_ELEMENTS})")
     p.add_argument("--damped", action="store_true", help="damped (complex) modes")

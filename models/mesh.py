@@ -2,8 +2,9 @@
 
 The body mesh has a node at lc2, l2, lc/2, l1, lc1 (xc from the body's rear end) and
 elements of nearly equal length between them; the bar mesh is uniform over [0, l].
-Default element counts come from the convergence study of benchmarks/bench_full.py and the
-mesh study of the harness (docs/model.md §3.8 gives the measured errors).
+Default element counts come from the convergence studies of benchmarks/bench_full.py (ANCF) and
+benchmarks/bench_timoshenko_mesh.py (a Timoshenko body) and the mesh study of the harness
+(docs/model.md §3.8 and §3.14 give the measured errors).
 """
 
 from __future__ import annotations
@@ -14,6 +15,11 @@ from carriage.validate import integer
 
 DEFAULT_BODY_ELEMENTS = 24
 DEFAULT_TIMOSHENKO_BODY_ELEMENTS = 144
+"""A shear-deformable body's elements (linear Timoshenko, error ∝ h²): the harness's mesh gate
+(0.05 % between the default and the 4× finer mesh, modes below 30 Hz) measured 2.2e-4 on 144
+elements (paper's vehicle, s = 5e-3, ρI = ρ·1.2², none and new ABB; body bending 2 the largest),
+4.8e-4 on 96 and 3.2e-4 on 120 (benchmarks/bench_timoshenko_mesh.py); the free body alone is
+within 7e-5 / 2.3e-4 / 4.4e-4 of the closed form on bending 1–3 at 144."""
 DEFAULT_BAR_ELEMENTS = 8
 
 

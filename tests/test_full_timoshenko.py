@@ -317,3 +317,17 @@ def test_the_ranges_assume_the_default_timoshenko_mesh_and_bound_its_eigenvalues
     M, K, _ = mbs.ComputeLinearizedSystem()
     lam = sla.eigh(K, M, eigvals_only=True)[-1]
     assert 0.6 * term.value < lam <= term.value, lam / term.value
+
+
+def test_the_mesh_study_refines_about_the_vehicles_own_default():
+    """The harness's mesh study halves, doubles and quadruples each vehicle's own default mesh: the
+    Timoshenko body's 144 (finest 576, within MAX_TIMOSHENKO_BODY_ELEMENTS), the Euler–Bernoulli
+    body's 24 as before; the default mesh is the plain full model's spec."""
+    from validation.registry import FULL
+    from validation.studies.mesh import default_mesh, full_mesh, meshes
+
+    d = default_mesh(shear(paper_vehicle("abb")))
+    assert meshes(False, d) == ((72, 4), (144, 8), (288, 16), (576, 32))
+    assert meshes(False, d)[-1][0] <= MAX_TIMOSHENKO_BODY_ELEMENTS
+    assert full_mesh(*d, d) is FULL and full_mesh(144, 8) is not FULL
+    assert meshes(False, default_mesh(paper_vehicle("abb"))) == ((12, 4), (24, 8), (48, 16), (96, 32))

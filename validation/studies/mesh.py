@@ -1,5 +1,6 @@
 """Full-model mesh convergence: element counts of body and bars refined together, each mesh's
-modes below 30 Hz MAC-paired with the finest mesh's."""
+modes below 30 Hz MAC-paired with the finest mesh's; about each vehicle's own default mesh (a body
+with shear: the Timoshenko default, models.mesh.default_body_elements)."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models.mesh import DEFAULT_BAR_ELEMENTS, DEFAULT_BODY_ELEMENTS
+from models.mesh import DEFAULT_BAR_ELEMENTS, DEFAULT_BODY_ELEMENTS, default_body_elements
 
 from ..catalogue import describe
 from ..checks import at_most
@@ -20,9 +21,14 @@ from ..study import Context, Figure, Table
 DEFAULT_MESH = (DEFAULT_BODY_ELEMENTS, DEFAULT_BAR_ELEMENTS)
 
 
-def meshes(quick: bool) -> tuple[tuple[int, int], ...]:
+def default_mesh(vehicle=None) -> tuple[int, int]:
+    """The full model's default (body, bar) elements for ``vehicle`` (None: the Euler–Bernoulli body's)."""
+    return DEFAULT_MESH if vehicle is None else (default_body_elements(vehicle), DEFAULT_BAR_ELEMENTS)
+
+
+def meshes(quick: bool, default: tuple[int, int] = DEFAULT_MESH) -> tuple[tuple[int, int], ...]:
     """Default mesh halved, default, doubled and (full run) quadrupled, body and bars together."""
-    b, r = DEFAULT_MESH
+    b, r = default
     out = [(b // 2, max(1, r // 2)), (b, r), (2 * b, 2 * r)]
     return tuple(out if quick else out + [(4 * b, 4 * r)])
 
@@ -31,9 +37,10 @@ def finest() -> tuple[int, int]:
     return meshes(False)[-1]
 
 
-def full_mesh(body_elements: int, bar_elements: int) -> ModelSpec:
-    """The full model on a mesh of (body, bar) elements (the default mesh: :data:`FULL` itself)."""
-    if (body_elements, bar_elements) == DEFAULT_MESH:
+def full_mesh(body_elements: int, bar_elements: int, default: tuple[int, int] = DEFAULT_MESH) -> ModelSpec:
+    """The full model on a mesh of (body, bar) elements (the vehicle's default mesh ``default``:
+    :data:`FULL` itself)."""
+    if (body_elements, bar_elements) == default:
         return FULL
     return FULL.with_options(body_elements=body_elements, bar_elements=bar_elements)
 
@@ -46,6 +53,7 @@ class MeshSeries:
     vehicle: str
     meshes: tuple[tuple[int, int], ...]
     series: dict
+    default: tuple[int, int] = DEFAULT_MESH
 
     def errors(self, label: str) -> np.ndarray:
         fs = np.array(self.series[label])
@@ -59,38 +67,40 @@ class MeshData:
     gate: float  # the gate's limit [-], drawn on the figure
 
 
-def mesh_series(ctx: Context, v, ms) -> MeshSeries:
-    ref = full_mesh(*ms[-1])
-    others = tuple(full_mesh(*m) for m in ms[:-1])
+def mesh_series(ctx: Context, v, ms, default: tuple[int, int] = DEFAULT_MESH) -> MeshSeries:
+    ref = full_mesh(*ms[-1], default)
+    others = tuple(full_mesh(*m, default) for m in ms[:-1])
     r = evaluate(Case(v, others, reference=ref, min_mac=ctx.min_mac), ctx.models)
     series = {}
     for j, p in enumerate(r.comparisons[others[0].name].pairs):  # the finest mesh's modes below 30 Hz
         series[p.label] = [r.comparisons[s.name].pairs[j].hz for s in others] + [p.reference_hz]
         series[p.label] = [math.nan if f is None else f for f in series[p.label]]
-    return MeshSeries(describe(v), tuple(ms), series)
+    return MeshSeries(describe(v), tuple(ms), series, default)
 
 
 def compute(ctx: Context) -> MeshData:
-    ms = meshes(ctx.quick)
-    return MeshData(tuple(mesh_series(ctx, v, ms) for v in ctx.catalogue.vehicles("mesh", ctx.quick)), DEFAULT_MESH,
-                    ctx.thresholds["mesh"]["frequency_rel"])
+    series = []
+    for v in ctx.catalogue.vehicles("mesh", ctx.quick):
+        default = default_mesh(v)
+        series.append(mesh_series(ctx, v, meshes(ctx.quick, default), default))
+    return MeshData(tuple(series), DEFAULT_MESH, ctx.thresholds["mesh"]["frequency_rel"])
 
 
 def checks(d: MeshData, th: dict) -> list:
     lim = th["mesh"]["frequency_rel"]
     out = []
     for s in d.vehicles:
-        i = s.meshes.index(d.default)
+        i = s.meshes.index(s.default)
         for lab in s.series:
             out.append(at_most(f"full-model mesh convergence: {s.vehicle}, {lab}", float(s.errors(lab)[i]), lim,
-                               f"default {d.default} vs finest {s.meshes[-1]} (body, bar) elements"))
+                               f"default {s.default} vs finest {s.meshes[-1]} (body, bar) elements"))
     return out
 
 
 def tables(d: MeshData) -> list:
     out = []
     for s in d.vehicles:
-        i = s.meshes.index(d.default)
+        i = s.meshes.index(s.default)
         rows = []
         for lab, fs in s.series.items():
             d1, d2 = abs(fs[-3] - fs[-2]), abs(fs[-2] - fs[-1])
@@ -114,7 +124,8 @@ def figures(d: MeshData) -> list:
                 k += 1
     finest_mesh = d.vehicles[0].meshes[-1] if d.vehicles else finest()
     ax.axhline(d.gate, color="grey", ls=":", label=f"gate {100 * d.gate:g} %")
-    ax.set_xlabel(f"body elements (bar elements refined with them; default {d.default})")
+    defaults = sorted({s.default for s in d.vehicles}) or [d.default]
+    ax.set_xlabel(f"body elements (bar elements refined with them; default {', '.join(map(str, defaults))})")
     ax.set_ylabel("|f / f_finest − 1|")
     ax.set_title(f"Full model: body-bending frequencies vs mesh, against the finest mesh {finest_mesh}", fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
