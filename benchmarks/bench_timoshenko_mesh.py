@@ -10,6 +10,8 @@
    against the damped eigenvalues of the same M, C, K computed in the undamped modal basis
    (Φᵀ C Φ with Ω², a small well-scaled state matrix of the modes kept): the largest relative
    difference of the frequencies below 30 Hz, per mesh.
+4. Cost: build + linearise on the default meshes, Timoshenko against Euler–Bernoulli (ratio),
+   and the eigen-solutions.
 
 Usage: OPENBLAS_NUM_THREADS=1 python benchmarks/bench_timoshenko_mesh.py [--quick] [--s 5e-3] [--radius 1.2]
 (the paper's vehicle with κGA = EcIc/(s lc²) and ρI = ρ r², r the radius of gyration [m]).
@@ -109,14 +111,32 @@ def damped_round_off(v, meshes, bar: int = 8) -> None:
               f"(state-space eig {t_eig:.1f} s)")
 
 
+def cost(v, repeat: int = 3) -> None:
+    """Build + linearise of the default mesh: the Timoshenko body against the Euler–Bernoulli one
+    (best of ``repeat``, interleaved), and the undamped and damped eigen-solutions."""
+    from timing import best_of
+
+    from models import build_linear
+
+    print(f"4. cost ({v.variant.value}): build + linearise, default meshes, best of {repeat}")
+    eb = v.euler_bernoulli()
+    t_t, m_t = best_of(lambda: build_linear(v), repeat)
+    t_e, m_e = best_of(lambda: build_linear(eb), repeat)
+    print(f"  Timoshenko {m_t.name}: {t_t:.3f} s; Euler–Bernoulli {m_e.name}: {t_e:.3f} s; ratio {t_t / t_e:.1f}")
+    for name, m in (("Timoshenko", m_t), ("Euler–Bernoulli", m_e)):
+        t_h, _ = best_of(lambda: sla.eigh(m.K, m.M), repeat)
+        t_s, _ = best_of(lambda: sla.eig(m.state_space().A), 1)
+        print(f"  {name} ({m.n} coordinates): undamped eigh {t_h:.3f} s, damped eig {t_s:.3f} s")
+
+
 def main(argv=None) -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--quick", action="store_true")
     p.add_argument("--s", type=float, default=5e-3, help="shear parameter s = EI/(κGA L²)")
     p.add_argument("--radius", type=float, default=1.2, help="radius of gyration of the section [m]")
-    p.add_argument("--part", default="123", help="which parts to run (digits)")
+    p.add_argument("--part", default="1234", help="which parts to run (digits)")
     a = p.parse_args(argv)
-    for path in (str(ROOT), str(ROOT / "tests")):  # the project and the tests' closed form
+    for path in (str(ROOT), str(ROOT / "tests"), str(ROOT / "benchmarks")):  # the project and the tests' closed form
         if path not in sys.path:
             sys.path.insert(0, path)
     v_none, v_abb = shear_vehicle("none", a.s, a.radius), shear_vehicle("abb", a.s, a.radius)
@@ -128,6 +148,9 @@ def main(argv=None) -> None:
     if "3" in a.part:
         for v in (v_abb, v_none) if "abb-first" in a.part else (v_none, v_abb):
             damped_round_off(v, (144, 288) if a.quick else (144, 288, 576))
+    if "4" in a.part:
+        for v in (v_none, v_abb):
+            cost(v)
 
 
 if __name__ == "__main__":
