@@ -192,6 +192,35 @@ def test_abb_builds_with_the_fastenings(K):
     assert 8.9 < f1 < 9.3 if math.isinf(K) else 8.6 < f1 < 9.3
 
 
+def test_gravity_weighs_the_timoshenko_body_like_the_euler_bernoulli_one():
+    """With gravity (new ABB model, K = ∞): the static equilibrium converges, the bogies sink as
+    far as in the Euler–Bernoulli model (the same weight on the same suspensions, to 1e-12 m: the
+    massless carriers of the off-axis points weigh nothing), the body centre a little more (shear
+    deformation: measured 0.198 against 0.197 m); linearised about it, symmetric, and the modes
+    move as the Euler–Bernoulli model's do (§3.8: below 12 Hz by < 0.06 %, measured ≤ 0.033 %;
+    the bars' bounce +1.0 %, the string stiffening of the body's sag)."""
+    from models.linearise import static_equilibrium
+
+    v = shear(paper_vehicle("abb").like_for_like())
+    sag = {}
+    for name, vv in (("timoshenko", v), ("euler-bernoulli", v.euler_bernoulli())):
+        fs = build_system(vv, gravity=True)
+        static_equilibrium(fs)
+        q = np.asarray(fs.mbs.systemData.GetODE2Coordinates())
+        k = int(np.argmin(np.abs(fs.body_x - 0.5 * vv.carriage.lc)))
+        sag[name] = (q[fs.bogie_q[0, 1]], q[fs.body_q[k, 1]])
+    assert sag["timoshenko"][0] == pytest.approx(sag["euler-bernoulli"][0], abs=1e-12)
+    assert 0 < sag["euler-bernoulli"][1] - sag["timoshenko"][1] < 0.005
+    g, a = models.build_linear(v, gravity=True), models.build_linear(v)
+    assert max(g.info["asymmetry"].values()) < ASYMMETRY_BOUND
+    mg, ma = undamped_modes(g, below_hz=30.0), undamped_modes(a, below_hz=30.0)
+    for p in pair_modes(g, mg, a, ma, below_hz=30.0, min_mac=0.9):
+        if p.freq_b < 12.0:
+            assert abs(p.rel_error) < 6e-4, p
+        elif p.label == "bars bounce":
+            assert 0.005 < p.rel_error < 0.015, p
+
+
 def test_rows_interpolate_y_and_psi_linearly():
     """Displacement and ψ linear between nodes, curvature (ψ_j − ψ_i)/L, on a synthetic field."""
     xn = np.array([0.0, 1.0, 3.0])
