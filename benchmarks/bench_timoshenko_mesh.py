@@ -10,6 +10,8 @@
    against the damped eigenvalues of the same M, C, K computed in the undamped modal basis
    (Φᵀ C Φ with Ω², a small well-scaled state matrix of the modes kept): the largest relative
    difference of the frequencies below 30 Hz, per mesh.
+5. Shear-deformable bars (κ = 0.9, ν = 0.3 for the solid round bars): bar elements n against 4n
+   with the Timoshenko body at 144 elements, modes below 30 Hz (and the bars' modes to 60 Hz).
 4. Cost: build + linearise on the default meshes, Timoshenko against Euler–Bernoulli (ratio),
    and the eigen-solutions.
 
@@ -129,6 +131,37 @@ def cost(v, repeat: int = 3) -> None:
         print(f"  {name} ({m.n} coordinates): undamped eigh {t_h:.3f} s, damped eig {t_s:.3f} s")
 
 
+def shear_bars(v, kappa: float = 0.9, poisson: float = 0.3):
+    """``v`` with solid round bars made shear-deformable: κGA = κ E/(2(1 + ν)) π d²/4, ρI = ρ d²/16."""
+    import math
+
+    b = v.bars
+    kga = kappa * b.E / (2 * (1 + poisson)) * math.pi * b.d**2 / 4
+    return replace(v, bars=replace(b, shear_stiffness=kga, rotary_inertia=b.rho * b.d**2 / 16))
+
+
+def bar_gate(v, meshes, body: int = 144) -> None:
+    """The bars' mesh: bar elements n against 4n at ``body`` body elements, modes below 30 Hz, and
+    the free bar pair alone against its closed form."""
+    from carriage.modes import undamped_modes
+    from carriage.pairing import pair_modes
+    from models import build_linear
+    from timoshenko_closed_form import free_free_frequencies_hz
+
+    b = v.bars
+    exact = np.array(free_free_frequencies_hz(b.l, b.rho, b.EI, b.shear_stiffness, b.rotary_inertia, 2), float)
+    print(f"5. Timoshenko bars (s = {b.shear_parameter:.3g}): free bar closed form {np.round(exact, 4).tolist()} Hz")
+    for n in meshes:
+        a = build_linear(v, body, n)
+        fine = build_linear(v, body, 4 * n)
+        ma, mb = undamped_modes(a, below_hz=90.0), undamped_modes(fine, below_hz=60.0)
+        pairs = pair_modes(a, ma, fine, mb, below_hz=60.0, min_mac=0.9)
+        low = [p for p in pairs if p.freq_b < 30.0]
+        worst = max(low, key=lambda p: abs(p.rel_error))
+        bars = [f"{p.label} {p.freq_a:.4f}/{p.freq_b:.4f} ({p.rel_error:+.1e})" for p in pairs if "bars" in p.label]
+        print(f"  bars {n:3d} vs {4 * n}: largest below 30 Hz {abs(worst.rel_error):.2e} ({worst.label}); {'; '.join(bars)}")
+
+
 def main(argv=None) -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--quick", action="store_true")
@@ -148,6 +181,8 @@ def main(argv=None) -> None:
     if "3" in a.part:
         for v in (v_abb, v_none) if "abb-first" in a.part else (v_none, v_abb):
             damped_round_off(v, (144, 288) if a.quick else (144, 288, 576))
+    if "5" in a.part:
+        bar_gate(shear_bars(v_abb), (8, 16, 32, 64))
     if "4" in a.part:
         for v in (v_none, v_abb):
             cost(v)

@@ -82,6 +82,10 @@ paper's vehicle with s = 5e-3, ρI = ρ·1.2², none / new ABB: 144 elements 5.8
 limit is work: the dense damped eigen-solution takes ~15 s at 576 elements (the mesh study's
 finest, 4 × the default 144) and ~40 s at 800 (benchmarks/bench_timoshenko_mesh.py)."""
 MAX_BAR_ELEMENTS = 64
+MAX_TIMOSHENKO_BAR_ELEMENTS = 400
+"""Full model with shear-deformable bars: their Timoshenko elements (the mesh study's finest is
+4 × the default 96; the work of such a model is set by the body's elements, see
+MAX_TIMOSHENKO_BODY_ELEMENTS)."""
 """Full model: bar elements (default 8, mesh study's finest 32); the fastening limits above are
 computed for this finest mesh."""
 MAX_MODES = 200
@@ -113,15 +117,18 @@ def _bounce_pitch_omega2(vehicle) -> float:
 
 def mesh_inverse_mass(vehicle, body_elements=None, bar_elements=None) -> tuple[float, float]:
     """(t [1/kg], r [1/(kg m²)]) of the full model's fastening: one element of each beam at each
-    end (module docstring); None: the finest mesh accepted. A Timoshenko body's section rotation
+    end (module docstring); None: the finest mesh accepted. A Timoshenko beam's section rotation
     is its own coordinate: its element contributes 1/(ρI s), the inverse of its sections' rotary
     inertia, instead of the Hermite element's 12/(m_e s²)."""
     c, b = vehicle.carriage, vehicle.bars
-    timoshenko = c.shear_stiffness is not None
+    timoshenko = c.shear_stiffness is not None and c.rotary_inertia is not None
+    timoshenko_bars = b.shear_stiffness is not None and b.rotary_inertia is not None
     finest_body = MAX_TIMOSHENKO_BODY_ELEMENTS if timoshenko else MAX_BODY_ELEMENTS
+    finest_bars = MAX_TIMOSHENKO_BAR_ELEMENTS if timoshenko_bars else MAX_BAR_ELEMENTS
     out = [0.0, 0.0]
     for n, length, rho, rho_i in ((body_elements or finest_body, c.lc, c.rho_c, c.rotary_inertia if timoshenko else None),
-                                  (bar_elements or MAX_BAR_ELEMENTS, b.l, 2 * b.rho, None)):
+                                  (bar_elements or finest_bars, b.l, 2 * b.rho,
+                                   2 * b.rotary_inertia if timoshenko_bars else None)):
         s = length / n
         m_e = rho * s
         out[0] += 1.0 / m_e
@@ -215,9 +222,10 @@ RANGE_MESH = (24, 8)
 """(body, bar) elements of the full model the vehicle's ranges assume: its default mesh
 (models.mesh.DEFAULT_BODY_ELEMENTS, DEFAULT_BAR_ELEMENTS; tests keep them equal). Finer meshes
 are not covered (docs/model.md §3.13); the fastening is checked on the mesh a model is built on."""
-RANGE_MESH_TIMOSHENKO = (144, 8)
-"""(body, bar) elements the ranges assume for a vehicle whose body has shear: the full model's
-default Timoshenko mesh (models.mesh.DEFAULT_TIMOSHENKO_BODY_ELEMENTS; tests keep them equal)."""
+RANGE_MESH_TIMOSHENKO = (144, 96)
+"""(body, bar) elements the ranges assume for a body (bars) with shear: the full model's default
+Timoshenko meshes (models.mesh.DEFAULT_TIMOSHENKO_BODY_ELEMENTS, DEFAULT_TIMOSHENKO_BAR_ELEMENTS;
+tests keep them equal)."""
 TIMOSHENKO_BENDING = 12.0
 """λ_max ρI s²/EI of one Timoshenko (linear, consistent-mass) element's section rotations under
 bending: the antisymmetric ψ of a free element (measured on Exudyn's element: exact)."""
@@ -332,11 +340,12 @@ def _value(f) -> float:
 
 def range_mesh(p: dict) -> tuple[int, int]:
     """(body, bar) elements the ranges of the vehicle ``p`` (:func:`vehicle_numbers`) assume: the
-    full model's default mesh, :data:`RANGE_MESH_TIMOSHENKO` for a body with shear and rotary
-    inertia (the full model's Timoshenko body; shear alone it refuses, :func:`spectrum` then bounds
-    the Hermite mesh with the shear term)."""
-    timoshenko = p.get("shear_stiffness") is not None and p.get("rotary_inertia") is not None
-    return RANGE_MESH_TIMOSHENKO if timoshenko else RANGE_MESH
+    full model's default mesh — :data:`RANGE_MESH`, with the Timoshenko defaults of
+    :data:`RANGE_MESH_TIMOSHENKO` for a body (bars) with shear and rotary inertia (shear alone the
+    full model refuses; :func:`spectrum` then bounds the Hermite mesh with the shear term)."""
+    body = p.get("shear_stiffness") is not None and p.get("rotary_inertia") is not None
+    bars = p.get("bar_shear_stiffness") is not None and p.get("bar_rotary_inertia") is not None
+    return (RANGE_MESH_TIMOSHENKO[0] if body else RANGE_MESH[0], RANGE_MESH_TIMOSHENKO[1] if bars else RANGE_MESH[1])
 
 
 def _body_bending_1(g, rho) -> Term:
@@ -477,9 +486,19 @@ def _bar_terms(g, nr: int, inverse, stiff, damp) -> None:
     EI = V(lambda: EA * g["bar_d"] * g["bar_d"] / 16.0)
     rho, s = g["bar_rho"], l / nr
     p1 = V(lambda: g["bar_km"] / g["bar_mm"] if g["table"] else (_BETA1 / l) ** 4 * EI / rho)
-    bend = V(lambda: ELEMENT_BENDING * EI / (rho * s * s * s * s))
-    stiff += [Term(bend, "bar bending elements", ("bar_E", "bar_d", "bar_l1", "bar_l2", "bar_rho")),
-              Term(V(lambda: ELEMENT_AXIAL * EA / (rho * s * s)), "bar axial elements", ("bar_E", "bar_rho", "bar_d"))]
+    kga, rho_i = g.get("bar_shear_stiffness"), g.get("bar_rotary_inertia")
+    shear_first = ("bar_shear_stiffness", "bar_rotary_inertia") if kga is not None else ()
+    if kga is not None and rho_i is not None:  # Timoshenko bars (the pair's 2ρ … 2ρI: the same ratios)
+        bend = V(lambda: TIMOSHENKO_BENDING * EI / (rho_i * s * s) + kga * (TIMOSHENKO_SHEAR / (rho * s * s)
+                                                                           + TIMOSHENKO_SHEAR_ROTARY / rho_i))
+        axial = V(lambda: TIMOSHENKO_AXIAL * EA / (rho * s * s))
+        shear_t = V(lambda: TIMOSHENKO_SHEAR * kga / (rho * s * s))
+    else:
+        bend = V(lambda: ELEMENT_BENDING * EI / (rho * s * s * s * s) + (0.0 if kga is None else
+                                                                         TIMOSHENKO_SHEAR * kga / (rho * s * s)))
+        axial, shear_t = V(lambda: ELEMENT_AXIAL * EA / (rho * s * s)), None
+    stiff += [Term(bend, "bar bending elements", shear_first + ("bar_E", "bar_d", "bar_l1", "bar_l2", "bar_rho")),
+              Term(axial, "bar axial elements", ("bar_E", "bar_rho", "bar_d"))]
     if g["table"]:
         stiff.append(Term(p1, "bar bending 1 (table)", ("bar_km", "bar_mm")))
     if math.isinf(g["K"]):  # bar ends tied to the supports: the end element's EA/s on a body node
@@ -487,7 +506,11 @@ def _bar_terms(g, nr: int, inverse, stiff, damp) -> None:
                           ("bar_h", "bar_E", "bar_d")))
     eta = V(lambda: _eta(g["bar_cm"], g["bar_km"], g["bar_zeta"], p1))
     damp.append(Term(V(lambda: eta * bend), "bar structural damping",
-                     ("bar_cm" if g["bar_cm"] is not None else "bar_zeta", "bar_E", "bar_d"), bend))
+                     shear_first + ("bar_cm" if g["bar_cm"] is not None else "bar_zeta", "bar_E", "bar_d"), bend))
+    if shear_t is not None:
+        damp.append(Term(V(lambda: eta * shear_t), "bar shear damping (Timoshenko elements)",
+                         ("bar_shear_stiffness", "bar_cm" if g["bar_cm"] is not None else "bar_zeta"), shear_t,
+                         TIMOSHENKO_DAMPED_WEIGHT))
 
 
 FLOAT_RANGE = (1e-100, 1e100)

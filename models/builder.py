@@ -51,8 +51,8 @@ import numpy as np
 import exudyn as exu
 import exudyn.itemInterface as ei
 
-from carriage.limits import (MAX_BAR_ELEMENTS, MAX_BODY_ELEMENTS, MAX_TIMOSHENKO_BODY_ELEMENTS, check_fastening,
-                             check_vehicle, mesh_inverse_mass)
+from carriage.limits import (MAX_BAR_ELEMENTS, MAX_BODY_ELEMENTS, MAX_TIMOSHENKO_BAR_ELEMENTS,
+                             MAX_TIMOSHENKO_BODY_ELEMENTS, check_fastening, check_vehicle, mesh_inverse_mass)
 from carriage.parameters import Variant, Vehicle
 from carriage.validate import positive
 
@@ -73,7 +73,7 @@ class FullSystem:
     node i at xc = body_x[i] ([x, y, ψ] on a Timoshenko body, ``timoshenko``); ``bar_q`` likewise for the bars at x = bar_x (x from the bar's
     rear end, at xc = l2); ``bogie_q[i]`` = [x, y, θ] of bogie i+1; ``wheelset_q[j]`` = [x, y].
     ``wheelset_nodes``: the wheelsets' node numbers (axle 1 first), ``wheelset_constraints``
-    their prescribed-y CoordinateConstraints; ``body_nodes`` the body's node numbers; ``held``: coordinates held at zero (longitudinal rigid motions, wheelset x);
+    their prescribed-y CoordinateConstraints; ``body_nodes``, ``bar_nodes`` the beams' node numbers; ``held``: coordinates held at zero (longitudinal rigid motions, wheelset x);
     ``slaves``: {coordinate: {master: factor}} for the K = ∞ constraint.
     """
 
@@ -95,11 +95,17 @@ class FullSystem:
     gravity: bool
     info: dict = field(default_factory=dict)
     body_nodes: list = field(default_factory=list)
+    bar_nodes: list = field(default_factory=list)
 
     @property
     def timoshenko(self) -> bool:
         """True when the body is built from Timoshenko elements (``body_q`` rows [x, y, ψ])."""
         return self.body_q.shape[1] == 3
+
+    @property
+    def timoshenko_bars(self) -> bool:
+        """True when the bar pair is built from Timoshenko elements (``bar_q`` rows [x, y, ψ])."""
+        return self.bar_q is not None and self.bar_q.shape[1] == 3
 
     @property
     def n_ode2(self) -> int:
@@ -165,18 +171,16 @@ def add_timoshenko_beam(mbs, x0: float, y: float, xn: np.ndarray, rho: float, rh
 
 
 def check_shear(vehicle) -> None:
-    """ValueError for the shear-deformable sections the full model cannot build: a shear body
-    without rotary inertia (massless section rotations, a singular mass matrix) and Timoshenko
-    bars (the full model's bars are ANCF, Euler–Bernoulli)."""
+    """ValueError for a shear-deformable beam without rotary inertia (body or bars): the full
+    model's Timoshenko elements carry the sections' rotations, which would be massless (a
+    singular mass matrix)."""
     c, b = vehicle.carriage, vehicle.bars
-    if c.shear_stiffness is not None and c.rotary_inertia is None:
-        raise ValueError(f"[body] rotary_inertia must be given (a positive ρI in kg m) with [body] shear_stiffness = "
-                         f"{c.shear_stiffness!r} N in the full model: its Timoshenko elements carry the sections' "
-                         "rotations, which without rotary inertia would be massless (a singular mass matrix)")
-    if b is not None and b.shear_stiffness is not None:
-        raise ValueError(f"[bars] shear_stiffness = {b.shear_stiffness!r} N: the full model's bars are Euler–Bernoulli "
-                         "(ANCF) elements only; leave [bars] shear_stiffness and rotary_inertia out "
-                         "(vehicle.euler_bernoulli() for both beams) or use the reduced model")
+    for part, obj in (("body", c), ("bars", b)):
+        if obj is not None and obj.shear_stiffness is not None and obj.rotary_inertia is None:
+            raise ValueError(f"[{part}] rotary_inertia must be given (a positive ρI in kg m) with [{part}] "
+                             f"shear_stiffness = {obj.shear_stiffness!r} N in the full model: its Timoshenko elements "
+                             "carry the sections' rotations, which without rotary inertia would be massless (a "
+                             "singular mass matrix)")
 
 
 def is_timoshenko(vehicle) -> bool:
@@ -184,14 +188,22 @@ def is_timoshenko(vehicle) -> bool:
     return vehicle.carriage.shear_stiffness is not None
 
 
-def check_elements(body_elements=None, bar_elements=None, *, timoshenko: bool = False) -> None:
-    """ValueError for element counts above :data:`carriage.limits.MAX_BODY_ELEMENTS` (Timoshenko
-    body: :data:`~carriage.limits.MAX_TIMOSHENKO_BODY_ELEMENTS`) / :data:`~carriage.limits.MAX_BAR_ELEMENTS`
-    (round-off, work and memory; the lower bounds are models.mesh's)."""
+def timoshenko_bars(vehicle) -> bool:
+    """True when the full model builds the bar pair from Timoshenko elements (the bars have shear)."""
+    return vehicle.bars is not None and vehicle.bars.shear_stiffness is not None
+
+
+def check_elements(body_elements=None, bar_elements=None, *, timoshenko: bool = False,
+                   timoshenko_bars: bool = False) -> None:
+    """ValueError for element counts above :data:`carriage.limits.MAX_BODY_ELEMENTS` /
+    :data:`~carriage.limits.MAX_BAR_ELEMENTS` (Timoshenko elements: MAX_TIMOSHENKO_BODY_ELEMENTS /
+    MAX_TIMOSHENKO_BAR_ELEMENTS; round-off, work and memory; the lower bounds are models.mesh's)."""
     body_limit = ("MAX_TIMOSHENKO_BODY_ELEMENTS", MAX_TIMOSHENKO_BODY_ELEMENTS) if timoshenko else \
         ("MAX_BODY_ELEMENTS", MAX_BODY_ELEMENTS)
+    bar_limit = ("MAX_TIMOSHENKO_BAR_ELEMENTS", MAX_TIMOSHENKO_BAR_ELEMENTS) if timoshenko_bars else \
+        ("MAX_BAR_ELEMENTS", MAX_BAR_ELEMENTS)
     for name, n, (const, high) in (("body_elements", body_elements, body_limit),
-                                   ("bar_elements", bar_elements, ("MAX_BAR_ELEMENTS", MAX_BAR_ELEMENTS))):
+                                   ("bar_elements", bar_elements, bar_limit)):
         if isinstance(n, (int, float)) and not isinstance(n, bool) and n > high:
             raise ValueError(f"{name} = {n!r} must be an integer in [1, {high}] (the limit of round-off, work and "
                              f"memory, carriage.limits.{const})")
@@ -226,7 +238,7 @@ class _Assembly:
         ground = mbs.AddNode(ei.NodePointGround(referenceCoordinates=[0.0, 0.0, 0.0]))
         self.m_ground = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=ground, coordinate=0))
         self.xb = self.body_e = self.body_n = None
-        self.timoshenko = False
+        self.timoshenko = self.timoshenko_bars = False
         self.offset_bodies = {}  # Timoshenko body: node -> massless rigid body carrying off-axis points
 
     def hold(self, node, coordinate, offset=0.0):
@@ -367,7 +379,10 @@ def _add_underframe(a: _Assembly, v: Vehicle, xr, y_bar, body_n, bar_n, bar_e, k
             m_end = mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=bar_node))
             a.spring(m_sup, m_end, (xs, y_bar), (xs, y_bar), (kx, 2 * v.kz, 0.0))
             m_sec = a.body_section(xs)
-            m_bsec = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=bar_elem, localPosition=[sloc, 0.0, 0.0]))
+            if a.timoshenko_bars:  # the element takes no rigid marker: the end node's own
+                m_bsec = mbs.AddMarker(ei.MarkerNodeRigid(nodeNumber=bar_node))
+            else:
+                m_bsec = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=bar_elem, localPosition=[sloc, 0.0, 0.0]))
             mbs.AddObject(ei.ObjectConnectorTorsionalSpringDamper(
                 markerNumbers=[m_sec, m_bsec], stiffness=2 * v.ktheta, damping=0.0))
             if rigid_x:
@@ -377,13 +392,33 @@ def _add_underframe(a: _Assembly, v: Vehicle, xr, y_bar, body_n, bar_n, bar_e, k
     return kinf_pairs
 
 
+def _add_body_or_bars(a: _Assembly, v: Vehicle, part: str, xn, y, body_axial_stiffness, eta):
+    """The body (axial stiffness ``body_axial_stiffness``) or the bar pair (2ρ, 2EI, 2EA and, with
+    shear, 2κGA, 2ρI) at height y on the mesh xn, ANCF or Timoshenko elements, weighed with gravity:
+    (nodes, elements)."""
+    if part == "body":
+        c = v.carriage
+        x0, rho, EI, EA, kga, rho_i = 0.0, c.rho_c, c.EcIc, body_axial_stiffness, c.shear_stiffness, c.rotary_inertia
+    else:
+        b = v.bars
+        x0, rho, EI, EA = b.l2, 2 * b.rho, 2 * b.EI, 2 * b.EA
+        kga, rho_i = (None, None) if b.shear_stiffness is None else (2 * b.shear_stiffness, 2 * b.rotary_inertia)
+    if kga is None:
+        return a.beam(x0, y, xn, rho, EI, EA, eta)
+    nodes, elems = add_timoshenko_beam(a.mbs, x0, y, xn, rho, rho_i, EI, EA, kga, eta)
+    for e in elems:
+        a.weight(e)
+    return nodes, elems
+
+
 def _check_build(vehicle, body_elements, bar_elements, body_axial_stiffness):
     """build_system's arguments, before any Exudyn item; returns (body mesh, bar mesh or None)."""
     if not isinstance(vehicle, Vehicle):
         raise ValueError(f"vehicle = {vehicle!r} must be a carriage.parameters.Vehicle")
     check_shear(vehicle)
     positive("body_axial_stiffness", body_axial_stiffness, "N")
-    check_elements(body_elements, bar_elements, timoshenko=is_timoshenko(vehicle))
+    check_elements(body_elements, bar_elements, timoshenko=is_timoshenko(vehicle),
+                   timoshenko_bars=timoshenko_bars(vehicle))
     check_vehicle(vehicle)  # every number within its range (carriage/limits.py), as Vehicle() checks
     xb = body_nodes(vehicle, body_elements)
     xr = bar_nodes(vehicle, bar_elements) if vehicle.variant is Variant.ABB else None
@@ -421,15 +456,10 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
     mbs = SC.AddSystem()
     a = _Assembly(mbs, gravity, reduced_integration)
     eta_body, eta_bar = damping_factors(v)
-    if timo:
-        body_n, body_e = add_timoshenko_beam(mbs, 0.0, y_body, xb, c.rho_c, c.rotary_inertia, c.EcIc,
-                                             body_axial_stiffness, c.shear_stiffness, eta_body)
-        for e in body_e:
-            a.weight(e)
-    else:
-        body_n, body_e = a.beam(0.0, y_body, xb, c.rho_c, c.EcIc, body_axial_stiffness, eta_body)
+    body_n, body_e = _add_body_or_bars(a, v, "body", xb, y_body, body_axial_stiffness, eta_body)
     a.xb, a.body_e, a.body_n, a.timoshenko = xb, body_e, body_n, timo
-    bar_n, bar_e = a.beam(b.l2, y_bar, xr, 2 * b.rho, 2 * b.EI, 2 * b.EA, eta_bar) if with_bars else ([], [])
+    a.timoshenko_bars = with_bars and timoshenko_bars(v)
+    bar_n, bar_e = _add_body_or_bars(a, v, "bars", xr, y_bar, None, eta_bar) if with_bars else ([], [])
     bogie_nodes, wheelset_nodes, ws_constraints, held_items = _add_running_gear(a, c, y_body, body_n)
     kinf_pairs = _add_underframe(a, v, xr, y_bar, body_n, bar_n, bar_e, k_infinity_joint)
     for node, coord in held_items:
@@ -448,12 +478,13 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
         slaves[int(ir)] = {int(ib): 1.0, int(ib) + rotation: float(b.h)}
     return FullSystem(
         SC=SC, mbs=mbs, vehicle=v, body_x=xb, bar_x=xr, body_q=np.array([q_of(n, per_node) for n in body_n]),
-        bar_q=np.array([q_of(n, 4) for n in bar_n]) if with_bars else None,
+        bar_q=np.array([q_of(n, 3 if a.timoshenko_bars else 4) for n in bar_n]) if with_bars else None,
         bogie_q=np.array([q_of(n, 3) for n in bogie_nodes]),
         wheelset_q=np.array([q_of(n, 2) for n in wheelset_nodes]), held=held, slaves=slaves,
         wheelset_constraints=ws_constraints, wheelset_nodes=wheelset_nodes, body_elements=body_e, bar_elements=bar_e,
-        gravity=gravity, body_nodes=list(body_n),
+        gravity=gravity, body_nodes=list(body_n), bar_nodes=list(bar_n),
         info={"body_axial_stiffness": body_axial_stiffness, "y_body": y_body, "eta_body": eta_body,
               "eta_bars": eta_bar if with_bars else None,
-              "body_beam": "timoshenko" if timo else "euler-bernoulli"},
+              "body_beam": "timoshenko" if timo else "euler-bernoulli",
+              "bar_beam": None if not with_bars else "timoshenko" if a.timoshenko_bars else "euler-bernoulli"},
     )

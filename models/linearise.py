@@ -83,6 +83,35 @@ def asymmetry(A) -> float:
     return float(np.max(np.abs(A - A.T) / s))
 
 
+def _element_names(fs: FullSystem) -> str:
+    """The beams' element kinds for the model's name: "ANCF", "Timoshenko/ANCF" (body/bars), …"""
+    body = "Timoshenko" if fs.timoshenko else "ANCF"
+    bars = "Timoshenko" if fs.timoshenko_bars else "ANCF"
+    return body if body == bars else f"{body}/{bars}"
+
+
+def _row_maps(fs: FullSystem, pos: dict, n: int):
+    """(body rows, bar rows or None) over the model's n coordinates (``pos``: global index → model
+    index): Hermite rows of ANCF nodes [x, y, x', y'], linear rows of Timoshenko nodes [x, y, ψ]."""
+
+    def local(node_q, free_columns):
+        """node_q in the model's coordinates; the columns other than y and y' (or ψ) — never used
+        by the vertical rows, and possibly held or eliminated — set to −1."""
+        out = -np.ones_like(node_q)
+        for k in free_columns:  # y and y' (ψ) are always free coordinates
+            out[:, k] = [pos[int(i)] for i in node_q[:, k]]
+        return out
+
+    def rows(x, node_q, timoshenko, name):
+        if timoshenko:
+            return TimoshenkoRows(x.copy(), local(node_q, (1, 2)), n, name)
+        return HermiteRows(x.copy(), local(node_q, (1, 3)), n, name)
+
+    body = rows(fs.body_x, fs.body_q, fs.timoshenko, "body position xc")
+    bars = None if fs.bar_q is None else rows(fs.bar_x, fs.bar_q, fs.timoshenko_bars, "bar position x")
+    return body, bars
+
+
 def linearise(fs: FullSystem) -> LinearModel:
     """The LinearModel of an assembled :class:`FullSystem` at its initial state."""
     v, c = fs.vehicle, fs.vehicle.carriage
@@ -107,20 +136,8 @@ def linearise(fs: FullSystem) -> LinearModel:
     def remap(idx):
         return np.array([pos[int(i)] for i in np.ravel(idx) if int(i) in pos])
 
-    def local(node_q, free_columns=(1, 3)):
-        """node_q in the model's coordinates; the columns other than y and y' (or ψ) — never used
-        by the vertical rows, and possibly held or eliminated — set to −1."""
-        out = -np.ones_like(node_q)
-        for k in free_columns:  # y and y' (ψ) are always free coordinates
-            out[:, k] = [pos[int(i)] for i in node_q[:, k]]
-        return out
-
     n = free.size
-    if fs.timoshenko:
-        body_rows = TimoshenkoRows(fs.body_x.copy(), local(fs.body_q, (1, 2)), n, "body position xc")
-    else:
-        body_rows = HermiteRows(fs.body_x.copy(), local(fs.body_q), n, "body position xc")
-    bar_rows = None if fs.bar_q is None else HermiteRows(fs.bar_x.copy(), local(fs.bar_q), n, "bar position x")
+    body_rows, bar_rows = _row_maps(fs, pos, n)
 
     components = {"body": remap(fs.body_q), "bogie1": remap(fs.bogie_q[0]), "bogie2": remap(fs.bogie_q[1])}
     if fs.bar_q is not None:
@@ -153,7 +170,7 @@ def linearise(fs: FullSystem) -> LinearModel:
         bogie_rows=bogie_rows,
         geometry=v.geometry,
         line_density={"body": c.rho_c, **({"bars": 2 * v.bars.rho} if fs.bar_q is not None else {})},
-        name=f"full ({v.variant.value}, {nb}+{nr} {'Timoshenko/ANCF' if fs.timoshenko else 'ANCF'} elements)",
+        name=f"full ({v.variant.value}, {nb}+{nr} {_element_names(fs)} elements)",
         info={
             "body_elements": nb, "bar_elements": nr, "body_nodes": fs.body_x.copy(),
             "bar_nodes": None if fs.bar_x is None else fs.bar_x.copy(),

@@ -21,12 +21,24 @@ elements (paper's vehicle, s = 5e-3, ρI = ρ·1.2², none and new ABB; body ben
 4.8e-4 on 96 and 3.2e-4 on 120 (benchmarks/bench_timoshenko_mesh.py); the free body alone is
 within 7e-5 / 2.3e-4 / 4.4e-4 of the closed form on bending 1–3 at 144."""
 DEFAULT_BAR_ELEMENTS = 8
+DEFAULT_TIMOSHENKO_BAR_ELEMENTS = 96
+"""Shear-deformable bars' elements (linear Timoshenko): the bars' bounce, their first bending
+between the fastenings, converges as h² from 8 elements (3.0e-2 against 4× the mesh) — 16:
+7.5e-3, 32: 1.9e-3, 64: 4.6e-4; 96 keeps the mesh gate's 5e-4 with the margin of the body's default
+(paper's bars, κ = 0.9, ν = 0.3, on the Timoshenko body; benchmarks/bench_timoshenko_mesh.py)."""
 
 
 def default_body_elements(vehicle) -> int:
     """The body's default element count: DEFAULT_TIMOSHENKO_BODY_ELEMENTS for a shear-deformable
     body (its linear Timoshenko elements converge at second order), else DEFAULT_BODY_ELEMENTS."""
     return DEFAULT_TIMOSHENKO_BODY_ELEMENTS if vehicle.carriage.shear_stiffness is not None else DEFAULT_BODY_ELEMENTS
+
+
+def default_bar_elements(vehicle) -> int:
+    """The bar pair's default element count: DEFAULT_TIMOSHENKO_BAR_ELEMENTS for shear-deformable
+    bars (linear Timoshenko elements), else DEFAULT_BAR_ELEMENTS."""
+    shear = vehicle.bars is not None and vehicle.bars.shear_stiffness is not None
+    return DEFAULT_TIMOSHENKO_BAR_ELEMENTS if shear else DEFAULT_BAR_ELEMENTS
 
 
 def body_breakpoints(vehicle) -> np.ndarray:
@@ -78,7 +90,8 @@ def body_nodes(vehicle, n: int | None = None) -> np.ndarray:
 
 
 def bar_nodes(vehicle, n: int | None = None) -> np.ndarray:
-    """Bar node positions x [m] (from the bar's rear end) for ``n`` uniform elements."""
-    n = DEFAULT_BAR_ELEMENTS if n is None else n
+    """Bar node positions x [m] (from the bar's rear end) for ``n`` uniform elements (None:
+    :func:`default_bar_elements`)."""
+    n = default_bar_elements(vehicle) if n is None else n
     n = integer("bar_elements", n, 1)
     return np.linspace(0.0, vehicle.bars.l, n + 1)

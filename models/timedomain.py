@@ -133,17 +133,21 @@ def _fade(t, T):
     return w, dw
 
 
-def _points(fs: FullSystem):
-    """(name, element, local position) of the output points (carriage.linear.POINTS that exist)."""
+def _point_elements(fs: FullSystem):
+    """(name, elements, element index i, local position s in [0, L], node x, node numbers, whether
+    Timoshenko elements) of the output points (carriage.linear.POINTS that exist)."""
     v = fs.vehicle
     out = []
     for name in POINTS:
         if name == "bar-centre" and fs.bar_x is None:
             continue
         where, x, _ = resolve_point(name, v.geometry, fs.bar_x is not None)
-        nodes, elements = (fs.body_x, fs.body_elements) if where == "body" else (fs.bar_x, fs.bar_elements)
+        if where == "body":
+            nodes, elements, numbers, timo = fs.body_x, fs.body_elements, fs.body_nodes, fs.timoshenko
+        else:
+            nodes, elements, numbers, timo = fs.bar_x, fs.bar_elements, fs.bar_nodes, fs.timoshenko_bars
         i = min(int(np.searchsorted(nodes, x, side="right")) - 1, nodes.size - 2)
-        out.append((name, elements[i], float(x - nodes[i])))
+        out.append((name, elements, i, float(x - nodes[i]), nodes, numbers, timo))
     return out
 
 
@@ -188,23 +192,25 @@ def _wheelset_inputs(vehicle, profile, V, h, nsteps, initial, fade):
 
 
 def _add_sensors(fs: FullSystem):
-    """Displacement and acceleration sensors at the output points ({(name, "d"|"a"): sensor})
-    and the wheelsets' displacement sensors (what Exudyn imposes, to check against the profile)."""
+    """Displacement and acceleration sensors at the output points ({(name, "d"|"a"): [(sensor,
+    weight), …]}, the point's value the weighted sum) and the wheelsets' displacement sensors (what
+    Exudyn imposes, to check against the profile). An ANCF element's point is one body sensor; a
+    Timoshenko element has no acceleration output, so its point is read from its two nodes with the
+    element's linear interpolation weights (one node where the point is a node)."""
     mbs = fs.mbs
     sensors = {}
-    body_elements = set(fs.body_elements)
-    for name, elem, s in _points(fs):
+    for name, elements, i, s, nodes_x, node_numbers, timoshenko in _point_elements(fs):
+        L = float(nodes_x[i + 1] - nodes_x[i])
         for kind, ovt in (("d", exu.OutputVariableType.Displacement), ("a", exu.OutputVariableType.Acceleration)):
-            if fs.timoshenko and elem in body_elements:
-                # the Timoshenko element has no acceleration output; the body's points (lc/2, lc1,
-                # lc2) are mesh nodes: the node's sensor (s is 0 or the element's length there)
-                i = fs.body_elements.index(elem) + (1 if s > 0 else 0)
-                sensors[(name, kind)] = mbs.AddSensor(ei.SensorNode(
-                    nodeNumber=fs.body_nodes[i], storeInternal=True, writeToFile=False, outputVariableType=ovt))
+            if not timoshenko:
+                sensors[(name, kind)] = [(mbs.AddSensor(ei.SensorBody(
+                    bodyNumber=elements[i], localPosition=[s, 0.0, 0.0], storeInternal=True,
+                    writeToFile=False, outputVariableType=ovt)), 1.0)]
                 continue
-            sensors[(name, kind)] = mbs.AddSensor(ei.SensorBody(
-                bodyNumber=elem, localPosition=[s, 0.0, 0.0], storeInternal=True,
-                writeToFile=False, outputVariableType=ovt))
+            xi = s / L
+            parts = [(node_numbers[i + k], w) for k, w in ((0, 1.0 - xi), (1, xi)) if abs(w) > 1e-12]
+            sensors[(name, kind)] = [(mbs.AddSensor(ei.SensorNode(
+                nodeNumber=nd, storeInternal=True, writeToFile=False, outputVariableType=ovt)), w) for nd, w in parts]
     ws_sensors = [mbs.AddSensor(ei.SensorNode(
         nodeNumber=nw, storeInternal=True, writeToFile=False,
         outputVariableType=exu.OutputVariableType.Displacement)) for nw in fs.wheelset_nodes]
@@ -309,10 +315,15 @@ def _read_sensors(mbs, sensors, ws_sensors, t, h):
     checked to lie on the step grid t."""
     disp, acc = {}, {}
     tt = None
-    for (name, kind), sn in sensors.items():
-        data = np.asarray(mbs.GetSensorStoredData(sn))
-        tt = data[:, 0]
-        (disp if kind == "d" else acc)[name] = data[:, 2].copy()
+    for (name, kind), parts in sensors.items():
+        value = 0.0
+        for sn, w in parts:
+            data = np.asarray(mbs.GetSensorStoredData(sn))
+            if tt is not None and (data.shape[0] != tt.size or np.max(np.abs(data[:, 0] - tt)) > 0):
+                raise RuntimeError("output sensor times differ from each other")
+            tt = data[:, 0]
+            value = value + w * data[:, 2]
+        (disp if kind == "d" else acc)[name] = np.array(value, dtype=float)
     ws = [np.asarray(mbs.GetSensorStoredData(sn)) for sn in ws_sensors]
     for data in ws:
         if data.shape[0] != tt.size or np.max(np.abs(data[:, 0] - tt)) > 0:

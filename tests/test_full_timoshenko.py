@@ -241,17 +241,23 @@ def test_rows_interpolate_y_and_psi_linearly():
 KMH, Z = 200.0, 1e-3
 
 
-@pytest.mark.parametrize("K,f", [(5.0, 7.5), (math.inf, 18.0)])
-def test_time_domain_rms_agrees_with_the_frf(K, f):
+@pytest.mark.parametrize("K,f,bars", [(5.0, 7.5, "ancf"), (math.inf, 18.0, "ancf"), (math.inf, 22.0, "timoshenko")])
+def test_time_domain_rms_agrees_with_the_frf(K, f, bars):
     """Exudyn's run with the Timoshenko body, started on the linear steady state, over four
     periods: the r.m.s. acceleration over the last two at the four points equals |H| Z/√2 of the
     same mesh's LinearModel within 1e-3, the tolerance of the Euler–Bernoulli model's harmonic test
     (the step's frequency warp; measured ≤ 2.4e-4 at 7.5 Hz, near body bending 1). Sensors at the
-    body's nodes (the element has no acceleration output)."""
+    body's nodes (the element has no acceleration output); with Timoshenko bars also at the bar
+    centre (95 bar elements: the centre between two nodes, read with the element's linear weights),
+    at 22 Hz near the bars' bounce."""
     v = shear(paper_vehicle("abb", K=K).like_for_like())
-    lin = models.build_linear(v)
+    n_bar = None
+    if bars == "timoshenko":
+        v, n_bar = shear_bars(v), 95
+    lin = models.build_linear(v, None, n_bar)
     sim = simulate(v, HarmonicProfile(Z, KMH / 3.6 / f, phase=0.3), speed_kmh=KMH, duration_s=4.0 / f,
-                   initial="steady-state")
+                   initial="steady-state", bar_elements=n_bar)
+    assert list(sim.acceleration) == ["body-centre", "bogie1", "bogie2", "bar-centre"]
     pts = list(sim.acceleration)
     H = track_frf(lin, [f], pts, speed_kmh=KMH, acceleration=True).response[0]
     sel = sim.t >= sim.t[-1] - 2.0 / f - 1e-9
@@ -275,16 +281,78 @@ def test_shear_without_rotary_inertia_is_refused_before_any_exudyn_item(monkeypa
             build(v)
 
 
-def test_timoshenko_bars_and_too_fine_meshes_are_refused():
+def test_too_fine_timoshenko_meshes_and_bars_without_rotary_inertia_are_refused():
     v = paper_vehicle("abb")
     b = v.bars
-    with pytest.raises(ValueError, match=r"\[bars\] shear_stiffness"):
-        build_system(replace(v, bars=replace(b, shear_stiffness=1e8, rotary_inertia=1.0)))
+    with pytest.raises(ValueError, match=r"\[bars\] rotary_inertia"):
+        build_system(replace(v, bars=replace(b, shear_stiffness=1e9)))
     vs = shear(v)
     with pytest.raises(ValueError, match="MAX_TIMOSHENKO_BODY_ELEMENTS"):
         build_system(vs, MAX_TIMOSHENKO_BODY_ELEMENTS + 1)
+    with pytest.raises(ValueError, match="MAX_BAR_ELEMENTS"):  # ANCF bars keep their limit
+        build_system(vs, None, 65)
     assert body_nodes(vs).size == DEFAULT_TIMOSHENKO_BODY_ELEMENTS + 1
     assert body_nodes(v).size == 25  # the Euler–Bernoulli default unchanged
+
+
+# --- shear-deformable bars ---------------------------------------------------------------------
+
+def shear_bars(v, kappa=0.9, poisson=0.3):
+    """Solid round bars made shear-deformable: κGA = κ E/(2(1 + ν)) π d²/4, ρI = ρ d²/16 (s = 1.9e-4)."""
+    b = v.bars
+    kga = kappa * b.E / (2 * (1 + poisson)) * math.pi * b.d**2 / 4
+    return replace(v, bars=replace(b, shear_stiffness=kga, rotary_inertia=b.rho * b.d**2 / 16))
+
+
+def test_timoshenko_bars_alone_against_the_closed_form():
+    """The bar pair's Timoshenko elements (2ρ, 2EI, 2EA, 2κGA, 2ρI) on the default bar mesh, free:
+    bending 1 within 0.05 % and bending 2 (77 Hz, above the harness's 30 Hz band) within 0.1 % of
+    one bar's closed form (the pair's ratios are one bar's; measured +1.7e-4 / +6.2e-4), converging
+    at second order from 48 to 96 elements (measured 2.00 / 2.00)."""
+    import exudyn as exu
+
+    from models.mesh import DEFAULT_TIMOSHENKO_BAR_ELEMENTS, bar_nodes
+
+    v = shear_bars(paper_vehicle("abb"))
+    b = v.bars
+    exact = np.array(free_free_frequencies_hz(b.l, b.rho, b.EI, b.shear_stiffness, b.rotary_inertia, 2), float)
+    errors = []
+    for n in (DEFAULT_TIMOSHENKO_BAR_ELEMENTS // 2, DEFAULT_TIMOSHENKO_BAR_ELEMENTS):
+        SC = exu.SystemContainer()
+        mbs = SC.AddSystem()
+        builder.add_timoshenko_beam(mbs, 0.0, 0.0, bar_nodes(v, n), 2 * b.rho, 2 * b.rotary_inertia, 2 * b.EI,
+                                    2 * b.EA, 2 * b.shear_stiffness, 0.0)
+        mbs.Assemble()
+        M, K, _ = mbs.ComputeLinearizedSystem()
+        f = np.sqrt(np.abs(sla.eigh(K, M, eigvals_only=True)[3:5])) / (2 * np.pi)
+        errors.append(f / exact - 1)
+    assert abs(errors[1][0]) < 5e-4 and abs(errors[1][1]) < 1e-3, errors
+    assert np.all(np.abs(np.log(errors[0] / errors[1]) / np.log(2.0) - ORDER) < 0.25), errors
+
+
+@pytest.mark.parametrize("K", [math.inf, 5.0])
+def test_carriage_with_timoshenko_bars(K):
+    """Body and bars with shear (new ABB model): builds on 144 + 96 elements, symmetric, named
+    "Timoshenko"; the fastenings act on the bar end's section rotation (node marker) and, for
+    K = ∞, eliminate its x. The bars' bounce (their first bending between the fastenings) is
+    lower than with Euler–Bernoulli bars (same K) by about the bar's free–free closed-form shift
+    (−0.274 %): measured −0.281 % (K = ∞) and −0.280 % (K = 5); within 0.1 point (the two bar
+    meshes' errors, 2e-4 and 5e-5). A fastening that missed the bar end's section fails it."""
+    v = shear_bars(shear(paper_vehicle("abb", K=K).like_for_like()))
+    m = models.build_linear(v)
+    assert m.name == "full (abb, 144+96 Timoshenko elements)" and m.info["bar_beam"] == "timoshenko"
+    assert max(m.info["asymmetry"].values()) < ASYMMETRY_BOUND
+    fs = build_system(v)
+    assert fs.timoshenko_bars and fs.bar_q.shape == (97, 3)
+    assert len(fs.slaves) == (2 if math.isinf(K) else 0)
+    eb_bars = models.build_linear(shear(paper_vehicle("abb", K=K).like_for_like()))
+    b = v.bars
+    shift = (free_free_frequencies_hz(b.l, b.rho, b.EI, b.shear_stiffness, b.rotary_inertia, 1)[0]
+             / free_free_frequencies_hz(b.l, b.rho, b.EI, b.EI * 1e12 / b.l**2, 0.0, 1)[0] - 1)
+    f_t = undamped_modes(m, below_hz=30.0)
+    f_e = undamped_modes(eb_bars, below_hz=30.0)
+    got = f_t.frequency_hz[f_t.find("bars bounce")] / f_e.frequency_hz[f_e.find("bars bounce")] - 1
+    assert abs(got - shift) < 1e-3, (got, shift)
 
 
 # --- numerical range of the section values -----------------------------------------------------
@@ -329,14 +397,15 @@ def test_the_ranges_assume_the_default_timoshenko_mesh_and_bound_its_eigenvalues
     import exudyn as exu
 
     from carriage.limits import RANGE_MESH_TIMOSHENKO, range_mesh, spectrum, vehicle_numbers
-    from models.mesh import DEFAULT_BAR_ELEMENTS
+    from models.mesh import DEFAULT_BAR_ELEMENTS, DEFAULT_TIMOSHENKO_BAR_ELEMENTS
 
-    assert RANGE_MESH_TIMOSHENKO == (DEFAULT_TIMOSHENKO_BODY_ELEMENTS, DEFAULT_BAR_ELEMENTS)
+    assert RANGE_MESH_TIMOSHENKO == (DEFAULT_TIMOSHENKO_BODY_ELEMENTS, DEFAULT_TIMOSHENKO_BAR_ELEMENTS)
     v = paper_vehicle("none")
     c = v.carriage
     kga, rho_i = c.EcIc / (s * c.lc**2), c.rho_c * radius**2
     p = {**vehicle_numbers(v), "shear_stiffness": kga, "rotary_inertia": rho_i}
-    assert range_mesh(p) == RANGE_MESH_TIMOSHENKO
+    assert range_mesh(p) == (DEFAULT_TIMOSHENKO_BODY_ELEMENTS, DEFAULT_BAR_ELEMENTS)  # Euler–Bernoulli bars
+    assert range_mesh(vehicle_numbers(shear_bars(shear(v)))) == RANGE_MESH_TIMOSHENKO
     term = next(t for t in spectrum(p)[0] if t.name == "body Timoshenko elements")
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
@@ -360,3 +429,4 @@ def test_the_mesh_study_refines_about_the_vehicles_own_default():
     assert meshes(False, d)[-1][0] <= MAX_TIMOSHENKO_BODY_ELEMENTS
     assert full_mesh(*d, d) is FULL and full_mesh(144, 8) is not FULL
     assert meshes(False, default_mesh(paper_vehicle("abb"))) == ((12, 4), (24, 8), (48, 16), (96, 32))
+    assert default_mesh(shear_bars(shear(paper_vehicle("abb")))) == (144, 96)

@@ -1,6 +1,6 @@
 """Full-model mesh convergence: element counts of body and bars refined together, each mesh's
 modes below 30 Hz MAC-paired with the finest mesh's; about each vehicle's own default mesh (a body
-with shear: the Timoshenko default, models.mesh.default_body_elements)."""
+or bars with shear: the Timoshenko defaults, models.mesh.default_body_elements / default_bar_elements)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models.mesh import DEFAULT_BAR_ELEMENTS, DEFAULT_BODY_ELEMENTS, default_body_elements
+from models.mesh import DEFAULT_BAR_ELEMENTS, DEFAULT_BODY_ELEMENTS, default_bar_elements, default_body_elements
 
 from ..catalogue import describe
 from ..checks import at_most
@@ -23,7 +23,7 @@ DEFAULT_MESH = (DEFAULT_BODY_ELEMENTS, DEFAULT_BAR_ELEMENTS)
 
 def default_mesh(vehicle=None) -> tuple[int, int]:
     """The full model's default (body, bar) elements for ``vehicle`` (None: the Euler–Bernoulli body's)."""
-    return DEFAULT_MESH if vehicle is None else (default_body_elements(vehicle), DEFAULT_BAR_ELEMENTS)
+    return DEFAULT_MESH if vehicle is None else (default_body_elements(vehicle), default_bar_elements(vehicle))
 
 
 def meshes(quick: bool, default: tuple[int, int] = DEFAULT_MESH) -> tuple[tuple[int, int], ...]:
