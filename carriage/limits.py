@@ -363,6 +363,19 @@ def _body_bending_1(g, rho) -> Term:
     return Term(est, "body bending 1 (Timoshenko estimate)", ("shear_stiffness", "rotary_inertia", "EcIc", "mc"))
 
 
+def _bar_bending_1(g) -> Term:
+    """The shear-deformable bars' first free–free bending eigenvalue [rad²/s²], estimated from
+    below as the body's (:func:`_body_bending_1`): on their fastenings the bars are stiffer, so a
+    bar section whose bending falls out of the range with shear is refused."""
+    V = _value
+    l = g["bar_l1"] - g["bar_l2"]
+    EI = V(lambda: g["bar_E"] * math.pi * g["bar_d"] ** 4 / 64.0)
+    rho, kga, rho_i = g["bar_rho"], g["bar_shear_stiffness"], g.get("bar_rotary_inertia") or 0.0
+    est = V(lambda: 1.0 / (rho / ((_BETA1 / l) ** 4 * EI) + rho * l * l / (math.pi**2 * kga)
+                           + rho_i * l * l / (math.pi**2 * EI)))
+    return Term(est, "bar bending 1 (Timoshenko estimate)", ("bar_shear_stiffness", "bar_rotary_inertia", "bar_d"))
+
+
 def _body_elements(g, rho, s, near, body_axial_stiffness):
     """(w [1/kg], r [1/(kg m²)], bending bound [rad²/s²], axial bound [rad²/s²], bending Term) of the
     full model's body elements of shortest length s: a node's inverse mass and rotary inertia and
@@ -420,6 +433,8 @@ def spectrum(p: dict, mesh=None, body_axial_stiffness: float = FULL_MODEL_BODY_A
            _body_bending_1(g, rho)]
     if g["table"]:  # the reduced model's, from the table (the full model's is the beam's own)
         low.append(Term(p1c, "body bending 1 (table)", ("kmc", "mmc")))
+    if p["bars"] and p["variant"] == "abb" and g.get("bar_shear_stiffness") is not None:
+        low.append(_bar_bending_1(g))
     s, near = _shortest_body_element(p, nb)
     w, r, bend, axial, bend_term = _body_elements(g, rho, s, near, body_axial_stiffness)
     rod = V(lambda: w + r * g["hc"] * g["hc"] + g["hb"] * g["hb"] / g["Jb"])

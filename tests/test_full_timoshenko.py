@@ -357,33 +357,39 @@ def test_carriage_with_timoshenko_bars(K):
 
 # --- numerical range of the section values -----------------------------------------------------
 
-@pytest.mark.parametrize("key,value,name", [
-    ("shear_stiffness", 1e300, "[body] shear_stiffness"), ("shear_stiffness", 1e-300, "[body] shear_stiffness"),
-    ("rotary_inertia", 1e300, "[body] rotary_inertia"), ("rotary_inertia", 1e-300, "[body] rotary_inertia"),
-    ("shear_stiffness", 1e13, "[body] shear_stiffness")])
-def test_hostile_section_values_are_refused_with_a_range(tmp_path, capsys, key, value, name):
-    """κGA or ρI at 1e±300 (and κGA = 1e13 N, s = 5e-8: damped round-off ~1e-3 measured) in a
-    vehicle file: `validation.vehicle check` refuses it naming the key and the range the
-    Timoshenko elements resolve (the paper's section, s = 5e-3 and ρI = ρ·1.44 m², inside it), exit
-    2, no traceback. Without the Timoshenko elements' terms in carriage.limits (12 EI/(ρI s²) +
-    12 κGA/(ρ s²) + κGA/ρI, the estimate of bending 1 with shear, the shear damping) these were
-    accepted."""
+@pytest.mark.parametrize("part,key,value", [
+    ("body", "shear_stiffness", 1e300), ("body", "shear_stiffness", 1e-300), ("body", "rotary_inertia", 1e300),
+    ("body", "rotary_inertia", 1e-300), ("body", "shear_stiffness", 1e13), ("bars", "shear_stiffness", 1e300),
+    ("bars", "shear_stiffness", 1e-300), ("bars", "rotary_inertia", 1e300), ("bars", "rotary_inertia", 1e-300)])
+def test_hostile_section_values_are_refused_with_a_range(tmp_path, capsys, part, key, value):
+    """κGA or ρI of the body or the bars at 1e±300 (and the body's κGA = 1e13 N, s = 5e-8: damped
+    round-off ~1e-3 measured) in a vehicle file with shear-deformable body and bars:
+    `validation.vehicle check` refuses it naming the key and the range the Timoshenko elements
+    resolve (the paper's sections inside it: body s = 5e-3, ρI = ρ·1.44 m²; solid bars κ = 0.9,
+    ν = 0.3), exit 2, no traceback. Without the Timoshenko elements' terms in carriage.limits
+    (12 EI/(ρI s²) + 12 κGA/(ρ s²) + κGA/ρI, the estimate of bending 1 with shear, the shear
+    damping) the body's were accepted."""
     from validation import vehicle as vehicle_cli
     from carriage.cli import run
     from carriage.vehicle_file import PAPER_FILE
 
-    c = paper_vehicle("abb").carriage
-    paper = {"shear_stiffness": c.EcIc / (S * c.lc**2), "rotary_inertia": c.rho_c * RADIUS**2}
-    values = {**paper, key: value}
-    text = PAPER_FILE.read_text(encoding="utf-8").replace(
-        "[body]\n", f"[body]\nshear_stiffness = {values['shear_stiffness']!r}\nrotary_inertia = {values['rotary_inertia']!r}\n", 1)
+    v = shear_bars(shear(paper_vehicle("abb")))
+    c, b = v.carriage, v.bars
+    paper = {"body": {"shear_stiffness": c.shear_stiffness, "rotary_inertia": c.rotary_inertia},
+             "bars": {"shear_stiffness": b.shear_stiffness, "rotary_inertia": b.rotary_inertia}}
+    values = {p: dict(d) for p, d in paper.items()}
+    values[part][key] = value
+    text = PAPER_FILE.read_text(encoding="utf-8")
+    for p, d in values.items():
+        i = text.index("\n", text.index(f"[{p}]")) + 1
+        text = text[:i] + "".join(f"{k} = {x!r}\n" for k, x in d.items()) + text[i:]
     path = tmp_path / "hostile.toml"
     path.write_text(text, encoding="utf-8")
     assert run(vehicle_cli.main, ["check", str(path)]) == 2
     err = capsys.readouterr().err
-    assert "Traceback" not in err and f"{name} = " in err and "must be in [" in err, err
+    assert "Traceback" not in err and f"[{part}] {key} = " in err and "must be in [" in err, err
     lo, hi = (float(x) for x in err.split("must be in [")[1].split("]")[0].split(","))
-    assert lo < paper[key] < hi and not lo <= value <= hi
+    assert lo < paper[part][key] < hi and not lo <= value <= hi
 
 
 @pytest.mark.parametrize("s,radius", [(S, RADIUS), (1e-6, 0.01)])
