@@ -1,4 +1,4 @@
-"""Exudyn multibody system of the carriage: ANCF (or Timoshenko) body, ANCF bars, rigid bogies, wheelsets.
+"""Exudyn multibody system of the carriage: ANCF (or Timoshenko) beams, rigid bogies, wheelsets.
 
 Plane x (forward, from the body's rear end) – y (up). Heights: wheelset centres at y = 0,
 bogie centres at Y_BOGIE, the body's neutral axis at Y_BOGIE + hb + hc (the traction rods
@@ -17,7 +17,8 @@ Modelling choices (docs/model.md §3; their measured influence in §3.8 and mode
   accepts markers on its axis only: a point off the axis (a support's lower end, a traction
   rod's end) is a massless ObjectRigidBody2D sharing the attachment node, which carries the
   point rigidly with ψ. Without rotary inertia the sections' rotations would be massless (a
-  singular mass matrix): refused.
+  singular mass matrix): refused. Bars with shear likewise (2κGA, 2ρI, shear damping η 2κGA); the
+  fastenings then act on the bar end node's own section.
 - bar pair: ObjectANCFCable2D with 2ρ, 2EI, 2EA (the real bars' axial stiffness), bending
   damping η 2EI with η = cm/km. Unlike the paper's (reduced) bars, these have longitudinal
   inertia: in body pitch the bars move by h·θ, adding 2m h² to Jc (body pitch 1.5199 against
