@@ -24,7 +24,7 @@ values (LinearModel.eig). Speeds are km/h, frequencies Hz, errors fractions.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 import numpy as np
@@ -323,10 +323,11 @@ a tenth of the comfort estimate's floor)."""
 
 def reference_size(spec: ModelSpec, vehicle: Vehicle) -> tuple[Vehicle, int, int]:
     """(vehicle, body modes, bar modes) of the estimates' reference of ``spec`` on ``vehicle``
-    (reduced.estimator.reference_model's arguments: the spec's own modelling choices, at least
-    as many modes as the spec)."""
+    (reduced.estimator.reference_model's arguments: the spec's own modelling choices but the
+    vehicle's own beams — a model with Euler–Bernoulli beams (``-eb``) is estimated against the
+    shear-deformable body the full model has —, at least as many modes as the spec)."""
     opts = dict(spec.options)
-    return (spec.vehicle(vehicle), int(opts.get("body_modes", spec.modes or 1)),
+    return (replace(spec, beam=None).vehicle(vehicle), int(opts.get("body_modes", spec.modes or 1)),
             int(opts.get("bar_modes", spec.modes or 1)))
 
 

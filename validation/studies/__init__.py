@@ -5,7 +5,7 @@ from __future__ import annotations
 from ..catalogue import CONVERGENCE_SPEEDS_KMH, ride_speeds, truncation_speeds
 from ..evaluation import HEADLINE_SPEEDS_KMH
 from ..study import Study
-from . import (attribution, enriched, headline, mesh, paper_frf, paper_modes, ride, shapes, support_rotation,
+from . import (attribution, beam_theory, enriched, headline, mesh, paper_frf, paper_modes, ride, shapes, support_rotation,
                time_spectral, truncation, trust)
 
 STUDIES: tuple[Study, ...] = (
@@ -42,6 +42,9 @@ STUDIES: tuple[Study, ...] = (
     Study("attribution", "Attribution of each discrepancy: modelling choice, truncation, discretisation",
           attribution.compute, figures=attribution.figures, tables=attribution.tables, findings=attribution.findings,
           in_quick=True, cost=4),
+    Study("beam-theory", "Is Euler–Bernoulli enough? A shear-deformable (Timoshenko) body", beam_theory.compute,
+          beam_theory.checks, beam_theory.figures, beam_theory.tables, beam_theory.findings, in_quick=True, cost=3,
+          speeds=lambda quick: HEADLINE_SPEEDS_KMH),
     Study("shapes", "Mode shapes: body bending 1 of the headline cases, reduced vs full, with curvature",
           shapes.compute, figures=shapes.figures, tables=shapes.tables, findings=shapes.findings, in_quick=True),
     Study("enriched", "Enriched basis: error against DOF, and against the full model", enriched.compute,
