@@ -143,7 +143,8 @@ class Catalogue:
                 return [none]
             return [self.design] if quick else [self.variant("spring"), self.design, self.abb(1e7, 0.5)]
         if study == "beam-theory":
-            return [v.like_for_like() for v in ([none] + ([self.design] if bars else []))]
+            chosen = ([self.design] if bars else [none]) if quick else [none] + ([self.design] if bars else [])
+            return [v.like_for_like() for v in chosen]
         if study == "time":
             return [(self.design if bars else none).like_for_like()]
         raise ValueError(f"study = {study!r} has no vehicle list")

@@ -48,8 +48,9 @@ def with_shear(v, s: float, rotary: bool):
 
 @dataclass(frozen=True)
 class BeamRow:
-    """One s [-] and section kind: relative shift of each paired mode below 30 Hz {label: Δf/f},
-    of the free–free body's bending 1–3, and of the comfort index at each headline speed."""
+    """One s [-] and section kind: relative shift of each paired mode below 30 Hz {label: Δf/f}
+    (body bending 1: each model's own mode of that label, paired or not), of the free–free body's
+    bending 1–3, and of the comfort index at each headline speed."""
 
     s: float
     section: str
@@ -87,6 +88,10 @@ def _shifts(ctx: Context, v, s: float, rotary: bool) -> BeamRow:
                       min_mac=ctx.min_mac), ctx.models)
     comp = r.comparisons[FE.name]
     modes = {p.label: (p.hz / p.reference_hz - 1.0 if p.hz is not None else math.nan) for p in comp.pairs}
+    # body bending 1 by label in each model: near a bogie mode the lower Timoshenko frequency can mix
+    # the shapes below the MAC limit, but each model still has its own first body-bending mode
+    own_hz, eb_hz = r.results[FE.name].labelled_bending_hz, r.reference.labelled_bending_hz
+    modes[BENDING] = math.nan if own_hz is None or eb_hz is None else own_hz / eb_hz - 1.0
     c = vt.carriage
     own = vt.body_modes(3).frequencies(c.rho_c, c.EcIc)
     eb = vt.euler_bernoulli().body_modes(3).frequencies(c.rho_c, c.EcIc)
@@ -106,14 +111,15 @@ def _enough(ctx: Context, v, rotary: bool, quantity: str, limit: float, lo: floa
     fa, fb = excess(a), excess(b)
     if not (np.isfinite(fa) and np.isfinite(fb)) or fa > 0 or fb < 0:
         return None
-    return float(math.exp(brentq(excess, a, b, xtol=1e-3)))
+    return float(math.exp(brentq(excess, a, b, xtol=1e-2)))
 
 
 def compute(ctx: Context) -> BeamTheoryData:
     grid = S_GRID_QUICK if ctx.quick else S_GRID
     out = []
     for v in ctx.catalogue.vehicles("beam-theory", ctx.quick):
-        rows = tuple(_shifts(ctx, v, s, rotary) for rotary in (False, True) for s in grid)
+        sections = (True,) if ctx.quick else (False, True)
+        rows = tuple(_shifts(ctx, v, s, rotary) for rotary in sections for s in grid)
         enough = {} if ctx.quick else {
             SECTIONS[rotary]: {"frequency": _enough(ctx, v, rotary, "frequency", FREQUENCY_ENOUGH),
                                "comfort": _enough(ctx, v, rotary, "comfort", COMFORT_ENOUGH)}
