@@ -15,6 +15,7 @@ from typing import Literal
 
 from .beam import FreeFreeModes
 from .limits import check_vehicle
+from .timoshenko import TimoshenkoModes
 from .validate import non_negative, number, positive
 
 
@@ -230,8 +231,9 @@ class Bars:
 
     @property
     def J(self) -> float:
-        """Pitch inertia of one bar about its centre, m l²/12 [kg m²] (not in the paper)."""
-        return self.m * self.l**2 / 12.0
+        """Pitch inertia of one bar about its centre, m l²/12 + ρI l [kg m²] (not in the paper;
+        the sections' rotary inertia turns with the bar in rigid pitch, as for the body)."""
+        return self.m * self.l**2 / 12.0 + (self.rotary_inertia or 0.0) * self.l
 
     @property
     def shear_parameter(self) -> float:
@@ -325,7 +327,7 @@ class Vehicle:
                              "(mmc, kmc): use modal_values = 'integrated'")
         modes = self.body_modes(1)
         _table_agrees("body", (c.mmc, c.kmc), (modes.modal_mass(c.rho_c)[0], modes.modal_stiffness(c.EcIc)[0]),
-                      c.table_deliberate)
+                      c.table_deliberate, c.shear_stiffness is not None)
         if self.variant.has_bar_dofs:
             b = self.bars
             at = b.l if b.table_length is None else b.table_length
@@ -336,7 +338,7 @@ class Vehicle:
                 )
             modes = self.bar_modes(1)
             _table_agrees("bar", (b.mm, b.km), (modes.modal_mass(b.rho)[0], modes.modal_stiffness(b.EI)[0]),
-                          b.table_deliberate)
+                          b.table_deliberate, b.shear_stiffness is not None)
 
     # --- derived values -------------------------------------------------------------
     @property
@@ -386,11 +388,19 @@ class Vehicle:
         """Fastening longitudinal stiffness K·k [N/m] (inf for K = ∞)."""
         return self.fastening.K * self.bars.k
 
-    def body_modes(self, n: int) -> FreeFreeModes:
-        return FreeFreeModes(self.carriage.lc, n)
+    def body_modes(self, n: int) -> FreeFreeModes | TimoshenkoModes:
+        """The body's first n free–free bending modes: Timoshenko where it has shear_stiffness."""
+        c = self.carriage
+        if c.shear_stiffness is None:
+            return FreeFreeModes(c.lc, n)
+        return TimoshenkoModes(c.lc, n, c.shear_parameter, c.rotary_parameter)
 
-    def bar_modes(self, n: int) -> FreeFreeModes:
-        return FreeFreeModes(self.bars.l, n)
+    def bar_modes(self, n: int) -> FreeFreeModes | TimoshenkoModes:
+        """One bar's (and the pair's: s, r² are the same) first n free–free bending modes."""
+        b = self.bars
+        if b.shear_stiffness is None:
+            return FreeFreeModes(b.l, n)
+        return TimoshenkoModes(b.l, n, b.shear_parameter, b.rotary_parameter)
 
     @property
     def body_eta(self) -> float:
@@ -457,8 +467,9 @@ class Vehicle:
             raise ValueError("bar diameter: this vehicle has no bars")
         b = self.bars
         zeta = b.zeta if b.cm is None else None
-        if zeta is None:  # keep the bars' damping ratio on bending 1
-            m, k = FreeFreeModes(b.l, 1).modal_mass(b.rho)[0], FreeFreeModes(b.l, 1).modal_stiffness(b.EI)[0]
+        if zeta is None:  # keep the bars' damping ratio on bending 1 (of the bar's own beam)
+            modes = self.bar_modes(1)
+            m, k = modes.modal_mass(b.rho)[0], modes.modal_stiffness(b.EI)[0]
             zeta = 0.5 * self.bar_eta * math.sqrt(k / m)
         r = d / b.d  # a solid section: κGA ∝ d², ρI ∝ d⁴
         bars = replace(b, d=d, rho=b.rho * r**2, mm=None, km=None, cm=None, zeta=zeta, table_length=None,
@@ -496,13 +507,15 @@ def _eta(c_table, k_table, zeta, mass_stiffness) -> float:
     return 2.0 * zeta / math.sqrt(k[0] / m[0])
 
 
-def _table_agrees(part: str, table, beam, deliberate: bool) -> None:
+def _table_agrees(part: str, table, beam, deliberate: bool, shear: bool = False) -> None:
     if deliberate:
         return
+    why = (f" (the Timoshenko beam of the {part}'s shear_stiffness: a table of the Euler–Bernoulli beam does "
+           "not hold for it)") if shear else ""
     for name, t, b in zip(("modal mass", "modal stiffness"), table, beam):
         if abs(t / b - 1.0) > TABLE_TOLERANCE:
             raise ValueError(
-                f"the {part}'s tabulated {name} {t:.6g} differs from the beam's own {b:.6g} by "
+                f"the {part}'s tabulated {name} {t:.6g} differs from the beam's own {b:.6g}{why} by "
                 f"{100 * (t / b - 1):+.2f} % (> {100 * TABLE_TOLERANCE:g} %): use modal_values = 'integrated', "
                 "or declare the tabulated values deliberate"
             )

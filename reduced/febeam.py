@@ -1,10 +1,15 @@
-"""Hermite-cubic Euler–Bernoulli finite elements of a free uniform beam, used as a basis.
+"""Finite elements of a free uniform beam, used as a basis: Hermite-cubic Euler–Bernoulli
+elements, or the exact Timoshenko element (:mod:`carriage.timoshenko`) where the beam has a
+shear stiffness κGA.
 
 The converged, truncation-free reference of the reduced model: the beam is meshed with
 nodes at its attachment points, and ALL its finite-element modes are kept, written as rigid
 bounce 1, rigid pitch (x − l/2) and the elastic modes (each scaled to modal mass ρl). With
 the interface :class:`reduced.basis.Basis` it plugs into :func:`reduced.assemble`; it is
-the axially rigid limit of the full model. Lengths in m, ρ in kg/m, EI in N m².
+the axially rigid limit of the full model. Nodal DOFs (w, θ = w') or, with shear, (w, ψ) with
+ψ the section rotation: rigid bounce w = 1, ψ = 0, rigid pitch w = x − l/2, ψ = 1; the
+slope rows are ψ and the curvature rows ψ'. Lengths in m, ρ in kg/m, EI in N m², κGA in N,
+ρI in kg m.
 """
 
 from __future__ import annotations
@@ -12,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
+from carriage import timoshenko
 from carriage.validate import integer, non_negative, positive
 
 from .basis import MatrixBasis
@@ -77,19 +83,30 @@ def _hermite(xi: np.ndarray, h: np.ndarray, order: int) -> np.ndarray:
 class FEBasis(MatrixBasis):
     """All finite-element modes of a free uniform beam as a basis (rigid first).
 
-    rho [kg/m], EI [N m²]; pitch_inertia replaces ρl³/12 on the pitch coordinate (the
-    vehicle's Jc choice); eta [s] is the Kelvin–Voigt factor, damping = η × stiffness.
-    n_modes: elastic modes kept (None: all of them, no truncation).
+    rho [kg/m], EI [N m²]; shear_stiffness κGA [N] (None: Euler–Bernoulli) and
+    rotary_inertia ρI [kg m] (only with κGA) make it the Timoshenko beam; pitch_inertia
+    replaces ρl³/12 (+ ρI l) on the pitch coordinate (the vehicle's Jc choice); eta [s] is
+    the Kelvin–Voigt factor, damping = η × stiffness. n_modes: elastic modes kept (None: all
+    of them, no truncation).
     """
 
     def __init__(self, length, rho, EI, *, breakpoints=(), max_element=0.25, pitch_inertia=None,
-                 eta=0.0, n_modes=None, prefix=""):
+                 eta=0.0, n_modes=None, prefix="", shear_stiffness=None, rotary_inertia=None):
         positive("line density rho", rho, "kg/m")
         positive("bending stiffness EI", EI, "N m²")
         non_negative("damping factor eta", eta, "s")
+        self.shear_stiffness = None if shear_stiffness is None else positive("shear stiffness κGA", shear_stiffness, "N")
+        if rotary_inertia is not None and shear_stiffness is None:
+            raise ValueError(f"rotary inertia ρI = {rotary_inertia!r} kg m needs the shear stiffness κGA as well")
+        self.rotary_inertia = 0.0 if rotary_inertia is None else positive("rotary inertia ρI", rotary_inertia, "kg m")
         self.nodes = mesh(length, breakpoints, max_element)
         self._length, self.rho, self.EI, self.eta, self.prefix = float(length), float(rho), float(EI), float(eta), prefix
-        M, K = assemble(self.nodes, rho, EI)
+        if self.shear_stiffness is None:
+            M, K = assemble(self.nodes, rho, EI)
+        else:
+            M, K = (a.toarray() for a in timoshenko.assemble(self.nodes, rho, EI, self.shear_stiffness,
+                                                               self.rotary_inertia))
+        self._phi = timoshenko.element_phi(np.diff(self.nodes), EI, self.shear_stiffness)
         w2, vec = sla.eigh(K, M)
         elastic = vec[:, 2:]
         if n_modes is not None:
@@ -136,11 +153,16 @@ class FEBasis(MatrixBasis):
         x = np.atleast_1d(np.asarray(x, dtype=float))
         if np.any(x < -1e-9 * self._length) or np.any(x > self._length * (1 + 1e-9)):
             raise ValueError(f"positions x must lie on the beam, [0, {self._length}] m")
+        if self.shear_stiffness is not None:  # rows: w, the section rotation ψ, ψ'
+            return self._eval_timoshenko(x, order)
         e = np.clip(np.searchsorted(self.nodes, x, side="right") - 1, 0, self.nodes.size - 2)
         h = self.nodes[e + 1] - self.nodes[e]
         N = _hermite((x - self.nodes[e]) / h, h, order)  # (m, 4)
         idx = 2 * e[:, None] + np.arange(4)[None, :]
         return np.einsum("mj,mjk->mk", N, self.vectors[idx])
+
+    def _eval_timoshenko(self, x, order: int) -> np.ndarray:
+        return timoshenko.interpolate(self.nodes, self.vectors, x, ("w", "psi", "dpsi")[order], self._phi)
 
 
 def body_fe(vehicle, max_element: float = 0.25, n_modes=None) -> FEBasis:
@@ -150,11 +172,17 @@ def body_fe(vehicle, max_element: float = 0.25, n_modes=None) -> FEBasis:
     if vehicle.variant.value != "none":
         points += [vehicle.bars.l1, vehicle.bars.l2]
     return FEBasis(c.lc, c.rho_c, c.EcIc, breakpoints=points, max_element=max_element,
-                   pitch_inertia=vehicle.Jc, eta=vehicle.body_eta, n_modes=n_modes, prefix="c")
+                   pitch_inertia=vehicle.Jc, eta=vehicle.body_eta, n_modes=n_modes, prefix="c",
+                   shear_stiffness=c.shear_stiffness, rotary_inertia=c.rotary_inertia)
+
+
+def _pair(value):
+    return None if value is None else 2 * value
 
 
 def bar_fe(vehicle, max_element: float = 0.25, n_modes=None) -> FEBasis:
-    """FE basis of the bar pair (twice one bar's mass and bending stiffness)."""
+    """FE basis of the bar pair (twice one bar's mass, bending and shear stiffness, rotary inertia)."""
     b = vehicle.bars
     return FEBasis(b.l, 2 * b.rho, 2 * b.EI, breakpoints=[0.5 * b.l], max_element=max_element,
-                   pitch_inertia=2 * b.J, eta=vehicle.bar_eta, n_modes=n_modes, prefix="")
+                   pitch_inertia=2 * b.J, eta=vehicle.bar_eta, n_modes=n_modes, prefix="",
+                   shear_stiffness=_pair(b.shear_stiffness), rotary_inertia=_pair(b.rotary_inertia))
