@@ -115,6 +115,26 @@ def stiffness_gram(nodes, vectors, EI: float, kGA: float | None = None) -> np.nd
     return EI * ((D / h).T @ D + (12.0 * c * delta / h).T @ delta)
 
 
+def rigid_vectors(nodes) -> np.ndarray:
+    """Nodal (w, ψ) of rigid bounce (1, 0) and pitch (x − l/2, 1) on ``nodes`` [m], (2 len(nodes), 2)."""
+    nodes = np.asarray(nodes, dtype=float)
+    R = np.zeros((2 * nodes.size, 2))
+    R[0::2, 0], R[0::2, 1], R[1::2, 1] = 1.0, nodes - 0.5 * (nodes[0] + nodes[-1]), 1.0
+    return R
+
+
+def refine_modes(nodes, vectors, M, EI: float, kGA: float | None):
+    """Elastic mode vectors (2 len(nodes), k) of the free beam made exactly M-orthogonal to the
+    rigid modes, then Rayleigh–Ritz within their span with :func:`stiffness_gram`: (λ = ω² [1/s²]
+    ascending, M-orthonormal vectors). Recovers the low eigenvalues that K's 1/h³ entries limit to
+    ~ε (L/h)⁴ relative in a direct solve."""
+    R = rigid_vectors(nodes)
+    MR = M @ R
+    V = vectors - R @ np.linalg.solve(R.T @ MR, MR.T @ vectors)
+    lam, U = sla.eigh(stiffness_gram(nodes, V, EI, kGA), V.T @ (M @ V))
+    return lam, V @ U
+
+
 def interpolate(nodes, vectors, x, field: str, phi) -> np.ndarray:
     """``field`` of nodal ``vectors`` (2 len(nodes), k) at x [m] (on [nodes[0], nodes[-1]]),
     (len(x), k); phi: φ of each element."""
@@ -152,13 +172,7 @@ def _unit_modes(n: int, s: float, r2: float, elements: int):
     lam, vec = spla.eigsh(K, k=n + 2, M=M, sigma=-1.0, which="LM", v0=v0)
     order = np.argsort(lam)
     lam, vec = lam[order][2:], vec[:, order][:, 2:]
-    rigid = np.zeros((2 * nodes.size, 2))
-    rigid[0::2, 0], rigid[0::2, 1], rigid[1::2, 1] = 1.0, nodes - 0.5, 1.0
-    MR = M @ rigid
-    vec = vec - rigid @ np.linalg.solve(rigid.T @ MR, MR.T @ vec)  # exactly orthogonal to the rigid modes
-    # Rayleigh–Ritz on the computed vectors with the cancellation-free energy: λ to ~1e-12
-    lam, U = sla.eigh(stiffness_gram(nodes, vec, 1.0, kGA), vec.T @ (M @ vec))
-    vec = vec @ U
+    lam, vec = refine_modes(nodes, vec, M, 1.0, kGA)
     target = FreeFreeModes(1.0, n).modal_mass(1.0)  # ∫Y² of the Euler–Bernoulli modes
     ww = np.einsum("ik,ik->k", vec, Mw @ vec)
     vec = vec * (np.sqrt(target / ww) * np.sign(FreeFreeModes(1.0, n).shape(0.0)[0] * vec[0]))

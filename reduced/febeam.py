@@ -80,6 +80,16 @@ def _hermite(xi: np.ndarray, h: np.ndarray, order: int) -> np.ndarray:
     return np.column_stack(N)
 
 
+def _timoshenko_modes(M, K, sigma: float):
+    """(λ [1/s²], vectors) of the elastic modes of a Timoshenko mesh, ascending, from the pencil
+    (M, K + σM): μ = 1/(λ + σ), the low modes with the largest μ, accurate to round-off relative to
+    λ + σ. (K, M) directly fails on fine meshes without ρI: there the mass of the shear motion
+    ψ = const, w = 0 is ~1/φ² of the rest, and M cannot be factored accurately.)"""
+    mu, vec = sla.eigh(M, K + sigma * M)
+    order = np.argsort(-mu)[2:]  # the two rigid modes (μ = 1/σ) dropped
+    return 1.0 / mu[order] - sigma, vec[:, order]
+
+
 class FEBasis(MatrixBasis):
     """All finite-element modes of a free uniform beam as a basis (rigid first).
 
@@ -107,11 +117,14 @@ class FEBasis(MatrixBasis):
             M, K = (a.toarray() for a in timoshenko.assemble(self.nodes, rho, EI, self.shear_stiffness,
                                                                self.rotary_inertia))
         self._phi = timoshenko.element_phi(np.diff(self.nodes), EI, self.shear_stiffness)
-        w2, vec = sla.eigh(K, M)
-        elastic = vec[:, 2:]
+        if self.shear_stiffness is None:
+            w2, vec = sla.eigh(K, M)
+            w2, elastic = w2[2:], vec[:, 2:]
+        else:  # σ: the first free–free eigenvalue of the Euler–Bernoulli beam, (4.73)⁴ EI/(ρ l⁴)
+            w2, elastic = _timoshenko_modes(M, K, 500.0 * EI / (rho * float(length) ** 4))
         if n_modes is not None:
-            elastic = elastic[:, : integer(f"{'body' if prefix == 'c' else 'bar'} FE modes", n_modes, 1,
-                                             elastic.shape[1])]
+            k = integer(f"{'body' if prefix == 'c' else 'bar'} FE modes", n_modes, 1, elastic.shape[1])
+            w2, elastic = w2[:k], elastic[:, :k]
         x = self.nodes
         rigid = np.zeros((2 * x.size, 2))
         rigid[0::2, 0] = 1.0
@@ -121,9 +134,11 @@ class FEBasis(MatrixBasis):
         elastic = elastic * np.sqrt(total / np.einsum("ik,ij,jk->k", elastic, M, elastic))
         self.vectors = np.hstack([rigid, elastic])  # nodal values of each coordinate
         mass = self.vectors.T @ M @ self.vectors
-        stiff = self.vectors.T @ K @ self.vectors
         self._M = np.diag(np.diag(mass))
-        self._K = np.diag(np.concatenate([[0.0, 0.0], np.diag(stiff)[2:]]))
+        if self.shear_stiffness is None:
+            self._K = np.diag(np.concatenate([[0.0, 0.0], np.diag(self.vectors.T @ K @ self.vectors)[2:]]))
+        else:  # the Rayleigh quotients are the eigenvalues: λ × modal mass, without K's round-off
+            self._K = np.diag(np.concatenate([[0.0, 0.0], w2 * np.diag(mass)[2:]]))
         if pitch_inertia is not None:
             self._M[1, 1] = float(pitch_inertia)
         self.fe_matrices = (M, K)

@@ -227,3 +227,24 @@ def test_fe_basis_with_shear():
     assert np.allclose(M, np.diag(np.diag(M)))
     # slope rows are the nodal section rotations ψ (not w', which differs by the shear strain)
     assert np.allclose(b.slope(b.nodes[1:-1]), b.vectors[3:-2:2], rtol=1e-12, atol=1e-12)
+
+
+def _vehicle_frequencies(v, body, below_hz=15.0):
+    import scipy.linalg as sla
+
+    import reduced
+    m = reduced.assemble(v, body, None)
+    f = np.sqrt(np.clip(sla.eigh(m.K, m.M, eigvals_only=True), 0, None)) / (2 * np.pi)
+    return f[f < below_hz]
+
+
+def test_modal_basis_converges_to_the_fe_basis():
+    # the paper's carriage, like for like, s = 5e-3 and ρI = ρ 1.2²: the vehicle's modes below
+    # 15 Hz (rigid body on its suspensions, bogies, bending 1) of the modal basis with N modes
+    # approach the fe basis (0.25 m) as ~1/N — the point loads' shear deflection, which the
+    # free–free modes hold slowly (measured max 7.8e-4, 2.5e-4, 7.5e-5 at N = 2, 8, 32)
+    from reduced import modal
+    v = _vehicle(5e-3, R2)
+    ref = _vehicle_frequencies(v, febeam.body_fe(v, 0.25))
+    err = [np.abs(_vehicle_frequencies(v, modal.body_basis(v, n)) / ref - 1).max() for n in (2, 8, 32)]
+    assert err[0] > err[1] > err[2] and err[1] / err[2] > 2.5 and err[2] < 1e-4
