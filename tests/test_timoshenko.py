@@ -12,6 +12,7 @@ from carriage import timoshenko as T
 from carriage.beam import FreeFreeModes
 from carriage.parameters import Carriage, Vehicle
 from reduced import febeam
+from timoshenko_closed_form import free_free_frequencies_hz
 
 L, RHO, EI = 26.4, 34000 / 26.4, 3.158e9
 R2 = (1.2 / 26.4) ** 2  # the paper's body with a radius of gyration 1.2 m
@@ -248,3 +249,33 @@ def test_modal_basis_converges_to_the_fe_basis():
     ref = _vehicle_frequencies(v, febeam.body_fe(v, 0.25))
     err = [np.abs(_vehicle_frequencies(v, modal.body_basis(v, n)) / ref - 1).max() for n in (2, 8, 32)]
     assert err[0] > err[1] > err[2] and err[1] / err[2] > 2.5 and err[2] < 1e-4
+
+
+# --- against the closed-form frequency equation -----------------------------------------------
+CASES = [(s, r2) for s in (1e-3, 5e-3, 1e-2) for r2 in (0.0, R2)]
+
+
+@pytest.mark.parametrize("s,r2", CASES)
+def test_first_three_frequencies_against_the_closed_form(s, r2):
+    # measured (relative, bending 1–3): the modes (512 elements) at most 1.2e-5 (s = 1e-2,
+    # bending 3); the fe basis at 0.25 m at most 2.7e-4 (its h² error, same case)
+    ref = np.array(free_free_frequencies_hz(L, RHO, EI, _kga(s), r2 * RHO * L**2, 3))
+    tm = T.TimoshenkoModes(L, 3, s, r2).frequencies(RHO, EI) / (2 * np.pi)
+    assert np.allclose(tm, ref, rtol=3e-5, atol=0)
+    fe = febeam.FEBasis(L, RHO, EI, shear_stiffness=_kga(s), rotary_inertia=(r2 * RHO * L**2) or None,
+                        max_element=0.25).frequencies_hz()[:3]
+    assert np.allclose(fe, ref, rtol=5e-4, atol=0)
+
+
+@pytest.mark.parametrize("s,order", [(5e-3, 2.0), (1e-7, 4.0)])
+def test_fe_convergence_order(s, order):
+    # the element's frequencies converge as h² once its elements are shorter than the shear
+    # length (φ = 12 s (L/h)² ≫ 1: 3.8…250 here), as h⁴ in the Euler–Bernoulli regime (φ ≪ 1);
+    # fitted on h = L/8 … L/64 against the closed form: measured 2.00, 1.99, 1.98 and 3.97,
+    # 3.94, 3.92 for bending 1–3
+    ref = np.array(free_free_frequencies_hz(L, RHO, EI, _kga(s), 0.0, 3))
+    hs = L / np.array([8, 16, 32, 64])
+    err = np.array([np.abs(febeam.FEBasis(L, RHO, EI, shear_stiffness=_kga(s), max_element=h).frequencies_hz()[:3]
+                           / ref - 1) for h in hs])
+    fitted = [np.polyfit(np.log(hs), np.log(err[:, i]), 1)[0] for i in range(3)]
+    assert np.allclose(fitted, order, atol=0.1)
