@@ -32,6 +32,7 @@ from carriage.validate import integer, positive
 
 from .assembly import assemble
 from .basis import MatrixBasis
+from .feshapes import FEShapes
 
 LOAD_KINDS = ("force", "moment")
 DEFAULT_BAND_HZ = 30.0  # the selection's band: modes below it must be right (docs/model.md §7.5)
@@ -126,6 +127,13 @@ class RawShapes:
         """(width, k) selection of the raw columns of one family."""
         return np.eye(self.width)[:, self.slices[name]]
 
+    def matrices(self, rho: float, EI: float):
+        """(M, K) of the raw columns, ∫ρ ΦᵀΦ dx and ∫EI Φ''ᵀΦ'' dx, by Gauss–Legendre quadrature
+        split at the loads' kinks."""
+        xq, wq = _quadrature(self.length, [a for _, a in self.loads])
+        F0, F2 = self(xq, 0), self(xq, 2)
+        return rho * (F0.T * wq) @ F0, EI * (F2.T * wq) @ F2
+
     def __call__(self, x, order: int) -> np.ndarray:
         L = self.length
         x = np.atleast_1d(np.asarray(x, dtype=float))
@@ -195,10 +203,7 @@ class EnrichedBasis(MatrixBasis):
         positive("bending stiffness EI", EI, "N m²")
         self.raw, self.rho, self.EI, self.eta, self.prefix = raw, float(rho), float(EI), float(eta), prefix
         L = raw.length
-        xq, wq = _quadrature(L, [a for _, a in raw.loads])
-        F0, F2 = raw(xq, 0), raw(xq, 2)
-        Mraw = rho * (F0.T * wq) @ F0
-        Kraw = EI * (F2.T * wq) @ F2
+        Mraw, Kraw = raw.matrices(rho, EI)
         cols, kinds = [np.eye(raw.width)[:, :2]], ["bounce", "pitch"]
         for name, T in groups:
             prev = np.hstack(cols)
@@ -270,7 +275,11 @@ def body_candidates(vehicle, modes: int = 2) -> EnrichedBasis:
     of every load of :func:`body_loads` (the pool the corrections are chosen from)."""
     modes = integer("body free-free modes", modes, 1)
     c = vehicle.carriage
-    raw = RawShapes(c.lc, free_modes=modes, loads=body_loads(vehicle))
+    if c.shear_stiffness is None:
+        raw = RawShapes(c.lc, free_modes=modes, loads=body_loads(vehicle))
+    else:  # the Timoshenko body: its modes and static shapes (with shear deflection) on a fine mesh
+        raw = FEShapes(c.lc, c.rho_c, c.EcIc, c.shear_stiffness, c.rotary_inertia, free_modes=modes,
+                       loads=body_loads(vehicle))
     return _body(vehicle, raw, raw.columns("loads"))
 
 
@@ -279,7 +288,7 @@ def _body(vehicle, raw, corrections) -> EnrichedBasis:
     scale = None
     if vehicle.modal_values == "table":  # the tables' first mode, as in the modal basis
         m, k, _ = vehicle.body_modal(1)
-        ff = FreeFreeModes(c.lc, 1)
+        ff = vehicle.body_modes(1)
         scale = {2: (m[0] / ff.modal_mass(c.rho_c)[0], k[0] / ff.modal_stiffness(c.EcIc)[0])}
     groups = [("bending", raw.columns("free")), ("correction", corrections)]
     return EnrichedBasis(raw, c.rho_c, c.EcIc, groups, pitch_inertia=vehicle.Jc,
@@ -293,7 +302,11 @@ def bar_craig_bampton(vehicle, clamped: int = 2) -> EnrichedBasis:
     integrated (the tables hold free-free values)."""
     clamped = integer("bar clamped modes", clamped, 0)
     b = vehicle.bars
-    raw = RawShapes(b.l, clamped=clamped, cubic=True)
+    if b.shear_stiffness is None:
+        raw = RawShapes(b.l, clamped=clamped, cubic=True)
+    else:  # Timoshenko bars: clamped modes and the four end shapes (two beyond the rigid ones) on a mesh
+        raw = FEShapes(b.l, 2 * b.rho, 2 * b.EI, 2 * b.shear_stiffness, 2 * (b.rotary_inertia or 0.0),
+                       clamped=clamped, interface=True)
     groups = [("clamped", raw.columns("clamped")), ("correction", raw.columns("cubic"))]
     return EnrichedBasis(raw, 2 * b.rho, 2 * b.EI, groups, pitch_inertia=2 * b.J, eta=vehicle.bar_eta)
 

@@ -279,3 +279,58 @@ def test_fe_convergence_order(s, order):
                            / ref - 1) for h in hs])
     fitted = [np.polyfit(np.log(hs), np.log(err[:, i]), 1)[0] for i in range(3)]
     assert np.allclose(fitted, order, atol=0.1)
+
+
+# --- the enriched bases ------------------------------------------------------------------------
+def _frequencies(v, bases, below_hz=30.0):
+    import scipy.linalg as sla
+
+    import reduced
+    m = reduced.assemble(v, *bases)
+    f = np.sqrt(np.clip(sla.eigh(m.K, m.M, eigvals_only=True), 0, None)) / (2 * np.pi)
+    return f[f < below_hz]
+
+
+def test_enriched_basis_with_a_shearing_body():
+    # the paper's carriage without bars, s = 5e-3, ρI = ρ 1.2², vehicle modes below 30 Hz:
+    # the default enriched basis (2 modes, 1 correction: 9 DOF) within 1e-3 of the fe basis
+    # at 0.25 m (measured 5.7e-4, the Euler–Bernoulli body's is 2.1e-4); with 3 modes and every
+    # correction it spans the fe basis at 0.125 m on the same nodes: measured 1.2e-8 from it
+    from reduced import enriched
+    from reduced.bases import make_bases
+    v = _vehicle(5e-3, R2)
+    body, bars = make_bases(v, "enriched")
+    assert bars is None and body.size == 5 and body.kinds[2:4] == ("bending 1", "bending 2")
+    x = np.array([0.0, 3.7, 13.2, L])
+    assert np.allclose(body.shape(x)[:, :2], np.column_stack([np.ones(4), x - L / 2]))
+    assert np.allclose(body.slope(x)[:, :2], [[0, 1]] * 4)
+    ref = _frequencies(v, make_bases(v, "fe", max_element=0.25))
+    assert np.abs(_frequencies(v, (body, None)) / ref - 1).max() < 1e-3
+    ref = _frequencies(v, make_bases(v, "fe", max_element=0.125))
+    full = make_bases(v, "enriched", body_modes=3, corrections=len(enriched.body_loads(v)))
+    assert np.abs(_frequencies(v, full) / ref - 1).max() < 1e-7
+
+
+def test_enriched_bases_with_shearing_bars():
+    # new ABB model, body and bars shear (one bar: κGA 1.65e8 N, ρI = ρ (d/4)²): Craig–Bampton
+    # bars from clamped Timoshenko modes and the end shapes; default sizes (16 DOF) within 1e-3
+    # of the fe basis at 0.25 m (measured 5.7e-4); with 4 body modes, every correction and 4
+    # clamped modes within 1e-4 of the fe basis at 0.125 m (measured 2.4e-5: the bars' meshes differ)
+    from carriage.parameters import Bars
+    from reduced import enriched
+    from reduced.bases import make_bases
+    b = Bars()
+    b = replace(b, shear_stiffness=1.65e8, rotary_inertia=b.rho * (b.d / 4) ** 2)
+    v = Vehicle(variant="abb", carriage=_carriage(5e-3, R2), bars=b, modal_values="integrated", jc="uniform")
+    body, bars = make_bases(v, "enriched")
+    assert body.size + bars.size == 12 and bars.kinds == ("bounce", "pitch", "clamped 1", "clamped 2",
+                                                            "correction 1", "correction 2")
+    assert bars.mass_matrix()[1, 1] == pytest.approx(2 * b.J)
+    ends = [0.0, b.l]
+    for order in (0, 1):  # the raw clamped modes hold the ends: w = ψ = 0
+        assert np.abs(bars.raw(ends, order) @ bars.raw.columns("clamped")).max() < 1e-12
+    ref = _frequencies(v, make_bases(v, "fe", max_element=0.25))
+    assert np.abs(_frequencies(v, (body, bars)) / ref - 1).max() < 1e-3
+    ref = _frequencies(v, make_bases(v, "fe", max_element=0.125))
+    full = make_bases(v, "enriched", body_modes=4, bar_modes=4, corrections=len(enriched.body_loads(v)))
+    assert np.abs(_frequencies(v, full) / ref - 1).max() < 1e-4
