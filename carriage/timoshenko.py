@@ -150,8 +150,9 @@ def interpolate(nodes, vectors, x, field: str, phi) -> np.ndarray:
 ELEMENTS_PER_MODE = 32
 """Uniform mesh of the modes: 32 elements per mode, at least 512. Once the elements are shorter
 than the shear length √(EI/κGA) (φ ≫ 1) the element's frequencies converge as h² (h⁴ for
-φ → 0): with shear the n-th frequency is within ~3e-4, the first three within ~1e-5
-(s ≤ 1e-2), without shear the n-th within ~1e-7 (docs/model.md, tests/test_timoshenko.py)."""
+φ → 0). Measured (against a mesh twice as fine, s ≤ 1e-2, with and without ρI): the n-th
+frequency within 4e-4, the first three within 1.2e-5; without shear the n-th within 6e-8
+(docs/model.md §2.11, tests/test_timoshenko.py)."""
 
 
 def mesh_elements(n: int) -> int:
