@@ -1,5 +1,8 @@
 """The paper's modal basis of a uniform beam: rigid bounce 1, rigid pitch (x − l/2) and the
-first free-free bending modes Y_n(x) (docs/model.md §2), with the vehicle's modal values."""
+first free-free bending modes Y_n(x) (docs/model.md §2), with the vehicle's modal values. A beam
+with shear takes the Timoshenko modes (docs/model.md §2.11): slope rows are then the section
+rotation ψ, curvature rows ψ'; the rigid modes (w, ψ) = (1, 0) and (x − l/2, 1) are orthogonal to
+them in ∫ρ w w + ρI ψ ψ, so the mass matrix stays diagonal."""
 
 from __future__ import annotations
 
@@ -8,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from carriage.beam import FreeFreeModes
+from carriage.timoshenko import TimoshenkoModes
 
 
 @dataclass(frozen=True, eq=False)
@@ -19,7 +23,7 @@ class ModalBasis:
     prefix: name of the coordinates ("c" for the body, "" for the bars).
     """
 
-    modes: FreeFreeModes
+    modes: FreeFreeModes | TimoshenkoModes
     mass: float
     pitch_inertia: float
     modal_mass: np.ndarray
