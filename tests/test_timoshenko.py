@@ -334,3 +334,11 @@ def test_enriched_bases_with_shearing_bars():
     ref = _frequencies(v, make_bases(v, "fe", max_element=0.125))
     full = make_bases(v, "enriched", body_modes=4, bar_modes=4, corrections=len(enriched.body_loads(v)))
     assert np.abs(_frequencies(v, full) / ref - 1).max() < 1e-4
+
+
+def test_damping_ratio_holds_on_the_timoshenko_bending_1():
+    # ζ given (no tabulated cmc): η = 2ζ/p1 with p1 the shearing body's own first frequency
+    c = replace(_carriage(5e-3, R2), cmc=None, zeta=0.02, mmc=None, kmc=None)
+    v = Vehicle(variant="none", carriage=c, bars=None, modal_values="integrated", jc="uniform")
+    p1 = T.TimoshenkoModes(L, 1, 5e-3, R2).frequencies(RHO, EI)[0]
+    assert v.body_eta == pytest.approx(2 * 0.02 / p1, rel=1e-12)
