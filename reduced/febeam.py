@@ -90,6 +90,22 @@ def _timoshenko_modes(M, K, sigma: float):
     return 1.0 / mu[order] - sigma, vec[:, order]
 
 
+MAX_SPREAD = 1e12
+"""Largest ω²_max/ω²_1 of a Timoshenko mesh's modes kept in the fe basis: beyond it the vehicle's
+eigen-solution loses its low modes to round-off (measured on the paper's carriage without ρI,
+s = 1e-3…1e-2: ≤ 7e-6 at spreads up to 1e12, 1.6e-5 at 3.4e12, 2 % at 1.7e15)."""
+
+
+def _check_spread(w2, max_element) -> None:
+    spread = float(w2[-1] / w2[0])
+    if spread > MAX_SPREAD:
+        raise ValueError(
+            f"max_element = {max_element!r} m is too fine for this Timoshenko beam without rotary inertia: its "
+            f"mesh's highest mode is {spread:.2g} × its bending 1 in ω² (the shear motion of nearly massless "
+            f"sections), beyond the {MAX_SPREAD:g} that the vehicle's eigen-solution resolves; use a larger "
+            "max_element, or give the sections' rotary_inertia")
+
+
 class FEBasis(MatrixBasis):
     """All finite-element modes of a free uniform beam as a basis (rigid first).
 
@@ -122,6 +138,7 @@ class FEBasis(MatrixBasis):
             w2, elastic = w2[2:], vec[:, 2:]
         else:  # σ: the first free–free eigenvalue of the Euler–Bernoulli beam, (4.73)⁴ EI/(ρ l⁴)
             w2, elastic = _timoshenko_modes(M, K, 500.0 * EI / (rho * float(length) ** 4))
+            _check_spread(w2, max_element)
         if n_modes is not None:
             k = integer(f"{'body' if prefix == 'c' else 'bar'} FE modes", n_modes, 1, elastic.shape[1])
             w2, elastic = w2[:k], elastic[:, :k]

@@ -342,3 +342,13 @@ def test_damping_ratio_holds_on_the_timoshenko_bending_1():
     v = Vehicle(variant="none", carriage=c, bars=None, modal_values="integrated", jc="uniform")
     p1 = T.TimoshenkoModes(L, 1, 5e-3, R2).frequencies(RHO, EI)[0]
     assert v.body_eta == pytest.approx(2 * 0.02 / p1, rel=1e-12)
+
+
+def test_fe_basis_refuses_a_mesh_too_fine_without_rotary_inertia():
+    # without ρI the short elements' shear motion is nearly massless: at 0.125 m (s = 5e-3) the
+    # mesh spans 2.9e13 in ω², and the vehicle's low modes move by 6e-5 from round-off (2 % at
+    # 0.0625 m); refused, naming max_element. With ρI the same mesh spans 6e5 and is accepted.
+    v = _vehicle(5e-3)
+    with pytest.raises(ValueError, match=r"max_element = 0.125 m is too fine .* 2.9e\+13 × its bending 1"):
+        febeam.body_fe(v, 0.125)
+    assert febeam.body_fe(v, 0.25).size > 100 and febeam.body_fe(_vehicle(5e-3, R2), 0.125).size > 200
