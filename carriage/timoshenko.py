@@ -176,7 +176,8 @@ def _unit_modes(n: int, s: float, r2: float, elements: int):
     lam, vec = refine_modes(nodes, vec, M, 1.0, kGA)
     target = FreeFreeModes(1.0, n).modal_mass(1.0)  # ∫Y² of the Euler–Bernoulli modes
     ww = np.einsum("ik,ik->k", vec, Mw @ vec)
-    vec = vec * (np.sqrt(target / ww) * np.sign(FreeFreeModes(1.0, n).shape(0.0)[0] * vec[0]))
+    sign = np.sign(FreeFreeModes(1.0, n).shape(0.0)[0] * vec[0])
+    vec = vec * (np.sqrt(target / ww) * np.where(sign == 0.0, 1.0, sign))
     pp = np.einsum("ik,ik->k", vec, Mp @ vec)
     phi = element_phi(np.diff(nodes), 1.0, kGA)
     out = (nodes, vec, lam, target * np.ones(n), pp, phi)
