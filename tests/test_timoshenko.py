@@ -352,3 +352,23 @@ def test_fe_basis_refuses_a_mesh_too_fine_without_rotary_inertia():
     with pytest.raises(ValueError, match=r"max_element = 0.125 m is too fine .* 2.9e\+13 × its bending 1"):
         febeam.body_fe(v, 0.125)
     assert febeam.body_fe(v, 0.25).size > 100 and febeam.body_fe(_vehicle(5e-3, R2), 0.125).size > 200
+
+
+@pytest.mark.parametrize("a", [15.84, 3.7])
+def test_static_force_shape_holds_the_shear_deflection(a):
+    # inertia-relief static deflection of the free Timoshenko beam (ρI = 0: the same relief and
+    # bending moment as the Euler–Bernoulli beam): ψ = w_EB', w = w_EB − (EI/κGA) w_EB'' (γ =
+    # Q/κGA, Q = −EI ψ''), up to rigid modes — typed from the beam equations, with the
+    # closed-form EB shape. Measured 1e-5 (w), 3e-6 (ψ); without the shear term 4–5 %.
+    from reduced.enriched import static_shape
+    from reduced.feshapes import FEShapes
+    kga = _kga(5e-3)
+    raw = FEShapes(L, RHO, EI, kga, 0.0, loads=[("force", a)])
+    x = np.linspace(0, L, 301)
+    col = raw.columns("loads")[:, 0]
+    w, psi = raw(x, 0) @ col, raw(x, 1) @ col
+    A = np.column_stack([static_shape(L, "force", a, x, 0) / EI - static_shape(L, "force", a, x, 2) / kga,
+                         np.ones_like(x), x - L / 2])
+    c = np.linalg.lstsq(A, w, rcond=None)[0]
+    assert np.abs(A @ c - w).max() < 3e-5 * np.abs(w).max()
+    assert np.abs(c[0] * static_shape(L, "force", a, x, 1) / EI + c[2] - psi).max() < 1e-5 * np.abs(psi).max()
