@@ -150,7 +150,7 @@ class Carriage:
     @property
     def Jc_uniform(self) -> float:
         """Pitch inertia of the uniform beam, mc lc²/12 + ρI lc [kg m²] (the sections' rotary
-        inertia turns with the body in rigid pitch; docs/model.md §1.10)."""
+        inertia turns with the body in rigid pitch; docs/model.md §2.11)."""
         return self.mc * self.lc**2 / 12.0 + (self.rotary_inertia or 0.0) * self.lc
 
     @property
