@@ -29,3 +29,42 @@ def test_a_model_with_and_without_eb_is_two_models():
 def test_eb_of_a_vehicle_without_shear_is_the_vehicle():
     v = paper_vehicle()
     assert FULL.euler_bernoulli().vehicle(v) == FULL.vehicle(v)
+
+
+def _shear_vehicle(s=5e-3, rotary=True):
+    from dataclasses import replace
+    v = paper_vehicle("none").like_for_like()
+    c = v.carriage
+    return replace(v, carriage=replace(c, shear_stiffness=c.EcIc / (s * c.lc**2),
+                                       rotary_inertia=c.rho_c * 1.2**2 if rotary else None))
+
+
+def test_the_check_command_shift_is_the_closed_form():
+    """vehicle check's 'shift from Euler–Bernoulli' of bending 1–3 against the frequency equation
+    (tests/timoshenko_closed_form.py) and the Euler–Bernoulli roots: 0.05 % of each shift's
+    frequency (the closed form and the modes agree far better; the issue's target)."""
+    from timoshenko_closed_form import free_free_frequencies_hz
+    from validation.vehicle import _beam
+    v = _shear_vehicle()
+    c = v.carriage
+    got = _beam(v)
+    want = free_free_frequencies_hz(c.lc, c.rho_c, c.EcIc, c.shear_stiffness, c.rotary_inertia, 3)
+    eb = got["euler_bernoulli_hz"]
+    assert [e * (1 + x) for e, x in zip(eb, got["shift_rel"])] == pytest.approx(want, rel=5e-4)
+
+
+def test_the_attribution_step_is_the_beam_theory_difference():
+    """The 'Euler–Bernoulli → Timoshenko' step is f(modal-1) − f(modal-1-eb) of the full model's
+    body bending partner, computed here from the two models directly."""
+    from validation.registry import ModelCache, build
+    from validation.studies.attribution import SHEAR, attribute
+    from carriage.modes import undamped_modes
+    v = _shear_vehicle()
+    a = attribute(v, min_mac=0.8, models=ModelCache(), labels=("carriage body bending 1",))
+    row = a.row("carriage body bending 1")
+    f = {}
+    for spec in (modal(1), modal(1).euler_bernoulli()):
+        md = undamped_modes(build(spec, v))
+        f[spec.name] = md.frequency_hz[md.labels.index("carriage body bending 1")]
+    assert row.parts[SHEAR] == pytest.approx(f["modal-1"] - f["modal-1-eb"], rel=1e-9)
+    assert row.parts[SHEAR] < 0

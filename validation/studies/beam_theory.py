@@ -63,7 +63,7 @@ class BeamRow:
 class BeamVehicle:
     vehicle: str
     rows: tuple[BeamRow, ...]
-    enough: dict  # {section: {"frequency": s or None, "comfort": s or None}}: EB within the limits below these s
+    enough: dict  # {section: {"frequency": …, "comfort": …}} of :func:`_enough`
 
 
 @dataclass(frozen=True)
@@ -99,19 +99,24 @@ def _shifts(ctx: Context, v, s: float, rotary: bool) -> BeamRow:
                    tuple(float(x) for x in comp.comfort_error[:, 0]))
 
 
-def _enough(ctx: Context, v, rotary: bool, quantity: str, limit: float, lo: float = 1e-5, hi: float = 5e-2):
-    """The s at which |shift| of body bending 1 (``quantity`` "frequency") or of the comfort index
-    at the highest headline speed ("comfort") reaches ``limit`` (None: not within [lo, hi])."""
-    def excess(log_s):
-        row = _shifts(ctx, v, math.exp(log_s), rotary)
-        x = row.modes.get(BENDING, math.nan) if quantity == "frequency" else row.comfort[-1]
-        return abs(x) - limit
+S_RANGE = (1e-5, 5e-2)  # where the s of "Euler–Bernoulli is enough" is looked for
 
-    a, b = math.log(lo), math.log(hi)
-    fa, fb = excess(a), excess(b)
-    if not (np.isfinite(fa) and np.isfinite(fb)) or fa > 0 or fb < 0:
-        return None
-    return float(math.exp(brentq(excess, a, b, xtol=1e-2)))
+
+def _enough(ctx: Context, v, rotary: bool, quantity: str, limit: float) -> dict:
+    """Where |shift| of body bending 1 (``quantity`` "frequency") or of the comfort index at the
+    highest headline speed ("comfort") reaches ``limit`` over s in :data:`S_RANGE`: {"s": the s
+    (None if not reached inside the range), "at_low", "at_high": the shifts at the range's ends}
+    — with rotary inertia the shift at the low end is the rotary inertia's alone."""
+    def shift(log_s):
+        row = _shifts(ctx, v, math.exp(log_s), rotary)
+        return row.modes.get(BENDING, math.nan) if quantity == "frequency" else row.comfort[-1]
+
+    a, b = math.log(S_RANGE[0]), math.log(S_RANGE[1])
+    xa, xb = shift(a), shift(b)
+    out = {"s": None, "at_low": xa, "at_high": xb}
+    if np.isfinite(xa) and np.isfinite(xb) and abs(xa) < limit < abs(xb):
+        out["s"] = float(math.exp(brentq(lambda x: abs(shift(x)) - limit, a, b, xtol=1e-2)))
+    return out
 
 
 def compute(ctx: Context) -> BeamTheoryData:
@@ -162,18 +167,20 @@ def tables(d: BeamTheoryData) -> list:
     return out
 
 
+def _said(e: dict, what: str, limit: float) -> str:
+    lo, hi = S_RANGE
+    if e["s"] is not None:
+        return f"{what} moves by {100 * limit:g} % at s = {e['s']:.3g}: Euler–Bernoulli is enough below it"
+    if abs(e["at_low"]) >= limit:
+        return (f"{what} moves by {100 * e['at_low']:+.2f} % already at s = {lo:g}: Euler–Bernoulli is not "
+                f"enough at any s (the rotary inertia alone)")
+    return f"{what} moves less than {100 * limit:g} % up to s = {hi:g}"
+
+
 def findings(d: BeamTheoryData) -> list:
-    out = []
-    for bv in d.vehicles:
-        for section, e in bv.enough.items():
-            def said(s, what, limit):
-                if s is None:
-                    return f"{what} moves less than {100 * limit:g} % for every s up to 0.05"
-                return f"{what} moves by {100 * limit:g} % at s = {s:.3g} (κGA = EI/(s lc²))"
-            out.append(f"{bv.vehicle}, {section}: " + said(e["frequency"], "body bending 1", FREQUENCY_ENOUGH) + "; "
-                       + said(e["comfort"], f"the comfort index at {d.speeds_kmh[-1]:g} km/h", COMFORT_ENOUGH)
-                       + " — Euler–Bernoulli is enough below these s.")
-    return out
+    return [f"{bv.vehicle}, {section}: " + _said(e["frequency"], "body bending 1", FREQUENCY_ENOUGH) + "; "
+            + _said(e["comfort"], f"the comfort index at {d.speeds_kmh[-1]:g} km/h", COMFORT_ENOUGH) + "."
+            for bv in d.vehicles for section, e in bv.enough.items()]
 
 
 def figures(d: BeamTheoryData) -> list:
