@@ -33,6 +33,9 @@ S, RADIUS = 5e-3, 1.2  # shear parameter, radius of gyration of the section [m]
 
 
 def shear(v, s=S, radius=RADIUS):
+    """``v`` with integrated modal values (the table holds for the Euler–Bernoulli body only) and a
+    shear-deformable body: κGA = EcIc/(s lc²), ρI = ρ radius²."""
+    v = replace(v, modal_values="integrated")
     c = v.carriage
     return replace(v, carriage=replace(c, shear_stiffness=c.EcIc / (s * c.lc**2), rotary_inertia=c.rho_c * radius**2))
 
@@ -269,8 +272,8 @@ def test_time_domain_rms_agrees_with_the_frf(K, f, bars):
 # --- refusals ----------------------------------------------------------------------------------
 
 def test_shear_without_rotary_inertia_is_refused_before_any_exudyn_item(monkeypatch):
-    c = paper_vehicle("none").carriage
-    v = replace(paper_vehicle("none"), carriage=replace(c, shear_stiffness=1e9))
+    v = replace(paper_vehicle("none"), modal_values="integrated")
+    v = replace(v, carriage=replace(v.carriage, shear_stiffness=1e9))
 
     def no_exudyn():
         raise AssertionError("an Exudyn system was created")
@@ -285,7 +288,7 @@ def test_too_fine_timoshenko_meshes_and_bars_without_rotary_inertia_are_refused(
     v = paper_vehicle("abb")
     b = v.bars
     with pytest.raises(ValueError, match=r"\[bars\] rotary_inertia"):
-        build_system(replace(v, bars=replace(b, shear_stiffness=1e9)))
+        build_system(replace(v, modal_values="integrated", bars=replace(b, shear_stiffness=1e9)))
     vs = shear(v)
     with pytest.raises(ValueError, match="MAX_TIMOSHENKO_BODY_ELEMENTS"):
         build_system(vs, MAX_TIMOSHENKO_BODY_ELEMENTS + 1)
@@ -298,7 +301,9 @@ def test_too_fine_timoshenko_meshes_and_bars_without_rotary_inertia_are_refused(
 # --- shear-deformable bars ---------------------------------------------------------------------
 
 def shear_bars(v, kappa=0.9, poisson=0.3):
-    """Solid round bars made shear-deformable: κGA = κ E/(2(1 + ν)) π d²/4, ρI = ρ d²/16 (s = 1.9e-4)."""
+    """Solid round bars made shear-deformable: κGA = κ E/(2(1 + ν)) π d²/4, ρI = ρ d²/16 (s = 1.9e-4);
+    integrated modal values (the table holds for Euler–Bernoulli bars only)."""
+    v = replace(v, modal_values="integrated")
     b = v.bars
     kga = kappa * b.E / (2 * (1 + poisson)) * math.pi * b.d**2 / 4
     return replace(v, bars=replace(b, shear_stiffness=kga, rotary_inertia=b.rho * b.d**2 / 16))
@@ -383,6 +388,7 @@ def test_hostile_section_values_are_refused_with_a_range(tmp_path, capsys, part,
     for p, d in values.items():
         i = text.index("\n", text.index(f"[{p}]")) + 1
         text = text[:i] + "".join(f"{k} = {x!r}\n" for k, x in d.items()) + text[i:]
+    text += '\n[modelling]\nmodal_values = "integrated"  # the tables hold for Euler–Bernoulli beams only\n'
     path = tmp_path / "hostile.toml"
     path.write_text(text, encoding="utf-8")
     assert run(vehicle_cli.main, ["check", str(path)]) == 2
