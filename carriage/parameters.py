@@ -317,17 +317,19 @@ class Vehicle:
                     f"secondary suspensions: lc2 = {c.lc2!r} m < l2 < l1 < lc1 = {c.lc1!r} m"
                 )
         if self.modal_values == "table":
+            self._check_table_given()
+        # every number within what the models resolve (carriage/limits.py), before the table's
+        # agreement computes the beams' modes (a Timoshenko beam's from κGA, ρI: hostile values
+        # such as 1e-300 would fail there with a singular matrix instead of being refused)
+        check_vehicle(self)
+        if self.modal_values == "table":
             self._check_table()
-        check_vehicle(self)  # every number within what the models resolve (carriage/limits.py)
 
-    def _check_table(self):
+    def _check_table_given(self):
         c = self.carriage
         if c.mmc is None:
             raise ValueError("modal_values = 'table' needs the body's tabulated modal mass and stiffness "
                              "(mmc, kmc): use modal_values = 'integrated'")
-        modes = self.body_modes(1)
-        _table_agrees("body", (c.mmc, c.kmc), (modes.modal_mass(c.rho_c)[0], modes.modal_stiffness(c.EcIc)[0]),
-                      c.table_deliberate, c.shear_stiffness is not None)
         if self.variant.has_bar_dofs:
             b = self.bars
             at = b.l if b.table_length is None else b.table_length
@@ -336,6 +338,14 @@ class Vehicle:
                     f"modal_values = 'table' holds only for the bar length the bar's modal values were "
                     f"tabulated for ({at:g} m), not l = {b.l!r} m: use modal_values = 'integrated'"
                 )
+
+    def _check_table(self):
+        c = self.carriage
+        modes = self.body_modes(1)
+        _table_agrees("body", (c.mmc, c.kmc), (modes.modal_mass(c.rho_c)[0], modes.modal_stiffness(c.EcIc)[0]),
+                      c.table_deliberate, c.shear_stiffness is not None)
+        if self.variant.has_bar_dofs:
+            b = self.bars
             modes = self.bar_modes(1)
             _table_agrees("bar", (b.mm, b.km), (modes.modal_mass(b.rho)[0], modes.modal_stiffness(b.EI)[0]),
                           b.table_deliberate, b.shear_stiffness is not None)

@@ -442,3 +442,23 @@ def test_the_mesh_study_refines_about_the_vehicles_own_default():
     assert full_mesh(*d, d) is FULL and full_mesh(144, 8) is not FULL
     assert meshes(False, default_mesh(paper_vehicle("abb"))) == ((12, 4), (24, 8), (48, 16), (96, 32))
     assert default_mesh(shear_bars(shear(paper_vehicle("abb")))) == (144, 96)
+
+
+@pytest.mark.parametrize("values", ["shear_stiffness = 1e-300\nrotary_inertia = 1854.5\n",
+                                    "shear_stiffness = 906221303.9\nrotary_inertia = 1e300\n"])
+def test_hostile_section_values_with_the_files_tables_are_refused_with_a_range(tmp_path, capsys, values):
+    """The paper's file as it is (tabulated first modes, modal_values table by default) plus a hostile
+    body section: the range check comes before the table's agreement, which computes the
+    Timoshenko beam's modes (with κGA = 1e-300 that failed with a singular matrix and a traceback,
+    exit 1; with ρI = 1e300 it reported a −100 % table difference instead of the range)."""
+    from validation import vehicle as vehicle_cli
+    from carriage.cli import run
+    from carriage.vehicle_file import PAPER_FILE
+
+    text = PAPER_FILE.read_text(encoding="utf-8")
+    i = text.index("\n", text.index("[body]")) + 1
+    path = tmp_path / "hostile.toml"
+    path.write_text(text[:i] + values + text[i:], encoding="utf-8")
+    assert run(vehicle_cli.main, ["check", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and "must be in [" in err and "[body] " in err, err
