@@ -115,7 +115,9 @@ def _row_maps(fs: FullSystem, pos: dict, n: int):
 def linearise(fs: FullSystem) -> LinearModel:
     """The LinearModel of an assembled :class:`FullSystem` at its initial state."""
     v, c = fs.vehicle, fs.vehicle.carriage
-    Mf, Kf, Df = fs.mbs.ComputeLinearizedSystem()
+    sparse = exu.SimulationSettings()  # sparse Jacobians: the same matrices bit for bit, faster on fine
+    sparse.linearSolver.solverType = exu.LinearSolverType.EigenSparse  # meshes, and no >1000-unknowns warning
+    Mf, Kf, Df = fs.mbs.ComputeLinearizedSystem(sparse)
     free, T = reduction(fs)
     ws = fs.wheelset_y
     coupling = np.abs(Mf[np.ix_(free, ws)]).max()

@@ -68,3 +68,24 @@ def test_the_attribution_step_is_the_beam_theory_difference():
         f[spec.name] = md.frequency_hz[md.labels.index("carriage body bending 1")]
     assert row.parts[SHEAR] == pytest.approx(f["modal-1"] - f["modal-1-eb"], rel=1e-9)
     assert row.parts[SHEAR] < 0
+
+
+def test_a_shearing_vehicles_extrapolation_is_confirmed_by_the_fe_basis():
+    """With a shear-deformable beam the truncation gate's second estimate is the fe basis, not a
+    second Richardson extrapolation. Synthetic series f_N = 9 + 1/N (order 1, f∞ = 9 exactly, typed
+    here): fe at 9.0005 agrees within 1e-4 of the reference 9.5 → passes; fe at 9.02 → fails."""
+    from validation.checks import load_thresholds
+    from validation.evaluation import ModePair
+    from validation.studies.truncation import Convergence, Entry, FrfMetrics, RideErrors, _vehicle_checks
+
+    ride, frf = RideErrors((0.0,), (0.0,), (0.0,)), {"body-centre": FrfMetrics(0.0, 1.0, 0.0, 9.5, 9.5)}
+
+    def entry(n):
+        return Entry(n, 10, (ModePair("carriage body bending 1", 9.5, 9.0 + 1.0 / n, 0.99),), frf, ride)
+
+    th = load_thresholds()
+    for fe_hz, ok in ((9.0005, True), (9.02, False)):
+        conv = Convergence("v", "abb", "full model", ("body-centre",), ("body-centre",),
+                           tuple(entry(n) for n in (20, 40, 80)), {"carriage body bending 1": fe_hz}, True)
+        c = next(c for c in _vehicle_checks(conv, th, 80) if "truncation-free fe basis agree" in c.name)
+        assert c.value == pytest.approx(abs(fe_hz - 9.0) / 9.5, rel=1e-9) and c.passed is ok

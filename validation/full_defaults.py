@@ -18,10 +18,11 @@ TRACKED = ("carriage body bending 1", "carriage body bending 2", "bars bounce", 
 
 
 def free_free_body(vehicle, body_elements=None, n: int = 3, *, body_axial_stiffness=BODY_AXIAL_STIFFNESS):
-    """The free-free ANCF body on the model's mesh: (frequencies (3 + n,), exact bending (n,)).
+    """The free-free body of the full model on its mesh: (frequencies (3 + n,), exact bending (n,)).
 
-    The first three frequencies are the rigid-body modes (x, y, pitch); the exact values are
-    p_n = α_n² √(EI/ρ) of the uniform Euler–Bernoulli beam.
+    The first three frequencies are the rigid-body modes (x, y, pitch); the exact values are the
+    vehicle's own free–free bending frequencies: p_n = α_n² √(EI/ρ) of the uniform
+    Euler–Bernoulli beam, or the Timoshenko beam's (carriage.timoshenko) where the body has shear.
     """
     c = vehicle.carriage
     _, mbs, _, _ = build_free_body(vehicle, body_elements, body_axial_stiffness=body_axial_stiffness)

@@ -35,7 +35,7 @@ from ..figures import COLOURS, figure, legend, png
 from ..registry import FULL, PAPER, ModelCache, ModelSpec, modal
 from ..study import Context, Figure, Table
 from .common import richardson
-from .mesh import finest, full_mesh
+from .mesh import default_mesh, finest, full_mesh
 
 SHEAR = "Euler–Bernoulli → Timoshenko"
 # (step, from, to) along the chain; "inf" is the Richardson limit of l20, l40, l80
@@ -60,9 +60,10 @@ AGREE = 1e-4  # |full − paper| below this fraction of f: nothing to attribute
 RIGID_AXIAL_FACTOR = 100.0  # body axial stiffness ×100: "axially rigid" for the remainder
 
 
-def chain_specs() -> dict[str, ModelSpec]:
-    """The models of the chain (keys of :data:`MODELS` but "inf" and "full")."""
-    fine = full_mesh(*finest())
+def chain_specs(vehicle=None) -> dict[str, ModelSpec]:
+    """The models of the chain (keys of :data:`MODELS` but "inf" and "full") for ``vehicle``: its
+    finest mesh is the mesh study's about the vehicle's own default (a Timoshenko body has its own)."""
+    fine = full_mesh(*finest(vehicle), default_mesh(vehicle))
     return {"paper": PAPER.euler_bernoulli(), "jc": ModelSpec("modal", 1, modal_values=None, jc="uniform",
                                                              beam="euler-bernoulli"),
             "l1": modal(1).euler_bernoulli(), "t1": modal(1), "l20": modal(20), "l40": modal(40), "l80": modal(80),
@@ -177,7 +178,7 @@ def _row(r: CaseResult, specs: dict, j: int) -> AttributionRow | Dropped:
 def attribute(v, *, min_mac: float, models: ModelCache | None = None, labels=None) -> Attribution:
     """The attribution of f_full − f_paper for every full-model mode below 30 Hz (only those
     labelled ``labels`` when given) of vehicle ``v``; modes are paired by MAC (``min_mac``)."""
-    specs = chain_specs()
+    specs = chain_specs(v)
     r = evaluate(Case(v, tuple(dict.fromkeys(specs.values())), reference=FULL, min_mac=min_mac, band_hz=BAND_HZ),
                  models)
     rows, dropped = [], []

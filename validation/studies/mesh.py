@@ -33,8 +33,10 @@ def meshes(quick: bool, default: tuple[int, int] = DEFAULT_MESH) -> tuple[tuple[
     return tuple(out if quick else out + [(4 * b, 4 * r)])
 
 
-def finest() -> tuple[int, int]:
-    return meshes(False)[-1]
+def finest(vehicle=None) -> tuple[int, int]:
+    """The finest mesh of the full run's study about ``vehicle``'s default mesh (None: the
+    Euler–Bernoulli body's)."""
+    return meshes(False, default_mesh(vehicle))[-1]
 
 
 def full_mesh(body_elements: int, bar_elements: int, default: tuple[int, int] = DEFAULT_MESH) -> ModelSpec:

@@ -11,13 +11,18 @@ from ..catalogue import RIDE_POINTS, describe, tag, truncation_speeds
 from ..checks import at_most, missing
 from ..evaluation import BENDING, FRF_SPEED_KMH, Case, Comparison, ModePair, evaluate, metric_grid
 from ..figures import COLOURS, figure, legend, png
-from ..registry import FULL, PAPER, modal
+from ..registry import FE, FULL, PAPER, modal
 from ..study import Context, Figure, Table
 from .common import RICHARDSON_ORDERS, peak, richardson
 
 MODE_COUNTS = (1, 2, 3, 5, 10, 20)  # the sequence of docs/model.md §7.5
 EXTENDED = (40, 80)  # beyond it: the convergence rate and the "converged" model
 CHECK_N = 160  # modes only: a second Richardson estimate from N = 40, 80, 160
+# A shear-deformable beam's modal series is not yet in its asymptotic 1/N regime at N ≤ 160 (the
+# paper's vehicle at s = 5e-3 with ρI: observed orders 0.97 from 20/40/80 and 0.78 from 40/80/160,
+# against 1.03 and 1.02 for its Euler–Bernoulli body), so a second extrapolation cannot confirm the
+# first there; the truncation-free fe basis (Timoshenko elements, independent of the modal series)
+# is the second estimate instead.
 BAND = (0.5, 30.0)  # [Hz] of the FRF peak metrics
 
 
@@ -64,8 +69,9 @@ class Entry:
 
 @dataclass(frozen=True)
 class Convergence:
-    """One vehicle's truncation series against ``reference``; ``check_hz``: the N = CHECK_N
-    model's partner frequencies [Hz] by label (modes only)."""
+    """One vehicle's truncation series against ``reference``; ``check_hz``: the second estimate's
+    partner frequencies [Hz] by label (modes only) — the N = CHECK_N model's, or with a
+    shear-deformable beam (``check_by_fe``) the fe basis's."""
 
     vehicle: str
     variant: str
@@ -74,6 +80,7 @@ class Convergence:
     ride_points: tuple[str, ...]
     entries: tuple[Entry, ...]
     check_hz: dict = field(default_factory=dict)
+    check_by_fe: bool = False
 
     def entry(self, modes) -> Entry:
         return next(e for e in self.entries if e.modes == modes)
@@ -119,9 +126,11 @@ def convergence(ctx: Context, v) -> Convergence:
         frf = {pt: FrfMetrics(**frf_metrics(f, h[:, k], h_ref[:, k])) for k, pt in enumerate(points)}
         entries.append(Entry("paper" if spec == PAPER else spec.modes, r.results[spec.name].n_dof, c.pairs, frf,
                              ride_errors(c)))
-    check = evaluate(Case(v, (modal(CHECK_N),), reference=FULL, min_mac=ctx.min_mac), ctx.models)
-    check_hz = {p.label: p.hz for p in check.comparisons[modal(CHECK_N).name].pairs if p.hz is not None}
-    return Convergence(describe(v), v.variant.value, "full model", points, RIDE_POINTS, tuple(entries), check_hz)
+    second = FE if v.has_shear else modal(CHECK_N)
+    check = evaluate(Case(v, (second,), reference=FULL, min_mac=ctx.min_mac), ctx.models)
+    check_hz = {p.label: p.hz for p in check.comparisons[second.name].pairs if p.hz is not None}
+    return Convergence(describe(v), v.variant.value, "full model", points, RIDE_POINTS, tuple(entries), check_hz,
+                       v.has_shear)
 
 
 def compute(vehicles_of: str):
@@ -158,7 +167,12 @@ def _vehicle_checks(conv: Convergence, th: dict, nmax: int) -> list:
     ext = extrapolated(conv)
     for lab, (finf, order, ref) in ext.items():
         p40, p80 = conv.entry(40).pair(lab), conv.entry(80).pair(lab)
-        if lab in conv.check_hz and p40 is not None and p80 is not None:
+        if conv.check_by_fe and lab in conv.check_hz:
+            out.append(at_most(f"converged reduced: {name}, {lab}, Richardson estimate from N = 20/40/80 and the "
+                               "truncation-free fe basis agree", abs(conv.check_hz[lab] - finf) / ref, agree,
+                               f"f∞ {finf:.5f} vs fe {conv.check_hz[lab]:.5f} Hz (order {order:.2f}; a "
+                               "shear-deformable beam's modal series is pre-asymptotic at N ≤ 160)"))
+        elif lab in conv.check_hz and p40 is not None and p80 is not None and not conv.check_by_fe:
             finf2, order2 = richardson(p40.hz, p80.hz, conv.check_hz[lab])
             out.append(at_most(f"converged reduced: {name}, {lab}, Richardson estimates from N = 20/40/80 and "
                                f"40/80/{CHECK_N} agree", abs(finf2 - finf) / ref, agree,
