@@ -324,8 +324,12 @@ def run(main, argv=None) -> int:
         return _run(main, argv, hook)
     finally:
         if hook.interrupted:
-            gc.collect()  # the half-built objects in reference cycles too, while the hook is quiet
-        sys.unraisablehook = hook.previous
+            # the half-built objects in reference cycles too, while the hook is quiet; it stays
+            # quiet: some are held by a library's thread until the interpreter exits (a sweep
+            # interrupted while computing printed Future.__del__'s AttributeError at exit)
+            gc.collect()
+        else:
+            sys.unraisablehook = hook.previous
 
 
 def _run(main, argv, hook: _AfterInterrupt) -> int:

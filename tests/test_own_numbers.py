@@ -4,7 +4,7 @@ computed here directly (reduced.build, models.build_linear) — never the paper'
 
 The frequencies are those the studies take from modes: keys frequency_hz, reference_hz, hz,
 best_hz, full_hz, paper_hz, reduced_hz, body_bending_hz, reduced20_hz, reduced80_hz and the
-N = 160 check (check_hz). Not modes, so left out: FRF peaks (peak_hz), Richardson limits
+N = 160 check (check_hz); the beam-theory study's check is of this vehicle made shear-deformable. Not modes, so left out: FRF peaks (peak_hz), Richardson limits
 (reduced_inf_hz, the chains' "inf"), the design rule's closed-form bar bending (bar_bending_hz)."""
 
 from __future__ import annotations
@@ -21,6 +21,7 @@ from carriage.vehicle_file import VEHICLES, vehicle_from_data
 from validation.catalogue import Catalogue
 from validation.checks import load_thresholds
 from validation.studies import STUDIES
+from validation.studies.beam_theory import CHECK_S, with_shear
 from validation.study import Context, as_json, run
 
 pytestmark = pytest.mark.slow  # every study that applies, twice: ~1 min
@@ -52,6 +53,10 @@ def _own(cat: Catalogue) -> np.ndarray:
         ms += [reduced.build(lfl, basis="enriched", corrections=r) for r in (None, 0, 1, 2, 3)]
         ms += [reduced.build(lfl, n, n) for n in MODES]
         out += [undamped_modes(m, below_hz=60.0).frequency_hz for m in ms]
+    # the beam-theory study's check: this vehicle (without bars) made shear-deformable
+    shear = with_shear(cat.variant("none").like_for_like(), CHECK_S, True)
+    out += [undamped_modes(m, below_hz=60.0).frequency_hz for m in (reduced.build(shear, basis="fe"),
+                                                                    models.build_linear(shear))]
     return np.sort(np.concatenate(out))
 
 

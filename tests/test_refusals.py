@@ -234,11 +234,32 @@ def test_ctrl_c_leaves_one_line_and_other_finaliser_errors_are_still_reported(mo
     monkeypatch.setattr(sys, "unraisablehook", seen.append)
     assert run(lambda argv: _HalfBuilt(True)) == 130
     assert seen == [] and capsys.readouterr().err == "interrupted\n"
-    assert sys.unraisablehook == seen.append  # restored
 
     def leaks(argv):
         _HalfBuilt(False)  # its __del__ fails once the object goes, as it does here
         return 0
 
+    monkeypatch.setattr(sys, "unraisablehook", seen.append)
     assert run(leaks) == 0
     assert len(seen) == 1 and isinstance(seen[0].exc_value, AttributeError)
+    assert sys.unraisablehook == seen.append  # restored after a command that was not interrupted
+
+
+def test_after_ctrl_c_a_finaliser_run_at_exit_is_not_reported(monkeypatch):
+    """A sweep interrupted while computing printed Future.__del__'s AttributeError as the
+    interpreter exited: a library's thread held the half-built Future past the command. After
+    an interrupt the hook stays quiet for the rest of the process (which exits with 130)."""
+    from carriage.cli import run
+
+    seen, held = [], []
+    monkeypatch.setattr(sys, "unraisablehook", seen.append)
+
+    def interrupted(argv):
+        obj = _HalfBuilt(False)
+        del obj.other  # half-built: its finaliser will fail
+        held.append(obj)  # as a library's thread holds it
+        raise KeyboardInterrupt
+
+    assert run(interrupted) == 130
+    held.clear()  # released later, as at interpreter exit
+    assert seen == []
