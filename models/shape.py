@@ -31,13 +31,10 @@ def hermite(xi: np.ndarray, length: np.ndarray, order: int = 0) -> np.ndarray:
     raise ValueError(f"derivative order = {order!r} must be 0, 1 or 2")
 
 
-def vertical_rows(nodes_x: np.ndarray, node_q: np.ndarray, n_total: int, x, *, name: str = "position",
-                  order: int = 0) -> np.ndarray:
-    """Rows (m, n_total) giving the vertical displacement (``order`` 0) [m], its slope (1)
-    [rad] or its curvature (2) [1/m] at positions x [m] of a beam meshed at nodes_x; node_q
-    (nodes, 4) are the indices of [x, y, x', y'] of each node among the n_total coordinates
-    (only y, y' are used). At a node the element to its right is used (the last node: the
-    last element). Positions outside the beam raise ValueError."""
+def locate(nodes_x: np.ndarray, x, name: str = "position"):
+    """(element index, element length [m], local ξ ∈ [0, 1]) of each position x [m] on the mesh at
+    nodes_x; at a node the element to its right (the last node: the last element). Positions
+    outside the beam raise ValueError naming ``name``."""
     x = np.atleast_1d(np.asarray(x, dtype=float))
     lo, hi = nodes_x[0], nodes_x[-1]
     tol = 1e-9 * (hi - lo)
@@ -46,10 +43,20 @@ def vertical_rows(nodes_x: np.ndarray, node_q: np.ndarray, n_total: int, x, *, n
     x = np.clip(x, lo, hi)
     e = np.clip(np.searchsorted(nodes_x, x, side="right") - 1, 0, nodes_x.size - 2)
     L = nodes_x[e + 1] - nodes_x[e]
-    xi = (x - nodes_x[e]) / L
+    return e, L, (x - nodes_x[e]) / L
+
+
+def vertical_rows(nodes_x: np.ndarray, node_q: np.ndarray, n_total: int, x, *, name: str = "position",
+                  order: int = 0) -> np.ndarray:
+    """Rows (m, n_total) giving the vertical displacement (``order`` 0) [m], its slope (1)
+    [rad] or its curvature (2) [1/m] at positions x [m] of a beam meshed at nodes_x; node_q
+    (nodes, 4) are the indices of [x, y, x', y'] of each node among the n_total coordinates
+    (only y, y' are used). At a node the element to its right is used (the last node: the
+    last element). Positions outside the beam raise ValueError."""
+    e, L, xi = locate(nodes_x, x, name)
     S = hermite(xi, L, order)
-    rows = np.zeros((x.size, n_total))
-    m = np.arange(x.size)
+    rows = np.zeros((e.size, n_total))
+    m = np.arange(e.size)
     for k, (node_off, coord) in enumerate(((0, 1), (0, 3), (1, 1), (1, 3))):
         np.add.at(rows, (m, node_q[e + node_off, coord]), S[:, k])
     return rows
@@ -80,19 +87,11 @@ def timoshenko_rows(nodes_x: np.ndarray, node_q: np.ndarray, n_total: int, x, *,
     right is used (the last node: the last element). Positions outside the beam raise ValueError."""
     if order not in (0, 1, 2):
         raise ValueError(f"derivative order = {order!r} must be 0, 1 or 2")
-    x = np.atleast_1d(np.asarray(x, dtype=float))
-    lo, hi = nodes_x[0], nodes_x[-1]
-    tol = 1e-9 * (hi - lo)
-    if x.ndim != 1 or not np.all(np.isfinite(x)) or np.any(x < lo - tol) or np.any(x > hi + tol):
-        raise ValueError(f"{name} = {x!r} must be finite and in [{lo:g}, {hi:g}] m")
-    x = np.clip(x, lo, hi)
-    e = np.clip(np.searchsorted(nodes_x, x, side="right") - 1, 0, nodes_x.size - 2)
-    L = nodes_x[e + 1] - nodes_x[e]
-    xi = (x - nodes_x[e]) / L
+    e, L, xi = locate(nodes_x, x, name)
     coord = 1 if order == 0 else 2
     weights = (1.0 - xi, xi) if order < 2 else (-1.0 / L, 1.0 / L)
-    rows = np.zeros((x.size, n_total))
-    m = np.arange(x.size)
+    rows = np.zeros((e.size, n_total))
+    m = np.arange(e.size)
     for node_off, w in zip((0, 1), weights):
         np.add.at(rows, (m, node_q[e + node_off, coord]), w)
     return rows
