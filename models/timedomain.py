@@ -65,8 +65,8 @@ symbolic tree is evaluated at every residual, not once a step, and measured slow
 INTEGRATIONS = ("fast", "reference")
 """simulate's ``integration``: "fast" (default) builds the K = ∞ fastening as a prismatic joint
 (models.builder: no memory allocation a step), the ANCF elements with reduced-order Gauss
-integration (exact for the linearised model), reuses the Jacobian (modified Newton) and stops
-Newton at 30 N (see _NEWTON_ABSOLUTE_FAST);
+integration (exact for the linearised model), reuses the Jacobian (modified Newton), computing a new one
+after a step that needed two iterations, and stops Newton at 30 N (see _NEWTON_ABSOLUTE_FAST);
 "reference" is the earlier run: the coordinate-vector constraint, full integration, full
 Newton (kept to measure the gain in benchmarks/bench_timedomain.py). Both set the four wheelset
 offsets from the sampled profile in a pre-step function."""
@@ -82,6 +82,14 @@ _NEWTON_ABSOLUTE = 1.0
 # the same rule (validation.timedomain.trapezoidal_response, 2⁻¹⁰ s, 250 km/h, 15 s): 0.047 /
 # 0.020 / 0.015 / 0.195 % (body centre, bogies, bar centre) at 30 N, 0.042 / 0.018 / 0.013 /
 # 0.192 % at 1 N; 100 N degrades them (0.056 / 0.041 / 0.020 / 0.209 %).
+# Why a second iteration at all: the reused Jacobian is exact only where it was computed. The
+# body's EA = 1e13 N acts along its current axis, so the tangent turns with the body's pitch and
+# slopes (~1e-4 rad on a track): once the body has turned, a step's first update leaves ~30 N
+# (1.4e-3 of the initial residual) instead of the 0.15 N round-off. The pre-step function then
+# asks for a new Jacobian (about 200 µs, ~13 iterations' work) after any step that needed two:
+# 1.41 → 1.01 iterations a step (151 Jacobians in 15 s), 10 % less wall time, and the history
+# closer to the linear one (0.040 / 0.017 / 0.013 / 0.181 %); a refresh every N steps instead
+# measured 0.68 s (N = 20), 0.62 s (N = 100), 0.64 s (N = 200) against 0.58 s.
 _NEWTON_ABSOLUTE_FAST = 30.0
 _PROGRESS_SECONDS = 2.0
 
@@ -234,10 +242,14 @@ def _set_initial_state(fs: FullSystem, lin, profile, V, z0, zd0):
     mbs.systemData.SetODE2Coordinates_t(v0.tolist(), configuration=exu.ConfigurationType.Initial)
 
 
-def _pre_step_offsets(fs: FullSystem, z, h, T, wall0, progress):
-    """The Python pre-step function: the four constraint offsets of step k = t/h from z."""
+def _pre_step_offsets(fs: FullSystem, z, h, T, wall0, progress, refresh_jacobian=False):
+    """The Python pre-step function: the four constraint offsets of step k = t/h from z.
+
+    refresh_jacobian: when the step just finished needed more than one Newton iteration, ask
+    Exudyn's solver (stored by SolveDynamic in mbs.sys["dynamicSolver"]) for a new Jacobian at
+    the next step's first iteration (see _NEWTON_ABSOLUTE_FAST)."""
     nsteps = z.shape[0] - 1
-    state = {"next": wall0 + _PROGRESS_SECONDS}
+    state = {"next": wall0 + _PROGRESS_SECONDS, "solver": None}
     constraints = list(fs.wheelset_constraints)
 
     def pre_step(mbs_, tt):
@@ -245,6 +257,11 @@ def _pre_step_offsets(fs: FullSystem, z, h, T, wall0, progress):
         row = z[k]
         for j in range(4):
             mbs_.SetObjectParameter(constraints[j], "offset", float(row[j]))
+        if refresh_jacobian:
+            solver = state["solver"] or mbs_.sys["dynamicSolver"]
+            state["solver"] = solver
+            if solver.it.newtonSteps > 1:
+                solver.conv.jacobianUpdateRequested = True
         if progress:
             now = time.perf_counter()
             if now >= state["next"]:
@@ -362,17 +379,20 @@ def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, 
 
     wall0 = time.perf_counter()
     if keep is None:
-        mbs.SetPreStepUserFunction(_pre_step_offsets(fs, z, h, T, wall0, progress))
-    ok = mbs.SolveDynamic(_settings(nsteps, h, integration), solverType=exu.DynamicSolverType.GeneralizedAlpha)
+        mbs.SetPreStepUserFunction(_pre_step_offsets(fs, z, h, T, wall0, progress, refresh_jacobian=fast))
+    ok = mbs.SolveDynamic(_settings(nsteps, h, integration), solverType=exu.DynamicSolverType.GeneralizedAlpha,
+                          storeSolver=True)
     wall = time.perf_counter() - wall0
     if not ok:
         raise RuntimeError("time integration failed")
+    it = mbs.sys["dynamicSolver"].it
     disp, acc, ws = _read_sensors(mbs, sensors, ws_sensors, t, h)
     if progress:
         print(f"models.simulate: done, {T:.3f} s simulated in {wall:.1f} s wall", file=sys.stderr, flush=True)
     return Simulation(
         t=t, displacement=disp, acceleration=acc, inputs=z, wheelset_displacement=ws,
         info={"step": h, "integration": integration, "inputs": inputs, "wall_time": wall, "realtime_ratio": T / wall, "initial": initial,
+              "newton_iterations": int(it.newtonStepsCount), "jacobians": int(it.newtonJacobiCount),
               "fade": fade if initial == "rest" else 0.0, "spectral_radius": SPECTRAL_RADIUS,
               "body_elements": fs.body_x.size - 1,
               "bar_elements": None if fs.bar_x is None else fs.bar_x.size - 1},

@@ -192,3 +192,29 @@ def test_symbolic_inputs_impose_the_same_samples():
         assert np.max(np.abs(a.acceleration[p] - b.acceleration[p])) < 1e-9 * scale, p
     with pytest.raises(ValueError, match="inputs = 'python' must be one of"):
         simulate(v, prof, speed_kmh=KMH, duration_s=0.5, inputs="python")
+
+
+def test_fast_newton_refreshes_its_jacobian_when_a_step_needs_two_iterations():
+    """The fast integration reuses one Jacobian (modified Newton), which is the exact one only
+    at the state where it was computed: the ANCF body's axial stiffness EA = 1e13 N acts along
+    the current axis, so its tangent turns with the body's pitch and bending slopes (~1e-4 rad
+    on this track), and a step's first update leaves ~30 N (1.4e-3 of the initial residual)
+    instead of the 0.15 N round-off floor once the body has turned. The pre-step function asks
+    for a new Jacobian after a step that needed a second iteration. Random track, 250 km/h, 2 s
+    from rest at 2⁻¹⁰ s (2048 steps): measured 2061 iterations with 14 Jacobians; without the
+    refresh 2711 with 1 (1.32 a step). The history stays that of the reference integration
+    (full Newton, 1 N; full-order ANCF integration) within the Newton tolerances' share: measured
+    r.m.s. differences 3.1e-5 / 3.8e-5 / 2.7e-5 / 1.1e-4 (body centre, bogies, bar centre)."""
+    from carriage.track import random_track, track_spectrum
+    from models.timedomain import simulate
+
+    v = paper_vehicle("abb").like_for_like()
+    track = random_track(250 / 3.6 * 10.0, speed_kmh=250.0, seed=0, track=track_spectrum("ore-b176-low"))
+    kw = dict(speed_kmh=250.0, duration_s=2.0, step_s=2.0**-10, fade=1.0)
+    fast = simulate(v, track, **kw)
+    assert fast.info["newton_iterations"] / fast.t[1:].size < 1.05, fast.info
+    assert fast.info["jacobians"] > 1
+    ref = simulate(v, track, integration="reference", **kw)
+    for p, a in ref.acceleration.items():
+        err = np.sqrt(np.mean((fast.acceleration[p] - a) ** 2) / np.mean(a**2))
+        assert err < 5e-4, (p, err)
