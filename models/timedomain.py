@@ -38,6 +38,7 @@ from __future__ import annotations
 import math
 import sys
 import time
+from array import array
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -250,13 +251,16 @@ def _pre_step_offsets(fs: FullSystem, z, h, T, wall0, progress, refresh_jacobian
     the next step's first iteration (see _NEWTON_ABSOLUTE_FAST)."""
     nsteps = z.shape[0] - 1
     state = {"next": wall0 + _PROGRESS_SECONDS, "solver": None}
-    constraints = list(fs.wheelset_constraints)
+    c0, c1, c2, c3 = fs.wheelset_constraints
+    flat = array("d", np.ascontiguousarray(z, dtype=float).ravel())  # indexing gives Python floats, fast
+    set_parameter = fs.mbs.SetObjectParameter
 
     def pre_step(mbs_, tt):
-        k = min(int(round(tt / h)), nsteps)
-        row = z[k]
-        for j in range(4):
-            mbs_.SetObjectParameter(constraints[j], "offset", float(row[j]))
+        b = 4 * min(int(round(tt / h)), nsteps)
+        set_parameter(c0, "offset", flat[b])
+        set_parameter(c1, "offset", flat[b + 1])
+        set_parameter(c2, "offset", flat[b + 2])
+        set_parameter(c3, "offset", flat[b + 3])
         if refresh_jacobian:
             solver = state["solver"] or mbs_.sys["dynamicSolver"]
             state["solver"] = solver
