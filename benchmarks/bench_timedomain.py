@@ -9,7 +9,9 @@ comfort index are compared with the spectral values too (agreement before / afte
   full-order ANCF integration, the earlier Newton settings);
 - old at the new step: the same integration at validation.timedomain.STEP (what the step alone gives);
 - new: integration="fast" at validation.timedomain.STEP (the step chosen by the convergence
-  study of docs/model.md).
+  study of docs/model.md): prismatic K = ∞ joint, reduced-order ANCF integration, modified
+  Newton at 30 N with a new Jacobian after any step that needed two iterations, the sparse
+  solver's analysed pattern reused (docs/model.md §3.10).
 
 Wall times are the simulations' own (models.simulate, building and solving), best of R
 interleaved repeats; the process is pinned to one CPU (``--cpu``) and BLAS to one thread, so
@@ -76,7 +78,8 @@ def main(argv=None) -> int:
         c = best[name]
         print(f"  {name:14s} {integration:9s} h = {1e3 * h:.4f} ms: wall {c['wall_s']:6.2f} s, real-time factor "
               f"{T / c['wall_s']:5.1f}; vs spectral: r.m.s. ≤ {100 * _worst(c, 'rms_rel_error'):.3f} %, comfort ≤ "
-              f"{100 * _worst(c, 'comfort_rel_error'):.3f} %; vs linear ≤ {100 * _worst(c, 'time_vs_linear_rel_rms_error'):.3f} %")
+              f"{100 * _worst(c, 'comfort_rel_error'):.3f} %; vs linear ≤ {100 * _worst(c, 'time_vs_linear_rel_rms_error'):.3f} %; "
+              f"Newton {c['newton_iterations'] / round(T / h):.2f} a step, {c['jacobians']} Jacobians")
     old, new = best["old"]["wall_s"], best["new"]["wall_s"]
     print(f"  ratio old / new = ×{old / new:.1f} (step alone ×{old / best['old, new step']['wall_s']:.1f}, "
           f"integration at the new step ×{best['old, new step']['wall_s'] / new:.2f})")

@@ -62,7 +62,8 @@ sampled profile in a Python pre-step function; "symbolic" gives each constraint 
 symbolic offset function, the sampled profile as a tree of IfThenElse on k = round(t/h),
 evaluated in C++ with no Python in the step loop. Both impose the same samples (tests); the
 symbolic tree is evaluated at every residual, not once a step, and measured slower (ABB, 2⁻¹¹ s:
-~13 µs a step more than a constant offset, the pre-step ~5 µs), so the pre-step stays the default."""
+~13 µs a step more than a constant offset, the pre-step ~5 µs), so the pre-step stays the default
+(with "symbolic" there is no pre-step, so the fast integration's Jacobian is not refreshed)."""
 INTEGRATIONS = ("fast", "reference")
 """simulate's ``integration``: "fast" (default) builds the K = ∞ fastening as a prismatic joint
 (models.builder: no memory allocation a step), the ANCF elements with reduced-order Gauss
@@ -308,8 +309,9 @@ def _symbolic_offsets(fs: FullSystem, z, h):
 
 def _settings(nsteps, h, integration="reference"):
     """Exudyn settings of the run: generalized-α, fixed step h, sensors stored every step;
-    "fast": the Jacobian of the first step reused while Newton contracts (the model is linear
-    for small motion, so it stays exact; a step then costs one residual and one solve)."""
+    "fast": the Jacobian reused (modified Newton; the pre-step function asks for a new one when
+    a step needed two iterations, see _NEWTON_ABSOLUTE_FAST), so a step costs two residuals
+    (Exudyn's initial one and the one after the update) and one solve."""
     s = exu.SimulationSettings()
     s.solution.file.write = False
     s.timeIntegration.numberOfSteps = nsteps
@@ -320,6 +322,7 @@ def _settings(nsteps, h, integration="reference"):
     if integration == "fast":
         s.timeIntegration.newton.useModifiedNewton = True
         s.timeIntegration.newton.absoluteTolerance = _NEWTON_ABSOLUTE_FAST
+        s.linearSolver.reuseAnalyzedPattern = True  # the sparsity is fixed: refactorisations skip the analysis
     s.timeIntegration.generalizedAlpha.spectralRadius = SPECTRAL_RADIUS
     s.timeIntegration.generalizedAlpha.computeInitialAccelerations = True
     s.timeIntegration.adaptiveStep = False

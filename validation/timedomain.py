@@ -265,6 +265,7 @@ def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: fl
     out = {"speed_kmh": float(speed_kmh), "track": spectrum.name, "record_s": record_s, "discard_s": discard_s,
            "fade_s": fade, "step_s": h, "integration": integration, "seed": seed, "track_period_m": track.period,
            "harmonics": int(track.harmonic.size), "wall_s": wall,
+           "newton_iterations": sim.info["newton_iterations"], "jacobians": sim.info["jacobians"],
            "realtime_factor": (discard_s + record_s) / wall, "points": {}}
     for j, p in enumerate(points):
         out["points"][p] = _point_record(sim.acceleration[p], a_lin[:, j], a_ss[:, j], a_trap[:, j],
