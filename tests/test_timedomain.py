@@ -23,10 +23,10 @@ from validation.timedomain import POINTS, run_case
 
 # Measured on this case (Exudyn at STEP = 2⁻¹⁰ s, default mesh), per point:
 #               rms_rel   comfort_rel  quadrature  transient  step      time-vs-linear  N_time/N_trap−1
-# body-centre   +1.1e-3   +7.9e-4      −1.5e-3     +2.4e-3    +1.4e-4   4.7e-4          −1e-6
-# bogie1        +7.0e-4   +5.0e-4      −1.2e-5     +7.1e-4    +3.1e-5   2.0e-4          −1.3e-5
-# bogie2        −2.4e-4   −1.7e-4      −4.6e-4     +2.2e-4    +1.5e-5   1.5e-4          −1.6e-5
-# bar-centre    +1.1e-3   +8.3e-4      +4.6e-6     −9.4e-4    +1.9e-3   2.0e-3          +2.9e-4
+# body-centre   +1.1e-3   +7.6e-4      −1.5e-3     +2.4e-3    +1.4e-4   4.0e-4          −3.0e-5
+# bogie1        +7.1e-4   +5.0e-4      −1.2e-5     +7.1e-4    +3.1e-5   1.7e-4          −0.9e-5
+# bogie2        −2.4e-4   −1.7e-4      −4.6e-4     +2.2e-4    +1.5e-5   1.3e-4          −1.4e-5
+# bar-centre    +1.1e-3   +7.7e-4      +4.6e-6     −9.4e-4    +1.9e-3   1.9e-3          +2.3e-4
 # rms_rel = (1 + quadrature)(1 + transient)(1 + step)(1 + e) − 1, |e| ≤ time-vs-linear
 # (Minkowski): the budget terms make it ("step": the linear model's trapezoidal-rule record
 # against its exact one, the step's frequency warp, largest at the bars' lightly damped bounce).
@@ -34,11 +34,12 @@ from validation.timedomain import POINTS, run_case
 # with Exudyn and the trapezoidal linear record both weighted from t = 0 (last column).
 BUDGET_TOL = 5e-3  # quadrature, transient and step, max 2.4e-3 (body centre's transient)
 RMS_TOL = 3e-3  # max 1.1e-3 (body and bar centre)
-COMFORT_TOL = {"body-centre": 1.5e-3, "bogie1": 1.5e-3, "bogie2": 1.5e-3,  # max 7.9e-4
-               "bar-centre": 5e-3}  # 8.3e-4; the bars' start-up transient and the step's warp
+COMFORT_TOL = {"body-centre": 1.5e-3, "bogie1": 1.5e-3, "bogie2": 1.5e-3,  # max 7.6e-4
+               "bar-centre": 5e-3}  # 7.7e-4; the bars' start-up transient and the step's warp
 # Exudyn history through time_ride vs the trapezoidal linear history weighted directly, same
-# record: max 1.6e-5 on the body and bogies, 2.9e-4 at the bar centre (generalized-α's damping
-# at ρ∞ = 0.9 on the bars' bounce); restarting the Wb filter after the discard gives
+# record: max 3.0e-5 on the body and bogies, 2.3e-4 at the bar centre (generalized-α's damping
+# at ρ∞ = 0.9 on the bars' bounce; without the fast integration's Jacobian refresh 1.6e-5 and
+# 2.9e-4: the Newton tolerance's share moves these single statistics either way); restarting the Wb filter after the discard gives
 # +5.0e-3 / +2.0e-3 / +1.0e-3 / +4.0e-3
 TIME_VS_TRAP_COMFORT_TOL = {"body-centre": 2e-4, "bogie1": 2e-4, "bogie2": 2e-4, "bar-centre": 1e-3}
 
