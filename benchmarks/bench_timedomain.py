@@ -9,7 +9,7 @@ comfort index are compared with the spectral values too (agreement before / afte
   full-order ANCF integration, the earlier Newton settings);
 - old at the new step: the same integration at validation.timedomain.STEP (what the step alone gives);
 - new: integration="fast" at validation.timedomain.STEP (the step chosen by the convergence
-  study of docs/model.md): prismatic K = ∞ joint, reduced-order ANCF integration, modified
+  study of docs/model.md): the K = ∞ fastening as a joint on global x, reduced-order ANCF integration, modified
   Newton at 30 N with a new Jacobian after any step that needed two iterations, the sparse
   solver's analysed pattern reused (docs/model.md §3.10).
 

@@ -340,8 +340,19 @@ def _rigid_fastening(a: _Assembly, xs, h, body_node, bar_node, m_bar_section, jo
     below the body axis) to the bar end section, sliding along the support (y of the body
     section's frame), normal x in the bar section's frame, rotation free. "coordinate-vector":
     ObjectConnectorCoordinateVector x_body + h y'_body − x_bar = 0 (the earlier form: Exudyn
-    allocates memory in it at every step, several µs a step). Their linearisations agree."""
+    allocates memory in it at every step, several µs a step). "x-joint": ObjectJointSpherical
+    with only its global x axis constrained, from the support's lower end (h below the body
+    axis, following the section) to the bar end node: literally x of the bar end = x of the
+    support's lower end, the K → ∞ limit of the finite-K fastening's global-x spring kx; it
+    differs from the prismatic joint (which slides along the turned support) by the product of
+    the two points' vertical offset and the body's rotation, second order. Their
+    linearisations agree (:func:`models.linearise.reduction` eliminates the bar end's x alike);
+    the x-joint costs the time integration least (docs/model.md §3.10)."""
     mbs = a.mbs
+    if joint == "x-joint":
+        m_end = mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=bar_node))
+        mbs.AddObject(ei.ObjectJointSpherical(markerNumbers=[a.body_point(xs, -h), m_end], constrainedAxes=[1, 0, 0]))
+        return
     if joint == "prismatic":
         mbs.AddObject(ei.ObjectJointPrismatic2D(
             markerNumbers=[a.body_section(xs, -h), m_bar_section], axisMarker0=[0.0, 1.0, 0.0],
@@ -428,7 +439,7 @@ def _check_build(vehicle, body_elements, bar_elements, body_axial_stiffness):
     return xb, xr
 
 
-K_INFINITY_JOINTS = ("prismatic", "coordinate-vector")
+K_INFINITY_JOINTS = ("prismatic", "coordinate-vector", "x-joint")
 
 
 def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gravity: bool = False,

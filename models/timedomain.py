@@ -65,8 +65,9 @@ symbolic tree is evaluated at every residual, not once a step, and measured slow
 ~13 µs a step more than a constant offset, the pre-step ~5 µs), so the pre-step stays the default
 (with "symbolic" there is no pre-step, so the fast integration's Jacobian is not refreshed)."""
 INTEGRATIONS = ("fast", "reference")
-"""simulate's ``integration``: "fast" (default) builds the K = ∞ fastening as a prismatic joint
-(models.builder: no memory allocation a step), the ANCF elements with reduced-order Gauss
+"""simulate's ``integration``: "fast" (default) builds the K = ∞ fastening as a joint on global
+x between the support's lower end and the bar end (models.builder "x-joint": no memory allocation
+a step, cheaper than the prismatic joint), the ANCF elements with reduced-order Gauss
 integration (exact for the linearised model), reuses the Jacobian (modified Newton), computing a new one
 after a step that needed two iterations, and stops Newton at 30 N (see _NEWTON_ABSOLUTE_FAST);
 "reference" is the earlier run: the coordinate-vector constraint, full integration, full
@@ -374,7 +375,7 @@ def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, 
     V, T, h, fade = _check_simulate(profile, speed_kmh, duration_s, step_s, initial, fade, integration)
     fast = integration == "fast"
     fs = build_system(vehicle, body_elements, bar_elements, reduced_integration=fast,
-                      k_infinity_joint="prismatic" if fast else "coordinate-vector")
+                      k_infinity_joint="x-joint" if fast else "coordinate-vector")
     mbs = fs.mbs
     lin = linearise(fs) if initial == "steady-state" else None
     nsteps = int(round(T / h))

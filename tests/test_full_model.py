@@ -230,6 +230,27 @@ def test_reduction_spans_the_constraints_null_space(var, K):
     assert np.count_nonzero(np.abs(G.T @ ws) > 0) == 4  # the four wheelset constraints
 
 
+@pytest.mark.parametrize("joint", ["coordinate-vector", "x-joint"])
+def test_k_infinity_joints_constrain_what_the_reduction_eliminates(joint):
+    """Each way of building the K = ∞ fastening (models.builder.K_INFINITY_JOINTS; the time
+    domain uses "x-joint" for speed, "coordinate-vector" for its reference) constrains exactly
+    the bar ends' x that the reduction eliminates, x_bar = x_body + h·y'_body: Gᵀ T = 0 with
+    as many constraints as the default (prismatic) build, and the linear model is the same bit
+    for bit. An x-joint on the wrong axis (y) fails Gᵀ T = 0 (checked)."""
+    from models.linearise import reduction
+
+    v = paper_vehicle("abb").like_for_like()
+    default = build_system(v)
+    fs = build_system(v, k_infinity_joint=joint)
+    G = _constraint_jacobian(fs)
+    _, T = reduction(fs)
+    assert G.shape[1] == _constraint_jacobian(default).shape[1]
+    assert np.abs(G.T @ T).max() < 1e-12
+    a, b = linearise(default), linearise(fs)
+    for name in ("M", "C", "K", "P", "R"):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
+
+
 def test_rigid_fastening_at_the_body_centre():
     """A support at the body centre (l2 = lc/2), whose x is held: with K = ∞ the bar end's x
     is h·y' there alone; the reduction still satisfies every constraint (Gᵀ T = 0)."""
