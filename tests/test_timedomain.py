@@ -26,7 +26,7 @@ from validation.timedomain import POINTS, run_case
 # body-centre   +1.1e-3   +7.6e-4      −1.5e-3     +2.4e-3    +1.4e-4   4.0e-4          −3.0e-5
 # bogie1        +7.1e-4   +5.0e-4      −1.2e-5     +7.1e-4    +3.1e-5   1.7e-4          −0.9e-5
 # bogie2        −2.4e-4   −1.7e-4      −4.6e-4     +2.2e-4    +1.5e-5   1.3e-4          −1.4e-5
-# bar-centre    +1.1e-3   +7.7e-4      +4.6e-6     −9.4e-4    +1.9e-3   1.9e-3          +2.3e-4
+# bar-centre    +1.1e-3   +7.7e-4      +4.6e-6     −9.4e-4    +1.9e-3   1.8e-3          +2.2e-4
 # rms_rel = (1 + quadrature)(1 + transient)(1 + step)(1 + e) − 1, |e| ≤ time-vs-linear
 # (Minkowski): the budget terms make it ("step": the linear model's trapezoidal-rule record
 # against its exact one, the step's frequency warp, largest at the bars' lightly damped bounce).
@@ -37,7 +37,7 @@ RMS_TOL = 3e-3  # max 1.1e-3 (body and bar centre)
 COMFORT_TOL = {"body-centre": 1.5e-3, "bogie1": 1.5e-3, "bogie2": 1.5e-3,  # max 7.6e-4
                "bar-centre": 5e-3}  # 7.7e-4; the bars' start-up transient and the step's warp
 # Exudyn history through time_ride vs the trapezoidal linear history weighted directly, same
-# record: max 3.0e-5 on the body and bogies, 2.3e-4 at the bar centre (generalized-α's damping
+# record: max 3.0e-5 on the body and bogies, 2.2e-4 at the bar centre (generalized-α's damping
 # at ρ∞ = 0.9 on the bars' bounce; without the fast integration's Jacobian refresh 1.6e-5 and
 # 2.9e-4: the Newton tolerance's share moves these single statistics either way); restarting the Wb filter after the discard gives
 # +5.0e-3 / +2.0e-3 / +1.0e-3 / +4.0e-3
