@@ -54,7 +54,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--n", type=int, default=None, help="points of a quasi-random sample")
     p.add_argument("--seed", type=int, default=None, help="seed of a quasi-random sample (default 0)")
     p.add_argument("--models", default="modal-1,enriched,full",
-                   help="comma-separated: modal-1, modal-N, enriched, full, full-time (default modal-1,enriched,full)")
+                   help="comma-separated: modal-1, modal-N, enriched, fe, full, full-time; -eb appended: "
+                        "with Euler–Bernoulli beams (default modal-1,enriched,full)")
     p.add_argument("--speeds", default="50:250:50", metavar="START:STOP:STEP",
                    help="km/h: START:STOP:STEP with STOP on the grid, or a list a,b,c (default 50:250:50)")
     p.add_argument("--grid", default="default", choices=tuple(GRIDS),
