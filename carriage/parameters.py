@@ -54,8 +54,9 @@ def _section(obj, part: str) -> None:
     with κGA (the Rayleigh beam, rotary inertia without shear, is not a model here)."""
     _optional_positive(obj, ("shear_stiffness", "rotary_inertia"))
     if obj.rotary_inertia is not None and obj.shear_stiffness is None:
-        raise ValueError(f"{part} rotary_inertia = {obj.rotary_inertia!r} kg m needs the {part}'s shear_stiffness "
-                         "κGA [N] as well: the section's rotary inertia belongs to the Timoshenko beam")
+        key = "[body]" if part == "body" else "[bars]"
+        raise ValueError(f"{key} rotary_inertia = {obj.rotary_inertia!r} kg m needs {key} shear_stiffness κGA [N] "
+                         "as well: the section's rotary inertia belongs to the Timoshenko beam")
 
 
 def _optional_positive(obj, names):

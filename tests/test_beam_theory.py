@@ -89,3 +89,19 @@ def test_a_shearing_vehicles_extrapolation_is_confirmed_by_the_fe_basis():
                            tuple(entry(n) for n in (20, 40, 80)), {"carriage body bending 1": fe_hz}, True)
         c = next(c for c in _vehicle_checks(conv, th, 80) if "truncation-free fe basis agree" in c.name)
         assert c.value == pytest.approx(abs(fe_hz - 9.0) / 9.5, rel=1e-9) and c.passed is ok
+
+
+def test_run_all_refuses_a_shear_body_without_rotary_inertia_before_any_work(tmp_path):
+    """The full model's Timoshenko elements need ρI (massless rotations otherwise); every study
+    compares with it, so run_all refuses the vehicle before any study, naming the key, and
+    leaves no output folder."""
+    from carriage.vehicle_file import PAPER_FILE
+    from validation.run_all import parse_args
+
+    text = PAPER_FILE.read_text(encoding="utf-8").replace(
+        "[body]\n", "[body]\nshear_stiffness = 9.06e8\n", 1) + '\n[modelling]\nmodal_values = "integrated"\n'
+    f = tmp_path / "shear.toml"
+    f.write_text(text, encoding="utf-8")
+    with pytest.raises(ValueError, match=r"\[body\] rotary_inertia must be given"):
+        parse_args(["--quick", "--vehicle", str(f), "--out", str(tmp_path / "out")])
+    assert not (tmp_path / "out").exists()

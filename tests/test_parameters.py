@@ -125,10 +125,10 @@ def test_rotary_inertia_must_be_positive(bad):
     assert str(e.value) == f"rotary_inertia = {bad!r} kg m must be a finite number in (0, ∞)"
 
 
-@pytest.mark.parametrize("part, make", [("body", Carriage), ("bar", Bars)])
+@pytest.mark.parametrize("part, make", [(r"\[body\]", Carriage), (r"\[bars\]", Bars)])
 def test_rotary_inertia_without_shear_is_refused(part, make):
     """ρI alone would be the Rayleigh beam, which no model here is: refused, naming κGA."""
-    with pytest.raises(ValueError, match=f"{part} rotary_inertia = 100.0 kg m needs the {part}'s shear_stiffness"):
+    with pytest.raises(ValueError, match=f"{part} rotary_inertia = 100.0 kg m needs {part} shear_stiffness"):
         make(rotary_inertia=100.0)
 
 

@@ -51,6 +51,8 @@ def parse_args(argv=None):
     from . import output
     from .catalogue import Catalogue
     from .checks import load_thresholds
+    from models.builder import check_shear
+
     from .study import check_track
 
     ap = argparse.ArgumentParser(prog="python -m validation.run_all", description=__doc__.split("\n\n")[1])
@@ -79,6 +81,7 @@ def parse_args(argv=None):
         raise ValueError(f"--thresholds = {args.thresholds!r} is not a file")
     args.thresholds_data = load_thresholds(args.thresholds) if args.thresholds else load_thresholds()
     args.catalogue = Catalogue.from_files(args.vehicle, args.track)
+    check_shear(args.catalogue.vehicle)  # every study compares with the full model: before any work
     args.studies = selected(args, args.catalogue)
     check_track(args.catalogue, args.studies, args.quick)
     args.out_path = output.check(args.out, COMMAND)
