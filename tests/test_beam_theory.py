@@ -105,3 +105,14 @@ def test_run_all_refuses_a_shear_body_without_rotary_inertia_before_any_work(tmp
     with pytest.raises(ValueError, match=r"\[body\] rotary_inertia must be given"):
         parse_args(["--quick", "--vehicle", str(f), "--out", str(tmp_path / "out")])
     assert not (tmp_path / "out").exists()
+
+
+def test_an_eb_models_estimate_is_taken_against_the_vehicles_own_beams():
+    """modal-1-eb is estimated against the shear-deformable body the full model has (its error
+    includes the beam theory), not against its own Euler–Bernoulli vehicle."""
+    from validation.evaluation import reference_size
+
+    v = _shear_vehicle()
+    got, _, _ = reference_size(modal(1).euler_bernoulli(), v)
+    assert got.carriage.shear_stiffness == v.carriage.shear_stiffness
+    assert got == reference_size(modal(1), v)[0]
