@@ -13,6 +13,7 @@ from carriage.modes import undamped_modes
 from carriage.pairing import pair_modes
 from carriage.parameters import paper_vehicle
 from carriage.ride import spectral_ride
+from sweep_refusal import refused as _refused
 from validation.sweep import cli, engine, load
 from validation.sweep.point import COLUMNS, check_models, evaluate, make_tasks
 from validation.sweep.spec import Spec, build_vehicle, default_vehicle_text, load_points_csv, load_spec, parse_param, point_key
@@ -21,14 +22,6 @@ from validation.sweep.store import Store
 PAPER_LENGTHS = (5.28, 6.08, 6.88, 7.68, 8.48)  # docs/model.md §7.2, typed here
 
 
-def _refused(capsys, argv, *words):
-    """The CLI exits 2 with one line naming each of ``words``."""
-    assert cli.cli(argv) == 2
-    err = capsys.readouterr().err.strip()
-    assert err.count("\n") == 0 and err.startswith("error:"), err
-    for w in words:
-        assert w in err, (w, err)
-    return err
 
 
 # --- spec ---------------------------------------------------------------------------------------

@@ -16,6 +16,7 @@ import pytest
 
 import validation.sweep.spec as spec
 from carriage.vehicle_file import vehicle_from_data
+from sweep_refusal import refused as _refused
 from validation.sweep import cli
 from validation.sweep.spec import VehicleBuilder, build_vehicle, check_points, default_vehicle_text, load_points_csv, load_spec
 
@@ -23,13 +24,6 @@ ROOT = Path(__file__).resolve().parents[1]
 TEXT = default_vehicle_text()
 
 
-def _refused(capsys, argv, *words):
-    assert cli.cli(argv) == 2
-    err = capsys.readouterr().err.strip()
-    assert err.count("\n") == 0 and err.startswith("error:"), err
-    for w in words:
-        assert w in err, (w, err)
-    return err
 
 
 def _prepare(tmp_path, *argv):
