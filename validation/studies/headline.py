@@ -66,7 +66,9 @@ def compute(ctx: Context) -> HeadlineData:
 
 
 def figures(d: HeadlineData) -> list:
-    """Body bending 1 [Hz] and the comfort index's error against the full model, per variant and model."""
+    """Body bending 1 [Hz] and the comfort index's error against the full model, per variant and model,
+    with each reduced model's estimate of that error (± about zero: where the estimate says the
+    error lies, drawn without the full model)."""
     rows = [r for r in d.rows if r.body_bending_hz["full"] is not None]
     if not rows:
         return []
@@ -88,8 +90,12 @@ def figures(d: HeadlineData) -> list:
     for m, hatch in (("paper", None), ("enriched", "//")):
         for j, s in enumerate(speeds):
             vals = [100 * r.comfort_error[m][j] for r in d.rows]
-            ax.bar(xr + (k - n / 2 + 0.5) * wr, vals, wr, color=MODEL_STYLE[m]["color"], alpha=1.0 - 0.45 * j,
+            pos = xr + (k - n / 2 + 0.5) * wr
+            ax.bar(pos, vals, wr, color=MODEL_STYLE[m]["color"], alpha=1.0 - 0.45 * j,
                    hatch=hatch, label=f"{MODEL_NAMES[m]}, {s:g} km/h")
+            est = [100 * r.comfort_estimate[m][j] if m in r.comfort_estimate else np.nan for r in d.rows]
+            ax.errorbar(pos, np.zeros(len(pos)), yerr=est, fmt="none", ecolor="k", elinewidth=0.8, capsize=2,
+                        label="± the model's own error estimate (without the full model)" if k == 0 else None)
             k += 1
     ax.axhline(0, color="k", lw=0.5)
     ax.set_xticks(xr, [r.variant for r in d.rows], rotation=15, fontsize=6)
