@@ -214,19 +214,12 @@ def check_elements(body_elements=None, bar_elements=None, *, timoshenko: bool = 
 def build_free_body(vehicle: Vehicle, body_elements=None, *, body_axial_stiffness: float = BODY_AXIAL_STIFFNESS):
     """The body alone, free-free, on the model's body mesh (Timoshenko elements if the body has
     shear): (SC, mbs, node x [m], nodes)."""
-    c = vehicle.carriage
-    timo = is_timoshenko(vehicle)
     check_shear(vehicle)
-    check_elements(body_elements, timoshenko=timo)
+    check_elements(body_elements, timoshenko=is_timoshenko(vehicle))
     xb = body_nodes(vehicle, body_elements)
     SC = exu.SystemContainer()
     mbs = SC.AddSystem()
-    eta = damping_factors(vehicle)[0]
-    if timo:
-        nodes, _ = add_timoshenko_beam(mbs, 0.0, 0.0, xb, c.rho_c, c.rotary_inertia, c.EcIc, body_axial_stiffness,
-                                       c.shear_stiffness, eta)
-    else:
-        nodes, _ = add_beam(mbs, 0.0, 0.0, xb, c.rho_c, c.EcIc, body_axial_stiffness, eta)
+    nodes, _ = add_part(mbs, vehicle, "body", xb, 0.0, body_axial_stiffness, damping_factors(vehicle)[0])
     mbs.Assemble()
     return SC, mbs, xb, nodes
 
@@ -252,8 +245,9 @@ class _Assembly:
             mm = self.mbs.AddMarker(ei.MarkerBodyMass(bodyNumber=body))
             self.mbs.AddLoad(ei.LoadMassProportional(markerNumber=mm, loadVector=[0.0, -GRAVITY, 0.0]))
 
-    def beam(self, x0, y, xn, rho, EI, EA, eta):
-        nodes, elems = add_beam(self.mbs, x0, y, xn, rho, EI, EA, eta, self.reduced)
+    def part(self, v, part, xn, y, body_axial_stiffness, eta):
+        """:func:`add_part` with this build's integration, every element weighed (gravity)."""
+        nodes, elems = add_part(self.mbs, v, part, xn, y, body_axial_stiffness, eta, self.reduced)
         for e in elems:
             self.weight(e)
         return nodes, elems
@@ -404,10 +398,11 @@ def _add_underframe(a: _Assembly, v: Vehicle, xr, y_bar, body_n, bar_n, bar_e, k
     return kinf_pairs
 
 
-def _add_body_or_bars(a: _Assembly, v: Vehicle, part: str, xn, y, body_axial_stiffness, eta):
-    """The body (axial stiffness ``body_axial_stiffness``) or the bar pair (2ρ, 2EI, 2EA and, with
-    shear, 2κGA, 2ρI) at height y on the mesh xn, ANCF or Timoshenko elements, weighed with gravity:
-    (nodes, elements)."""
+def add_part(mbs, v: Vehicle, part: str, xn, y, body_axial_stiffness, eta, reduced_integration: bool = False):
+    """The body (axial stiffness ``body_axial_stiffness``, from xc = 0) or the bar pair (2ρ, 2EI, 2EA
+    and, with shear, 2κGA, 2ρI, from xc = l2) at height y on the mesh xn: ANCF elements
+    (``reduced_integration``: :func:`add_beam`'s) or, where the part has shear, Timoshenko ones.
+    Returns (nodes, elements)."""
     if part == "body":
         c = v.carriage
         x0, rho, EI, EA, kga, rho_i = 0.0, c.rho_c, c.EcIc, body_axial_stiffness, c.shear_stiffness, c.rotary_inertia
@@ -416,11 +411,8 @@ def _add_body_or_bars(a: _Assembly, v: Vehicle, part: str, xn, y, body_axial_sti
         x0, rho, EI, EA = b.l2, 2 * b.rho, 2 * b.EI, 2 * b.EA
         kga, rho_i = (None, None) if b.shear_stiffness is None else (2 * b.shear_stiffness, 2 * b.rotary_inertia)
     if kga is None:
-        return a.beam(x0, y, xn, rho, EI, EA, eta)
-    nodes, elems = add_timoshenko_beam(a.mbs, x0, y, xn, rho, rho_i, EI, EA, kga, eta)
-    for e in elems:
-        a.weight(e)
-    return nodes, elems
+        return add_beam(mbs, x0, y, xn, rho, EI, EA, eta, reduced_integration)
+    return add_timoshenko_beam(mbs, x0, y, xn, rho, rho_i, EI, EA, kga, eta)
 
 
 def _check_build(vehicle, body_elements, bar_elements, body_axial_stiffness):
@@ -468,10 +460,10 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
     mbs = SC.AddSystem()
     a = _Assembly(mbs, gravity, reduced_integration)
     eta_body, eta_bar = damping_factors(v)
-    body_n, body_e = _add_body_or_bars(a, v, "body", xb, y_body, body_axial_stiffness, eta_body)
+    body_n, body_e = a.part(v, "body", xb, y_body, body_axial_stiffness, eta_body)
     a.xb, a.body_e, a.body_n, a.timoshenko = xb, body_e, body_n, timo
     a.timoshenko_bars = with_bars and timoshenko_bars(v)
-    bar_n, bar_e = _add_body_or_bars(a, v, "bars", xr, y_bar, None, eta_bar) if with_bars else ([], [])
+    bar_n, bar_e = a.part(v, "bars", xr, y_bar, None, eta_bar) if with_bars else ([], [])
     bogie_nodes, wheelset_nodes, ws_constraints, held_items = _add_running_gear(a, c, y_body, body_n)
     kinf_pairs = _add_underframe(a, v, xr, y_bar, body_n, bar_n, bar_e, k_infinity_joint)
     for node, coord in held_items:
