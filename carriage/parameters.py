@@ -406,6 +406,13 @@ class Vehicle:
             return FreeFreeModes(c.lc, n)
         return TimoshenkoModes(c.lc, n, c.shear_parameter, c.rotary_parameter)
 
+    def body_bending_hz(self, n: int, euler_bernoulli: bool = False):
+        """The free–free body's first n bending frequencies [Hz], (n,) (``euler_bernoulli``: of the
+        same body without shear flexibility and rotary inertia)."""
+        c = self.carriage
+        v = self.euler_bernoulli() if euler_bernoulli else self
+        return v.body_modes(n).frequencies(c.rho_c, c.EcIc) / (2 * math.pi)
+
     def bar_modes(self, n: int) -> FreeFreeModes | TimoshenkoModes:
         """One bar's (and the pair's: s, r² are the same) first n free–free bending modes."""
         b = self.bars

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 
 import numpy as np
@@ -26,10 +25,6 @@ from .evaluation import Case, evaluate
 from .registry import ENRICHED, FE, build
 
 GRAVITY = 9.81  # [m/s²]
-
-
-def _hz(p):
-    return float(p) / (2 * math.pi)
 
 
 def static_deflection(vehicle: Vehicle) -> dict:
@@ -60,7 +55,7 @@ def summary(vehicle: Vehicle, meta: dict | None = None) -> dict:
         "body": {
             "line_density_kg_m": c.rho_c, "bending_stiffness_Nm2": c.EcIc,
             "pitch_inertia_kgm2": vehicle.Jc,
-            "free_free_bending_hz": [_hz(p) for p in modes.frequencies(c.rho_c, c.EcIc)],
+            "free_free_bending_hz": vehicle.body_bending_hz(3).tolist(),
             "modal_mass_kg": float(modes.modal_mass(c.rho_c)[0]),
             "modal_stiffness_N_m": float(modes.modal_stiffness(c.EcIc)[0]),
             "tabulated": None if c.mmc is None else {"modal_mass_kg": c.mmc, "modal_stiffness_N_m": c.kmc},
@@ -81,10 +76,9 @@ def _beam(vehicle: Vehicle) -> dict:
     c = vehicle.carriage
     if c.shear_stiffness is None:
         return {"theory": "Euler–Bernoulli", "shear_parameter": 0.0, "rotary_parameter": 0.0}
-    eb = vehicle.euler_bernoulli().body_modes(3).frequencies(c.rho_c, c.EcIc)
-    own = vehicle.body_modes(3).frequencies(c.rho_c, c.EcIc)
+    eb, own = vehicle.body_bending_hz(3, euler_bernoulli=True), vehicle.body_bending_hz(3)
     return {"theory": "Timoshenko", "shear_parameter": c.shear_parameter, "rotary_parameter": c.rotary_parameter,
-            "euler_bernoulli_hz": [_hz(p) for p in eb], "shift_rel": [float(a / e - 1.0) for a, e in zip(own, eb)]}
+            "euler_bernoulli_hz": eb.tolist(), "shift_rel": (own / eb - 1.0).tolist()}
 
 
 def _bars(vehicle: Vehicle) -> dict:

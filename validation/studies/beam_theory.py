@@ -92,10 +92,8 @@ def _shifts(ctx: Context, v, s: float, rotary: bool) -> BeamRow:
     # the shapes below the MAC limit, but each model still has its own first body-bending mode
     own_hz, eb_hz = r.results[FE.name].labelled_bending_hz, r.reference.labelled_bending_hz
     modes[BENDING] = math.nan if own_hz is None or eb_hz is None else own_hz / eb_hz - 1.0
-    c = vt.carriage
-    own = vt.body_modes(3).frequencies(c.rho_c, c.EcIc)
-    eb = vt.euler_bernoulli().body_modes(3).frequencies(c.rho_c, c.EcIc)
-    return BeamRow(s, SECTIONS[rotary], modes, tuple(float(a / b - 1.0) for a, b in zip(own, eb)),
+    shift = vt.body_bending_hz(3) / vt.body_bending_hz(3, euler_bernoulli=True) - 1.0
+    return BeamRow(s, SECTIONS[rotary], modes, tuple(shift.tolist()),
                    tuple(float(x) for x in comp.comfort_error[:, 0]))
 
 
