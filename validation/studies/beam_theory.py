@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from functools import lru_cache
 
 import numpy as np
 from scipy.optimize import brentq
@@ -100,13 +101,15 @@ def _shifts(ctx: Context, v, s: float, rotary: bool) -> BeamRow:
 S_RANGE = (1e-5, 5e-2)  # where the s of "Euler–Bernoulli is enough" is looked for
 
 
-def _enough(ctx: Context, v, rotary: bool, quantity: str, limit: float) -> dict:
+def _enough(row_at, quantity: str, limit: float) -> dict:
     """Where |shift| of body bending 1 (``quantity`` "frequency") or of the comfort index at the
     highest headline speed ("comfort") reaches ``limit`` over s in :data:`S_RANGE`: {"s": the s
     (None if not reached inside the range), "at_low", "at_high": the shifts at the range's ends}
-    — with rotary inertia the shift at the low end is the rotary inertia's alone."""
+    — with rotary inertia the shift at the low end is the rotary inertia's alone. ``row_at(log s)``:
+    the :class:`BeamRow` there (memoised by the caller: both quantities and the root-finder's
+    repeated ends share its rows)."""
     def shift(log_s):
-        row = _shifts(ctx, v, math.exp(log_s), rotary)
+        row = row_at(log_s)
         return row.modes.get(BENDING, math.nan) if quantity == "frequency" else row.comfort[-1]
 
     a, b = math.log(S_RANGE[0]), math.log(S_RANGE[1])
@@ -117,16 +120,20 @@ def _enough(ctx: Context, v, rotary: bool, quantity: str, limit: float) -> dict:
     return out
 
 
+def _where_enough(ctx: Context, v, rotary: bool) -> dict:
+    """{"frequency", "comfort"}: :func:`_enough` of both quantities, on one memo of rows."""
+    row_at = lru_cache(maxsize=None)(lambda log_s: _shifts(ctx, v, math.exp(log_s), rotary))
+    return {"frequency": _enough(row_at, "frequency", FREQUENCY_ENOUGH),
+            "comfort": _enough(row_at, "comfort", COMFORT_ENOUGH)}
+
+
 def compute(ctx: Context) -> BeamTheoryData:
     grid = S_GRID_QUICK if ctx.quick else S_GRID
     out = []
     for v in ctx.catalogue.vehicles("beam-theory", ctx.quick):
         sections = (True,) if ctx.quick else (False, True)
         rows = tuple(_shifts(ctx, v, s, rotary) for rotary in sections for s in grid)
-        enough = {} if ctx.quick else {
-            SECTIONS[rotary]: {"frequency": _enough(ctx, v, rotary, "frequency", FREQUENCY_ENOUGH),
-                               "comfort": _enough(ctx, v, rotary, "comfort", COMFORT_ENOUGH)}
-            for rotary in (False, True)}
+        enough = {} if ctx.quick else {SECTIONS[rotary]: _where_enough(ctx, v, rotary) for rotary in (False, True)}
         out.append(BeamVehicle(describe(v), rows, enough))
     none = with_shear(ctx.catalogue.variant("none").like_for_like(), CHECK_S, True)
     r = evaluate(Case(none, (FE,), reference=FULL, min_mac=ctx.min_mac), ctx.models)
