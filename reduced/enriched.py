@@ -22,7 +22,9 @@ Lengths in m, ρ in kg/m, EI in N m².
 
 from __future__ import annotations
 
+import math
 from functools import lru_cache
+from itertools import pairwise
 
 import numpy as np
 import scipy.linalg as sla
@@ -127,10 +129,18 @@ class RawShapes:
         """(width, k) selection of the raw columns of one family."""
         return np.eye(self.width)[:, self.slices[name]]
 
+    @property
+    def wavenumber(self) -> float:
+        """The highest mode's wavenumber [1/m] (free-free α_n or clamped β_n; 0 without modes)."""
+        k = [self.ff.alpha[-1]] if self.ff is not None else []
+        if self.n_clamped:
+            k.append(free_free_roots(self.n_clamped)[-1] / self.length)
+        return float(max(k, default=0.0))
+
     def matrices(self, rho: float, EI: float):
         """(M, K) of the raw columns, ∫ρ ΦᵀΦ dx and ∫EI Φ''ᵀΦ'' dx, by Gauss–Legendre quadrature
-        split at the loads' kinks."""
-        xq, wq = _quadrature(self.length, [a for _, a in self.loads])
+        split at the loads' kinks and fine enough for the highest mode (:func:`_quadrature`)."""
+        xq, wq = _quadrature(self.length, [a for _, a in self.loads], wavenumber=self.wavenumber)
         F0, F2 = self(xq, 0), self(xq, 2)
         return rho * (F0.T * wq) @ F0, EI * (F2.T * wq) @ F2
 
@@ -161,15 +171,25 @@ def gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
     return xg, wg
 
 
-def _quadrature(length: float, breaks, per_interval: int = 48):
-    """Gauss–Legendre points and weights on [0, l], split at the breakpoints (kinks)."""
+PANEL_PHASE = 24.0
+"""[rad] the most a quadrature panel spans of the highest mode's phase αx: products of two modes
+then turn through at most 48 rad (7.6 periods) on a panel, which its 48 Gauss points integrate to
+round-off. With one panel per interval some tens of modes were not resolved: the estimates'
+reference of the paper's vehicle with 80 body and bar modes had body pitch at 0.64 Hz (1.52 Hz)."""
+
+
+def _quadrature(length: float, breaks, per_interval: int = 48, wavenumber: float = 0.0):
+    """Gauss–Legendre points and weights on [0, l], split at the breakpoints (kinks), each interval
+    into panels spanning at most PANEL_PHASE of the phase αx of a mode of ``wavenumber`` α [1/m]
+    (one panel per interval for the few modes of the usual bases)."""
     knots = np.unique(np.clip(np.concatenate([[0.0, length], np.asarray(breaks, float)]), 0, length))
     xg, wg = gauss_legendre(per_interval)
     xs, ws = [], []
     for a, b in zip(knots[:-1], knots[1:]):
         if b - a > 1e-12 * length:
-            xs.append(a + 0.5 * (b - a) * (xg + 1))
-            ws.append(0.5 * (b - a) * wg)
+            for p, q in pairwise(np.linspace(a, b, max(1, math.ceil(wavenumber * (b - a) / PANEL_PHASE)) + 1)):
+                xs.append(p + 0.5 * (q - p) * (xg + 1))
+                ws.append(0.5 * (q - p) * wg)
     return np.concatenate(xs), np.concatenate(ws)
 
 

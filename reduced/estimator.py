@@ -63,5 +63,13 @@ def reference_model(vehicle: Vehicle, body_modes: int = BODY_MODES, bar_modes: i
     bars = bar_craig_bampton(vehicle, nr) if vehicle.variant.has_bar_dofs else None
     base = assemble(vehicle, body_candidates(vehicle, nb), bars)
     dM = bar_axial_mass(vehicle, base)
-    return replace(base, M=base.M + dM, name=f"estimate reference ({base.n} DOF)",
-                   info={**base.info, "axial_mass": dM})
+    M = base.M + dM
+    try:
+        np.linalg.cholesky(M)
+    except np.linalg.LinAlgError:
+        # after some hundred modes the correction shapes left over are round-off of their
+        # orthogonalisation (the paper's vehicle: from ~150 body modes), scaled up to unit mass
+        raise ValueError(f"body_modes = {body_modes!r}, bar_modes = {bar_modes!r}: the estimates' reference with "
+                         f"{nb} body and {nr} bar modes is not resolved (its mass matrix is not positive definite): "
+                         "no error estimate for so many modes") from None
+    return replace(base, M=M, name=f"estimate reference ({base.n} DOF)", info={**base.info, "axial_mass": dM})

@@ -212,3 +212,34 @@ def test_a_failed_estimate_leaves_the_models_answers(monkeypatch):
     rows = point_evaluate(make_tasks([{"bar_length": 6.88}], default_vehicle_text(), "ore-b176-low", ("enriched",),
                                      (200.0,))[0])
     assert rows[0]["error"] is None and rows[0]["comfort_index"] > 0 and rows[0]["comfort_error_estimate"] is None
+
+
+def test_a_reference_with_80_modes_is_the_same_vehicle():
+    """The estimates' reference takes at least the spec's modes: with 80 its mass matrix is
+    positive definite and its modes below 30 Hz are those of the 20-mode reference to 1e-5 (the
+    same physics; the series has converged far below that in the band). Before, one Gauss panel
+    per interval did not resolve the modes: body pitch came out at 0.64 Hz instead of 1.52 Hz."""
+    v = paper_vehicle().like_for_like()
+    f = {}
+    for n in (20, 80):
+        m = reference_model(v, n, n)
+        assert np.linalg.eigvalsh(m.M).min() > 0
+        w2 = sla.eigh(m.K, m.M, eigvals_only=True)
+        f[n] = np.sqrt(np.abs(w2[w2 < (2 * np.pi * 30) ** 2])) / (2 * np.pi)
+    assert f[80].shape == f[20].shape
+    assert np.allclose(f[80], f[20], rtol=1e-5)
+
+
+def test_a_reference_it_cannot_resolve_is_refused_and_the_model_stands(capsys):
+    """With 200 modes the leftover correction shapes are round-off (a mass matrix not positive
+    definite): the reference is refused naming the sizes, and ``reduced modes --json`` reports
+    the modes with "no error estimate" and the reason (it failed with LinAlgError before)."""
+    import json
+
+    import reduced.cli as rcli
+
+    with pytest.raises(ValueError, match=r"body_modes = 200.*not resolved"):
+        reference_model(paper_vehicle().like_for_like(), 200, 200)
+    assert rcli.cli(["modes", "--body-modes", "200", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["error_estimate"] is None and "not resolved" in doc["note"] and len(doc["modes"]) > 200
