@@ -9,9 +9,10 @@ comfort index are compared with the spectral values too (agreement before / afte
   full-order ANCF integration, the earlier Newton settings);
 - old at the new step: the same integration at validation.timedomain.STEP (what the step alone gives);
 - new: integration="fast" at validation.timedomain.STEP (the step chosen by the convergence
-  study of docs/model.md): the K = ∞ fastening as a joint on global x, reduced-order ANCF integration, modified
-  Newton at 30 N with a new Jacobian after any step that needed two iterations, the sparse
-  solver's analysed pattern reused (docs/model.md §3.10).
+  study of docs/model.md): the wheelsets as forces (k z + c ż at the bogie points, ż the method's
+  own derivative of the prescribed samples), the K = ∞ fastening as a joint on global x,
+  reduced-order ANCF integration, modified Newton at 30 N with a new Jacobian for a step's
+  second iteration, the sparse solver's analysed pattern reused (docs/model.md §3.10).
 
 Wall times are the simulations' own (models.simulate, building and solving), best of R
 interleaved repeats; the process is pinned to one CPU (``--cpu``) and BLAS to one thread, so

@@ -74,7 +74,10 @@ class FullSystem:
     node i at xc = body_x[i] ([x, y, ψ] on a Timoshenko body, ``timoshenko``); ``bar_q`` likewise for the bars at x = bar_x (x from the bar's
     rear end, at xc = l2); ``bogie_q[i]`` = [x, y, θ] of bogie i+1; ``wheelset_q[j]`` = [x, y].
     ``wheelset_nodes``: the wheelsets' node numbers (axle 1 first), ``wheelset_constraints``
-    their prescribed-y CoordinateConstraints; ``body_nodes``, ``bar_nodes`` the beams' node numbers; ``held``: coordinates held at zero (longitudinal rigid motions, wheelset x);
+    their prescribed-y CoordinateConstraints; with ``wheelsets="force"`` there are none (and
+    ``wheelset_q`` is empty): ``wheelset_loads`` are the four global-y forces at the bogies' axle
+    points (axle 1 first) that stand for the prescribed wheelsets, ``primary`` = (k [N/m], c [N s/m])
+    of each axle's primary suspension; ``body_nodes``, ``bar_nodes`` the beams' node numbers; ``held``: coordinates held at zero (longitudinal rigid motions, wheelset x);
     ``slaves``: {coordinate: {master: factor}} for the K = ∞ constraint.
     """
 
@@ -97,6 +100,8 @@ class FullSystem:
     info: dict = field(default_factory=dict)
     body_nodes: list = field(default_factory=list)
     bar_nodes: list = field(default_factory=list)
+    wheelset_loads: list = field(default_factory=list)
+    primary: tuple = (0.0, 0.0)
 
     @property
     def timoshenko(self) -> bool:
@@ -291,11 +296,12 @@ class _Assembly:
             markerNumbers=[m0, m1], stiffness=list(k), damping=list(cdamp), offset=off))
 
 
-def _add_running_gear(a: _Assembly, c, y_body, body_n):
+def _add_running_gear(a: _Assembly, c, y_body, body_n, wheelsets: str = "constraint"):
     """Bogies, secondary and primary suspensions, wheelsets: (bogie nodes, wheelset nodes,
-    wheelset constraints, held (node, coordinate) items)."""
+    wheelset constraints, held (node, coordinate) items, wheelset loads); see :func:`build_system`
+    for ``wheelsets``."""
     mbs, xb = a.mbs, a.xb
-    bogie_nodes, wheelset_nodes, ws_constraints = [], [], []
+    bogie_nodes, wheelset_nodes, ws_constraints, ws_loads = [], [], [], []
     held_items = [(a.node_at(xb, body_n, 0.5 * c.lc), 0)]  # (node, coordinate) held at zero
     for i, xs in enumerate((c.lc1, c.lc2)):
         nb = mbs.AddNode(ei.NodeRigidBody2D(referenceCoordinates=[xs, Y_BOGIE, 0.0]))
@@ -314,15 +320,21 @@ def _add_running_gear(a: _Assembly, c, y_body, body_n):
                  (2 * c.kxc, 0.0, 0.0), (2 * c.cxc, 0.0, 0.0))
         # primary: bogie at +ab (front axle) and −ab, to the wheelsets below
         for arm in (c.ab, -c.ab):
-            nw = mbs.AddNode(ei.NodePoint2D(referenceCoordinates=[xs + arm, 0.0]))
-            mbs.AddObject(ei.ObjectMassPoint2D(nodeNumber=nw, mass=WHEELSET_MASS))
-            wheelset_nodes.append(nw)
+            if wheelsets == "force":  # the spring-damper ends at the wheelset's rest position
+                nw = mbs.AddNode(ei.NodePointGround(referenceCoordinates=[xs + arm, 0.0, 0.0]))
+            else:
+                nw = mbs.AddNode(ei.NodePoint2D(referenceCoordinates=[xs + arm, 0.0]))
+                mbs.AddObject(ei.ObjectMassPoint2D(nodeNumber=nw, mass=WHEELSET_MASS))
+                wheelset_nodes.append(nw)
             m_p = mbs.AddMarker(ei.MarkerBodyPosition(bodyNumber=ob, localPosition=[arm, 0.0, 0.0]))
             m_w = mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=nw))
             a.spring(m_p, m_w, (xs + arm, Y_BOGIE), (xs + arm, 0.0), (0.0, 2 * c.kzb, 0.0), (0.0, 2 * c.czb, 0.0))
-            held_items.append((nw, 0))
-            ws_constraints.append(a.hold(nw, 1))
-    return bogie_nodes, wheelset_nodes, ws_constraints, held_items
+            if wheelsets == "force":  # k z + c ż of the prescribed wheelset, in global y at the bogie point
+                ws_loads.append(mbs.AddLoad(ei.LoadForceVector(markerNumber=m_p, loadVector=[0.0, 0.0, 0.0])))
+            else:
+                held_items.append((nw, 0))
+                ws_constraints.append(a.hold(nw, 1))
+    return bogie_nodes, wheelset_nodes, ws_constraints, held_items, ws_loads
 
 
 def _rigid_fastening(a: _Assembly, xs, h, body_node, bar_node, m_bar_section, joint: str):
@@ -432,11 +444,12 @@ def _check_build(vehicle, body_elements, bar_elements, body_axial_stiffness):
 
 
 K_INFINITY_JOINTS = ("prismatic", "coordinate-vector", "x-joint")
+WHEELSET_INPUTS = ("constraint", "force")
 
 
 def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gravity: bool = False,
                  body_axial_stiffness: float = BODY_AXIAL_STIFFNESS, reduced_integration: bool = False,
-                 k_infinity_joint: str = "prismatic") -> FullSystem:
+                 k_infinity_joint: str = "prismatic", wheelsets: str = "constraint") -> FullSystem:
     """Build and assemble the Exudyn system of ``vehicle`` (reference state = undeformed).
 
     With ``gravity`` the weight of every part is applied as a load; the reference state is
@@ -446,9 +459,17 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
     reference (the linearised M, C, K agree to 2e-15), ~15 % less work a step; only the
     higher-order (large-motion) terms are integrated approximately.
     ``k_infinity_joint``: how K = ∞ is imposed, one of K_INFINITY_JOINTS (see :func:`_rigid_fastening`).
+    ``wheelsets`` (WHEELSET_INPUTS): "constraint", each wheelset a point mass whose y is prescribed
+    by a CoordinateConstraint (x held); "force", for time integration only: no wheelset
+    coordinates, each primary spring-damper ends at the wheelset's rest position and a global-y
+    load at its bogie point (``wheelset_loads``) carries k z + c ż of the prescribed motion: the
+    same forces on the bogie (the spring acts in global y, the wheelset x is held), so the same
+    equations for every other coordinate (models.timedomain; not linearisable: no inputs).
     """
     if k_infinity_joint not in K_INFINITY_JOINTS:
         raise ValueError(f"k_infinity_joint = {k_infinity_joint!r} must be one of {K_INFINITY_JOINTS}")
+    if wheelsets not in WHEELSET_INPUTS:
+        raise ValueError(f"wheelsets = {wheelsets!r} must be one of {WHEELSET_INPUTS}")
     xb, xr = _check_build(vehicle, body_elements, bar_elements, body_axial_stiffness)
     v, c, b = vehicle, vehicle.carriage, vehicle.bars
     timo = is_timoshenko(v)
@@ -464,7 +485,7 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
     a.xb, a.body_e, a.body_n, a.timoshenko = xb, body_e, body_n, timo
     a.timoshenko_bars = with_bars and timoshenko_bars(v)
     bar_n, bar_e = a.part(v, "bars", xr, y_bar, None, eta_bar) if with_bars else ([], [])
-    bogie_nodes, wheelset_nodes, ws_constraints, held_items = _add_running_gear(a, c, y_body, body_n)
+    bogie_nodes, wheelset_nodes, ws_constraints, held_items, ws_loads = _add_running_gear(a, c, y_body, body_n, wheelsets)
     kinf_pairs = _add_underframe(a, v, xr, y_bar, body_n, bar_n, bar_e, k_infinity_joint)
     for node, coord in held_items:
         a.hold(node, coord)
@@ -484,9 +505,10 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
         SC=SC, mbs=mbs, vehicle=v, body_x=xb, bar_x=xr, body_q=np.array([q_of(n, per_node) for n in body_n]),
         bar_q=np.array([q_of(n, 3 if a.timoshenko_bars else 4) for n in bar_n]) if with_bars else None,
         bogie_q=np.array([q_of(n, 3) for n in bogie_nodes]),
-        wheelset_q=np.array([q_of(n, 2) for n in wheelset_nodes]), held=held, slaves=slaves,
+        wheelset_q=np.array([q_of(n, 2) for n in wheelset_nodes], dtype=int).reshape(-1, 2), held=held, slaves=slaves,
         wheelset_constraints=ws_constraints, wheelset_nodes=wheelset_nodes, body_elements=body_e, bar_elements=bar_e,
-        gravity=gravity, body_nodes=list(body_n), bar_nodes=list(bar_n),
+        gravity=gravity, body_nodes=list(body_n), bar_nodes=list(bar_n), wheelset_loads=ws_loads,
+        primary=(2 * c.kzb, 2 * c.czb),
         info={"body_axial_stiffness": body_axial_stiffness, "y_body": y_body, "eta_body": eta_body,
               "eta_bars": eta_bar if with_bars else None,
               "body_beam": "timoshenko" if timo else "euler-bernoulli",

@@ -114,6 +114,9 @@ def _row_maps(fs: FullSystem, pos: dict, n: int):
 
 def linearise(fs: FullSystem) -> LinearModel:
     """The LinearModel of an assembled :class:`FullSystem` at its initial state."""
+    if fs.wheelset_loads:
+        raise ValueError("linearise: the system's wheelsets are forces (models.builder wheelsets='force'), "
+                         "it has no wheelset inputs; build it with wheelsets='constraint'")
     v, c = fs.vehicle, fs.vehicle.carriage
     sparse = exu.SimulationSettings()  # sparse Jacobians: the same matrices bit for bit, faster on fine
     sparse.linearSolver.solverType = exu.LinearSolverType.EigenSparse  # meshes, and no >1000-unknowns warning

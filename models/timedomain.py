@@ -1,11 +1,14 @@
 """Time-domain simulation of the full model on a track profile.
 
-Axle j sees the track at ξ = V t + axle_offsets[j]; its wheelset's vertical coordinate is
-prescribed through its CoordinateConstraint, whose offset follows the profile sampled once
-(vectorised) on the step grid: set before every step by a pre-step function, or (``inputs=
-"symbolic"``) read by an Exudyn symbolic function (INPUTS). No gravity (as :func:`build_linear`
-by default): displacements are about the reference state. ``integration`` (INTEGRATIONS): the
-fast run (default) or the earlier one; docs/model.md §3.10 has what a step costs and why.
+Axle j sees the track at ξ = V t + axle_offsets[j], the profile sampled once (vectorised) on
+the step grid; its wheelset's vertical motion is prescribed (``wheelsets``): by default as the
+force k z + c ż its primary suspension passes to the bogie, ż the integrator's own derivative
+of the prescribed samples (:func:`prescribed_velocity`), so that the run is the constrained
+one's up to Newton's stopping point with 8 coordinates and 8 constraints fewer; or through each
+wheelset's CoordinateConstraint. The samples are set before every step by a Python pre-step
+function or read by Exudyn symbolic functions (INPUTS). No gravity (as :func:`build_linear` by default): displacements are
+about the reference state. ``integration`` (INTEGRATIONS): the fast run (default) or the
+earlier one; docs/model.md §3.10 has what a step costs and why.
 
 Integrator: Exudyn's implicit generalized-α (index 3), spectral radius SPECTRAL_RADIUS.
 Step DEFAULT_STEP = 0.25 ms, justified for content to 100 Hz as follows. In steady state the
@@ -50,29 +53,29 @@ from carriage.linear import POINTS, resolve_point
 from carriage.parameters import Vehicle
 from carriage.validate import non_negative, number, positive
 
-from .builder import FullSystem, axle_offsets, build_system
+from .builder import WHEELSET_INPUTS, FullSystem, axle_offsets, build_system
 from .console import quiet_stdout
 from .linearise import linearise, reduction
 
 DEFAULT_STEP = 2.5e-4  # [s]; see the module docstring
 SPECTRAL_RADIUS = 0.9
 INPUTS = ("pre-step", "symbolic")
-"""simulate's ``inputs``: "pre-step" (default) sets the four wheelset constraint offsets from the
-sampled profile in a Python pre-step function; "symbolic" gives each constraint an Exudyn
-symbolic offset function, the sampled profile as a tree of IfThenElse on k = round(t/h),
-evaluated in C++ with no Python in the step loop. Both impose the same samples (tests); the
-symbolic tree is evaluated at every residual, not once a step, and measured slower (ABB, 2⁻¹¹ s:
-~13 µs a step more than a constant offset, the pre-step ~5 µs), so the pre-step stays the default
-(with "symbolic" there is no pre-step, so the fast integration's Jacobian is not refreshed)."""
+"""simulate's ``inputs``, how the sampled profile reaches the prescribed wheelsets (``wheelsets``,
+models.builder.WHEELSET_INPUTS: as the four primary loads k z + c ż at the bogie points, or as
+the four wheelset constraints' offsets): "pre-step" sets them before every step in a Python
+pre-step function; "symbolic" gives each an Exudyn symbolic function, the samples as a tree of
+IfThenElse on t evaluated in C++, with no Python in the step loop. Both impose the same samples
+(tests). The tree (depth log2 of the number of steps) is evaluated at every residual, twice a
+step per load and four times per constraint, and was measured slower than the pre-step
+function it replaces (docs/model.md §3.10)."""
 INTEGRATIONS = ("fast", "reference")
 """simulate's ``integration``: "fast" (default) builds the K = ∞ fastening as a joint on global
 x between the support's lower end and the bar end (models.builder "x-joint": no memory allocation
 a step, cheaper than the prismatic joint), the ANCF elements with reduced-order Gauss
 integration (exact for the linearised model), reuses the Jacobian (modified Newton), computing a new one
-after a step that needed two iterations, and stops Newton at 30 N (see _NEWTON_ABSOLUTE_FAST);
+within any step whose first iteration did not converge, and stops Newton at 100 N (see _NEWTON_ABSOLUTE_FAST);
 "reference" is the earlier run: the coordinate-vector constraint, full integration, full
-Newton (kept to measure the gain in benchmarks/bench_timedomain.py). Both set the four wheelset
-offsets from the sampled profile in a pre-step function."""
+Newton, the wheelsets as constraints (kept to measure the gain in benchmarks/bench_timedomain.py)."""
 # Newton: with the exact (for small motion constant) Jacobian one iteration solves a step
 # to round-off (1.2 iterations a step measured); the residual's round-off floor is ~0.1 N
 # with the body's EA = 1e13 N, so the default absolute 1e-10 cannot be met: absolute 1 N
@@ -80,19 +83,20 @@ offsets from the sampled profile in a pre-step function."""
 # to stop; the accuracy reached is shown by the tests (FRF at the warped frequency, 1e-4).
 _NEWTON_RELATIVE = 1e-6
 _NEWTON_ABSOLUTE = 1.0
-# "fast": absolute 30 N (1.5 % of the primary spring force for 1 mm of track, 2kzb·1 mm ≈ 2 kN):
-# 1.7 → ~1.1 iterations a step, 20 % less work; measured against the linear model integrated by
-# the same rule (validation.timedomain.trapezoidal_response, 2⁻¹⁰ s, 250 km/h, 15 s): 0.047 /
-# 0.020 / 0.015 / 0.195 % (body centre, bogies, bar centre) at 30 N, 0.042 / 0.018 / 0.013 /
-# 0.192 % at 1 N; 100 N degrades them (0.056 / 0.041 / 0.020 / 0.209 %).
+# "fast": absolute 100 N, chosen like the step by its effect on the ride values (ABB vehicle,
+# random track, 5 s + 10 s record at 2⁻¹⁰ s; largest change of the comfort index 6 aw / the
+# r.m.s. at the four points against Newton stopped at 1 N): paper's vehicle at 250 km/h
+# 0.0003 / 0.0007 / 0.0012 / 0.014 % at 10 / 30 / 100 / 300 N, at 100 and 160 km/h ≤ 0.0016 %
+# at 100 N; regional 0.002 % at 100 N; the step's own share is 0.18 % (validation.timedomain.STEP),
+# so 100 N leaves Newton's under 1/50 of it. At 300 N steps whose first update left the stale
+# Jacobian's error (below) are accepted, and the change grows tenfold. Work: 1 / 30 / 100 N took
+# 1.01 / 0.44 / 0.42 s (4028 / 159 / 43 Jacobians).
 # Why a second iteration at all: the reused Jacobian is exact only where it was computed. The
 # body's EA = 1e13 N acts along its current axis, so the tangent turns with the body's pitch and
 # slopes (~1e-4 rad on a track): once the body has turned, a step's first update leaves ~30 N
-# (1.4e-3 of the initial residual) instead of the 0.15 N round-off. The pre-step function then
-# asks for a new Jacobian (about 200 µs, ~13 iterations' work) after any step that needed two:
-# 1.41 → 1.01 iterations a step (151 Jacobians in 15 s), 10 % less wall time, and the history
-# closer to the linear one (0.040 / 0.017 / 0.013 / 0.181 %); a refresh every N steps instead
-# measured 0.68 s (N = 20), 0.62 s (N = 100), 0.64 s (N = 200) against 0.58 s.
+# (1.4e-3 of the initial residual) instead of the 0.15 N round-off. Exudyn's solver then takes
+# a new Jacobian (about 150 µs, ~5 steps' work) for the step's second iteration
+# (newton.maxModifiedNewtonIterations = 0); without it 1.41 iterations a step (at 30 N).
 _NEWTON_ABSOLUTE_FAST = 30.0
 _PROGRESS_SECONDS = 2.0
 
@@ -123,14 +127,17 @@ class Simulation:
     """Time histories: t (nt,) [s]; displacement, acceleration: point name -> (nt,) [m],
     [m/s²] (vertical, points of carriage.linear.POINTS); inputs (nt, 4) wheelset
     displacements [m] requested (the sampled, faded profile); wheelset_displacement (nt, 4)
-    the wheelsets' vertical displacements [m] that Exudyn imposed (node sensors); info:
-    step, wall time, ratio of simulated to wall time, …"""
+    the wheelsets' vertical displacements [m] that Exudyn imposed (node sensors; with
+    wheelsets="force" there are no wheelset nodes and it is ``inputs``); wheelset_velocity (nt, 4)
+    [m/s] the prescribed wheelsets' velocities (node sensors, or :func:`prescribed_velocity` with
+    wheelsets="force"); info: step, wall time, ratio of simulated to wall time, …"""
 
     t: np.ndarray
     displacement: dict
     acceleration: dict
     inputs: np.ndarray
     wheelset_displacement: np.ndarray
+    wheelset_velocity: np.ndarray
     info: dict = field(default_factory=dict)
 
 
@@ -142,6 +149,47 @@ def _fade(t, T):
     w = 0.5 * (1 - np.cos(np.pi * s))
     dw = np.where((t > 0) & (t < T), 0.5 * np.pi / T * np.sin(np.pi * s), 0.0)
     return w, dw
+
+
+def _newmark(rho_inf: float = SPECTRAL_RADIUS) -> tuple[float, float]:
+    """Newmark β, γ of generalized-α at spectral radius ρ∞ (Chung–Hulbert: α_m = (2ρ∞ − 1)/(ρ∞ + 1),
+    α_f = ρ∞/(ρ∞ + 1), γ = ½ + α_f − α_m, β = ¼(γ + ½)²), as Exudyn's solver sets them (tests)."""
+    am, af = (2 * rho_inf - 1) / (rho_inf + 1), rho_inf / (rho_inf + 1)
+    gamma = 0.5 + af - am
+    return 0.25 * (gamma + 0.5) ** 2, gamma
+
+
+def prescribed_velocity(z, zd0, h: float, rho_inf: float = SPECTRAL_RADIUS) -> np.ndarray:
+    """Velocities [m/s] (nt, m) that Exudyn's generalized-α gives coordinates prescribed to the
+    samples z (nt, m) [m] on steps h [s], starting at zd0 (m,) [m/s] with algorithmic
+    acceleration 0: from q_{n+1} = q_n + h v_n + h²((½ − β) ā_n + β ā_{n+1}) and
+    v_{n+1} = v_n + h((1 − γ) ā_n + γ ā_{n+1}), a linear recursion in (v, ā) driven by
+    z_{n+1} − z_n, run as an IIR filter (scipy.signal.lfilter) plus the free response of the
+    start. What the prescribed wheelsets' velocity is in the constrained run (tests: Exudyn's
+    wheelset sensors to round-off)."""
+    from scipy import signal
+
+    z = np.asarray(z, dtype=float)
+    zd0 = np.asarray(zd0, dtype=float)
+    beta, gamma = _newmark(rho_inf)
+    # x = [v, ā]: x_{n+1} = A x_n + B d_n, d_n = z_{n+1} − z_n
+    A = np.array([[1.0 - gamma / beta, h * (1.0 - gamma - gamma * (0.5 - beta) / beta)],
+                  [-1.0 / (h * beta), -(0.5 - beta) / beta]])
+    B = np.array([[gamma / (h * beta)], [1.0 / (h * h * beta)]])
+    C = np.array([[1.0, 0.0]])
+    num, den = signal.ss2tf(A, B, C, [[0.0]])
+    d = np.vstack([np.diff(z, axis=0), np.zeros((1, z.shape[1]))])  # y[n] = C x_n, x_0 = 0
+    forced = signal.lfilter(num[0], den, d, axis=0)
+    free = np.zeros_like(z)
+    free[0] = zd0
+    if z.shape[0] > 1:  # C A^n x_0 = the impulse response of (A, A x_0, C) for n ≥ 1
+        impulse = np.zeros(z.shape[0])
+        impulse[0] = 1.0
+        x0 = np.vstack([zd0, np.zeros_like(zd0)])
+        for j in range(z.shape[1]):
+            nj, dj = signal.ss2tf(A, A @ x0[:, j:j + 1], C, [[0.0]])
+            free[1:, j] = signal.lfilter(nj[0], dj, impulse)[1:]
+    return forced + free
 
 
 def _point_elements(fs: FullSystem):
@@ -205,7 +253,8 @@ def _wheelset_inputs(vehicle, profile, V, h, nsteps, initial, fade):
 def _add_sensors(fs: FullSystem):
     """Displacement and acceleration sensors at the output points ({(name, "d"|"a"): [(sensor,
     weight), …]}, the point's value the weighted sum) and the wheelsets' displacement sensors (what
-    Exudyn imposes, to check against the profile). An ANCF element's point is one body sensor; a
+    Exudyn imposes, to check against the profile: [displacement sensors, velocity sensors], empty
+    with wheelsets as forces). An ANCF element's point is one body sensor; a
     Timoshenko element has no acceleration output, so its point is read from its two nodes with the
     element's linear interpolation weights (one node where the point is a node)."""
     mbs = fs.mbs
@@ -222,97 +271,138 @@ def _add_sensors(fs: FullSystem):
             parts = [(node_numbers[i + k], w) for k, w in ((0, 1.0 - xi), (1, xi)) if abs(w) > 1e-12]
             sensors[(name, kind)] = [(mbs.AddSensor(ei.SensorNode(
                 nodeNumber=nd, storeInternal=True, writeToFile=False, outputVariableType=ovt)), w) for nd, w in parts]
-    ws_sensors = [mbs.AddSensor(ei.SensorNode(
-        nodeNumber=nw, storeInternal=True, writeToFile=False,
-        outputVariableType=exu.OutputVariableType.Displacement)) for nw in fs.wheelset_nodes]
+    ws_sensors = [[mbs.AddSensor(ei.SensorNode(nodeNumber=nw, storeInternal=True, writeToFile=False,
+                                               outputVariableType=ovt)) for nw in fs.wheelset_nodes]
+                  for ovt in (exu.OutputVariableType.Displacement, exu.OutputVariableType.Velocity)]
     return sensors, ws_sensors
 
 
-def _set_initial_state(fs: FullSystem, lin, profile, V, z0, zd0):
-    """Initial ODE2 coordinates and velocities: wheelsets on the profile, the rest at rest
-    (lin None) or on the linear steady state; wheelset constraint offsets z0."""
+def _set_initial_state(fs: FullSystem, q0, v0, z0, zd0, F0):
+    """Initial ODE2 coordinates q0 and velocities v0 (None: at rest), wheelsets on the profile
+    (z0, zd0) or their loads F0; wheelset constraint offsets z0."""
     mbs, n = fs.mbs, fs.n_ode2
-    q0, v0 = np.zeros(n), np.zeros(n)
-    q0[fs.wheelset_y], v0[fs.wheelset_y] = z0, zd0
-    if lin is not None:
-        q0_, v0_ = _steady_state_initial(lin, profile, V)
-        _, Tm = reduction(fs)
-        q0 += Tm @ q0_
-        v0 += Tm @ v0_
+    q0 = np.zeros(n) if q0 is None else np.array(q0, dtype=float)
+    v0 = np.zeros(n) if v0 is None else np.array(v0, dtype=float)
+    q0[fs.wheelset_y], v0[fs.wheelset_y] = z0[:fs.wheelset_y.size], zd0[:fs.wheelset_y.size]
     for j, oc in enumerate(fs.wheelset_constraints):
         mbs.SetObjectParameter(oc, "offset", float(z0[j]))
+    for j, load in enumerate(fs.wheelset_loads):
+        mbs.SetLoadParameter(load, "loadVector", [0.0, float(F0[j]), 0.0])
     mbs.systemData.SetODE2Coordinates(q0.tolist(), configuration=exu.ConfigurationType.Initial)
     mbs.systemData.SetODE2Coordinates_t(v0.tolist(), configuration=exu.ConfigurationType.Initial)
 
 
-def _pre_step_offsets(fs: FullSystem, z, h, T, wall0, progress, refresh_jacobian=False):
-    """The Python pre-step function: the four constraint offsets of step k = t/h from z.
+def _steady_state_start(fs: FullSystem, profile, V, build):
+    """(q(0), q̇(0)) of fs on the linear steady state of a harmonic profile: the LinearModel of
+    fs, or with wheelsets as forces of its constrained twin (``build(wheelsets="constraint")``,
+    the same items with the wheelset nodes), whose coordinates less the wheelsets' are fs's."""
+    twin = fs if not fs.wheelset_loads else build(wheelsets="constraint")
+    lin = linearise(twin)
+    qr, vr = _steady_state_initial(lin, profile, V)
+    _, Tm = reduction(twin)
+    q, v = Tm @ qr, Tm @ vr
+    if twin is fs:
+        return q, v
+    keep = np.setdiff1d(np.arange(twin.n_ode2), twin.wheelset_q.ravel())
+    ref = np.asarray(fs.mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Reference))
+    ref_twin = np.asarray(twin.mbs.systemData.GetODE2Coordinates(configuration=exu.ConfigurationType.Reference))
+    if keep.size != fs.n_ode2 or np.any(ref_twin[keep] != ref):
+        raise AssertionError("the constrained twin's coordinates less the wheelsets' are not the system's")
+    return q[keep], v[keep]
 
-    refresh_jacobian: when the step just finished needed more than one Newton iteration, ask
-    Exudyn's solver (stored by SolveDynamic in mbs.sys["dynamicSolver"]) for a new Jacobian at
-    the next step's first iteration (see _NEWTON_ABSOLUTE_FAST)."""
-    nsteps = z.shape[0] - 1
-    state = {"next": wall0 + _PROGRESS_SECONDS, "solver": None}
+
+def _pre_step_inputs(fs: FullSystem, z, F, h, T, wall0, progress):
+    """The Python pre-step function: at step k = t/h (t is the step's end), the four primary
+    loads [0, F[k], 0] (wheelsets as forces) or the four wheelset constraints' offsets z[k]."""
+    nsteps, inv_h = z.shape[0] - 1, 1.0 / h
+    state = {"next": wall0 + _PROGRESS_SECONDS}
+
+    def report(tt):
+        now = time.perf_counter()
+        if now >= state["next"]:
+            state["next"] = now + _PROGRESS_SECONDS
+            print(f"models.simulate: t = {tt:.3f} / {T:.3f} s ({100 * tt / T:.0f} %), "
+                  f"wall {now - wall0:.1f} s", file=sys.stderr, flush=True)
+
+    if fs.wheelset_loads:
+        i0, i1, i2, i3 = fs.wheelset_loads
+        flat = array("d", np.ascontiguousarray(F, dtype=float).ravel())  # indexing gives Python floats, fast
+        set_load = fs.mbs.SetLoadParameter
+
+        def pre_step(mbs_, tt):
+            b = 4 * min(int(tt * inv_h + 0.5), nsteps)  # tt ≥ 0: round(tt/h)
+            set_load(i0, "loadVector", [0.0, flat[b], 0.0])
+            set_load(i1, "loadVector", [0.0, flat[b + 1], 0.0])
+            set_load(i2, "loadVector", [0.0, flat[b + 2], 0.0])
+            set_load(i3, "loadVector", [0.0, flat[b + 3], 0.0])
+            if progress:
+                report(tt)
+            return True
+
+        return pre_step
     c0, c1, c2, c3 = fs.wheelset_constraints
-    flat = array("d", np.ascontiguousarray(z, dtype=float).ravel())  # indexing gives Python floats, fast
+    flat = array("d", np.ascontiguousarray(z, dtype=float).ravel())
     set_parameter = fs.mbs.SetObjectParameter
 
     def pre_step(mbs_, tt):
-        b = 4 * min(int(round(tt / h)), nsteps)
+        b = 4 * min(int(tt * inv_h + 0.5), nsteps)
         set_parameter(c0, "offset", flat[b])
         set_parameter(c1, "offset", flat[b + 1])
         set_parameter(c2, "offset", flat[b + 2])
         set_parameter(c3, "offset", flat[b + 3])
-        if refresh_jacobian:
-            solver = state["solver"] or mbs_.sys["dynamicSolver"]
-            state["solver"] = solver
-            if solver.it.newtonSteps > 1:
-                solver.conv.jacobianUpdateRequested = True
         if progress:
-            now = time.perf_counter()
-            if now >= state["next"]:
-                state["next"] = now + _PROGRESS_SECONDS
-                print(f"models.simulate: t = {tt:.3f} / {T:.3f} s ({100 * tt / T:.0f} %), "
-                      f"wall {now - wall0:.1f} s", file=sys.stderr, flush=True)
+            report(tt)
         return True
 
     return pre_step
 
 
-def _table_tree(esym, k, values, lo, hi):
-    """Symbolic values[k] for a symbolic index k in [lo, hi): a balanced tree of IfThenElse
-    (Exudyn's symbolic vectors take constant indices only), depth log2(hi − lo)."""
+def _table_tree(esym, t, values, h, lo, hi):
+    """Symbolic values[k] at t = k h [s] (k in [lo, hi)): a balanced tree of IfThenElse on t
+    against the half steps (Exudyn's symbolic vectors take constant indices only), depth
+    log2(hi − lo)."""
     if hi - lo == 1:
         return esym.Real(float(values[lo]))
     mid = (lo + hi) // 2
-    return esym.IfThenElse(k < mid - 0.5, _table_tree(esym, k, values, lo, mid), _table_tree(esym, k, values, mid, hi))
+    return esym.IfThenElse(t < (mid - 0.5) * h, _table_tree(esym, t, values, h, lo, mid),
+                           _table_tree(esym, t, values, h, mid, hi))
 
 
-def _symbolic_offsets(fs: FullSystem, z, h):
-    """Each wheelset constraint's offset as an Exudyn symbolic user function z[round(t/h), j],
-    evaluated in C++ (no Python in the step loop). Returns the functions (keep them alive)."""
+def _symbolic_inputs(fs: FullSystem, z, F, h):
+    """Each wheelset load's [0, F[k, j], 0] or constraint's offset z[k, j] (k = t/h) as an Exudyn
+    symbolic user function, evaluated in C++ (no Python in the step loop). Returns the
+    functions (keep them alive while the system runs)."""
     from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
     esym = exu.symbolic
+
+    def load_of(column):
+        def load(mbs, t, loadVector):  # the signature Exudyn records symbolically
+            return esym.Vector([esym.Real(0.0), _table_tree(esym, t, column, h, 0, column.size), esym.Real(0.0)])
+        return load
+
+    def offset_of(column):
+        def offset(mbs, t, itemNumber, lOffset):
+            return _table_tree(esym, t, column, h, 0, column.size)
+        return offset
+
     keep = []
-    for j, oc in enumerate(fs.wheelset_constraints):
-        column = np.ascontiguousarray(z[:, j])
-
-        def offset(mbs, t, itemNumber, lOffset):  # the signature Exudyn records symbolically
-            k = esym.round(t * (1.0 / h))
-            return _table_tree(esym, k, column, 0, column.size)
-
-        f = CreateSymbolicUserFunction(fs.mbs, offset, "offsetUserFunction", oc)
-        fs.mbs.SetObjectParameter(oc, "offsetUserFunction", f)
+    for j, item in enumerate(fs.wheelset_loads):
+        f = CreateSymbolicUserFunction(fs.mbs, load_of(np.ascontiguousarray(F[:, j])), "loadVectorUserFunction", item)
+        fs.mbs.SetLoadParameter(item, "loadVectorUserFunction", f)
+        keep.append(f)
+    for j, item in enumerate(fs.wheelset_constraints):
+        f = CreateSymbolicUserFunction(fs.mbs, offset_of(np.ascontiguousarray(z[:, j])), "offsetUserFunction", item)
+        fs.mbs.SetObjectParameter(item, "offsetUserFunction", f)
         keep.append(f)
     return keep
 
 
 def _settings(nsteps, h, integration="reference"):
     """Exudyn settings of the run: generalized-α, fixed step h, sensors stored every step;
-    "fast": the Jacobian reused (modified Newton; the pre-step function asks for a new one when
-    a step needed two iterations, see _NEWTON_ABSOLUTE_FAST), so a step costs two residuals
-    (Exudyn's initial one and the one after the update) and one solve."""
+    "fast": the Jacobian reused (modified Newton; a new one for a step's second iteration, see
+    _NEWTON_ABSOLUTE_FAST), so a step costs two residuals (Exudyn's initial one and the one
+    after the update) and one solve."""
     s = exu.SimulationSettings()
     s.solution.file.write = False
     s.timeIntegration.numberOfSteps = nsteps
@@ -322,6 +412,7 @@ def _settings(nsteps, h, integration="reference"):
     s.timeIntegration.newton.absoluteTolerance = _NEWTON_ABSOLUTE
     if integration == "fast":
         s.timeIntegration.newton.useModifiedNewton = True
+        s.timeIntegration.newton.maxModifiedNewtonIterations = 0  # a new Jacobian when the first iteration is not enough
         s.timeIntegration.newton.absoluteTolerance = _NEWTON_ABSOLUTE_FAST
         s.linearSolver.reuseAnalyzedPattern = True  # the sparsity is fixed: refactorisations skip the analysis
     s.timeIntegration.generalizedAlpha.spectralRadius = SPECTRAL_RADIUS
@@ -336,8 +427,8 @@ def _settings(nsteps, h, integration="reference"):
 
 
 def _read_sensors(mbs, sensors, ws_sensors, t, h):
-    """(displacement, acceleration, wheelset displacement (nt, 4)) from the stored sensor data,
-    checked to lie on the step grid t."""
+    """(displacement, acceleration, [wheelset displacement, wheelset velocity] (nt, 4) each, None
+    without wheelset nodes) from the stored sensor data, checked to lie on the step grid t."""
     disp, acc = {}, {}
     tt = None
     for (name, kind), parts in sensors.items():
@@ -349,57 +440,73 @@ def _read_sensors(mbs, sensors, ws_sensors, t, h):
             tt = data[:, 0]
             value = value + w * data[:, 2]
         (disp if kind == "d" else acc)[name] = np.array(value, dtype=float)
-    ws = [np.asarray(mbs.GetSensorStoredData(sn)) for sn in ws_sensors]
-    for data in ws:
-        if data.shape[0] != tt.size or np.max(np.abs(data[:, 0] - tt)) > 0:
-            raise RuntimeError("wheelset sensor times differ from the output sensors'")
     if tt.size != t.size or np.max(np.abs(tt - t)) > 1e-6 * h:
         raise RuntimeError(f"sensor times do not match the step grid ({tt.size} vs {t.size} samples)")
-    return disp, acc, np.column_stack([data[:, 2] for data in ws])
+    ws = []
+    for group in ws_sensors:
+        data = [np.asarray(mbs.GetSensorStoredData(sn)) for sn in group]
+        for d in data:
+            if d.shape[0] != tt.size or np.max(np.abs(d[:, 0] - tt)) > 0:
+                raise RuntimeError("wheelset sensor times differ from the output sensors'")
+        ws.append(np.column_stack([d[:, 2] for d in data]) if data else None)
+    return disp, acc, ws
 
 
 @quiet_stdout
 def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, step_s: float = DEFAULT_STEP,
              body_elements=None, bar_elements=None, initial: str = "rest", fade: float = 1.0,
-             progress: bool = False, integration: str = "fast", inputs: str = "pre-step") -> Simulation:
+             progress: bool = False, integration: str = "fast", inputs: str = "pre-step",
+             wheelsets: str | None = None) -> Simulation:
     """Run the full model over ``duration_s`` [s] at ``speed_kmh`` [km/h] on ``profile``.
 
     profile: any object with vectorised elevation(ξ) [m] and slope(ξ) [m/m].
     initial: "rest" (profile faded in over ``fade`` s; fade = 0 is a step input) or
     "steady-state" (harmonic profiles only; see the module docstring). progress: report to stderr.
-    integration: one of INTEGRATIONS. inputs: one of INPUTS (how the wheelset offsets follow the
-    track; "symbolic" reports no progress).
+    integration: one of INTEGRATIONS. inputs: one of INPUTS ("symbolic" reports no progress).
+    wheelsets: one of models.builder.WHEELSET_INPUTS, the prescribed wheelsets as forces or as
+    constraints (None: "force" for the fast integration, "constraint" for the reference).
     """
     if inputs not in INPUTS:
         raise ValueError(f"inputs = {inputs!r} must be one of {INPUTS}")
+    if wheelsets is None:
+        wheelsets = "force" if integration == "fast" else "constraint"
+    if wheelsets not in WHEELSET_INPUTS:
+        raise ValueError(f"wheelsets = {wheelsets!r} must be one of {WHEELSET_INPUTS}")
     V, T, h, fade = _check_simulate(profile, speed_kmh, duration_s, step_s, initial, fade, integration)
     fast = integration == "fast"
-    fs = build_system(vehicle, body_elements, bar_elements, reduced_integration=fast,
-                      k_infinity_joint="x-joint" if fast else "coordinate-vector")
+
+    def build(wheelsets):
+        return build_system(vehicle, body_elements, bar_elements, reduced_integration=fast,
+                            k_infinity_joint="x-joint" if fast else "coordinate-vector", wheelsets=wheelsets)
+
+    fs = build(wheelsets)
     mbs = fs.mbs
-    lin = linearise(fs) if initial == "steady-state" else None
     nsteps = int(round(T / h))
     t, z, zd0 = _wheelset_inputs(vehicle, profile, V, h, nsteps, initial, fade)
+    zd = prescribed_velocity(z, zd0, h) if wheelsets == "force" else None
+    F = fs.primary[0] * z + fs.primary[1] * zd if wheelsets == "force" else None
+    q0, v0 = _steady_state_start(fs, profile, V, build) if initial == "steady-state" else (None, None)
     sensors, ws_sensors = _add_sensors(fs)
-    keep = _symbolic_offsets(fs, z, h) if inputs == "symbolic" else None
+    keep = _symbolic_inputs(fs, z, F, h) if inputs == "symbolic" else None
     mbs.Assemble()  # with the sensors; initial values are set afterwards (Assemble resets them)
-    _set_initial_state(fs, lin, profile, V, z[0], zd0)
+    _set_initial_state(fs, q0, v0, z[0], zd0, None if F is None else F[0])
 
     wall0 = time.perf_counter()
     if keep is None:
-        mbs.SetPreStepUserFunction(_pre_step_offsets(fs, z, h, T, wall0, progress, refresh_jacobian=fast))
+        mbs.SetPreStepUserFunction(_pre_step_inputs(fs, z, F, h, T, wall0, progress))
     ok = mbs.SolveDynamic(_settings(nsteps, h, integration), solverType=exu.DynamicSolverType.GeneralizedAlpha,
                           storeSolver=True)
     wall = time.perf_counter() - wall0
     if not ok:
         raise RuntimeError("time integration failed")
     it = mbs.sys["dynamicSolver"].it
-    disp, acc, ws = _read_sensors(mbs, sensors, ws_sensors, t, h)
+    disp, acc, (ws, ws_v) = _read_sensors(mbs, sensors, ws_sensors, t, h)
     if progress:
         print(f"models.simulate: done, {T:.3f} s simulated in {wall:.1f} s wall", file=sys.stderr, flush=True)
     return Simulation(
-        t=t, displacement=disp, acceleration=acc, inputs=z, wheelset_displacement=ws,
-        info={"step": h, "integration": integration, "inputs": inputs, "wall_time": wall, "realtime_ratio": T / wall, "initial": initial,
+        t=t, displacement=disp, acceleration=acc, inputs=z, wheelset_displacement=z.copy() if ws is None else ws,
+        wheelset_velocity=zd if ws_v is None else ws_v,
+        info={"step": h, "integration": integration, "inputs": inputs, "wheelsets": wheelsets, "wall_time": wall, "realtime_ratio": T / wall, "initial": initial,
               "newton_iterations": int(it.newtonStepsCount), "jacobians": int(it.newtonJacobiCount),
               "fade": fade if initial == "rest" else 0.0, "spectral_radius": SPECTRAL_RADIUS,
               "body_elements": fs.body_x.size - 1,

@@ -61,19 +61,24 @@ def test_harmonic_steady_state_against_frf(abb, var, K, f):
         for series, H in ((sim.displacement[p], Hd[i]), (sim.acceleration[p], Ha[i])):
             Y = _harmonic_amplitude(sim.t, series, f, 2) / Z
             assert abs(Y / H - 1) < 1e-3, (p, f, abs(Y / H - 1))
-    # what Exudyn imposed on the wheelsets (node sensors) is the profile under each axle at
-    # the same instant: the constraint is exact (index 3), measured 1e-20 m; a one-step lag
-    # would be Z ωh ≈ 3e-6 m at 2 Hz
+    # the samples prescribed to the wheelsets are the profile under each axle at the same
+    # instant (the fast run's wheelsets are forces: test_force_inputs_are_the_constrained_run
+    # shows they impose the constrained wheelsets' motion); a one-step lag would be
+    # Z ωh ≈ 3e-6 m at 2 Hz
     xi = V * sim.t[:, None] + lin.axle_offsets[None, :]
+    assert sim.info["wheelsets"] == "force"
     assert sim.wheelset_displacement.shape == (sim.t.size, 4)
     np.testing.assert_allclose(sim.wheelset_displacement, prof.elevation(xi), rtol=0, atol=1e-15)
 
 
-def test_rest_start_fades_the_profile_in(capsys):
+@pytest.mark.parametrize("wheelsets", ["constraint", "force"])
+def test_rest_start_fades_the_profile_in(capsys, wheelsets):
+    """With constrained wheelsets their displacements are Exudyn's (node sensors: the
+    constraint is exact, index 3, measured 1e-20 m); as forces, the prescribed samples."""
     v = paper_vehicle("none")
     prof = HarmonicProfile(Z, V / 5.0)
     sim = simulate(v, prof, speed_kmh=KMH, duration_s=0.2, fade=0.1, initial="rest", progress=True,
-                   body_elements=12)
+                   body_elements=12, wheelsets=wheelsets)
     assert sim.t[1] - sim.t[0] == pytest.approx(DEFAULT_STEP)
     assert set(sim.displacement) == {"body-centre", "bogie1", "bogie2"}
     assert np.all(sim.wheelset_displacement[0] == 0.0)
@@ -90,7 +95,7 @@ def test_rest_start_fades_the_profile_in(capsys):
     assert "models.simulate" in capsys.readouterr().err
     # fade = 0: a step input, the wheelsets start on the profile under a vehicle at rest
     step = simulate(v, prof, speed_kmh=KMH, duration_s=4 * DEFAULT_STEP, fade=0.0, initial="rest",
-                    body_elements=12)
+                    body_elements=12, wheelsets=wheelsets)
     np.testing.assert_allclose(step.wheelset_displacement, prof.elevation(xi[:5]), rtol=0, atol=1e-15)
     assert step.displacement["body-centre"][0] == 0.0
 
@@ -175,16 +180,19 @@ def test_no_memory_allocation_warning(capfd):
     assert ALLOCATION_WARNING not in out + err, (out + err)[-500:]
 
 
-def test_symbolic_inputs_impose_the_same_samples():
-    """inputs="symbolic" (Exudyn symbolic offsets, no Python in the step loop) against the
-    pre-step function: the wheelsets follow the same samples to round-off, and the histories
-    agree to round-off of the solver (the same equations, the same steps); a one-step lag
-    (k = round(t/h) − 1) would differ by the profile's change over a step, ~3 % here."""
+@pytest.mark.parametrize("wheelsets", ["constraint", "force"])
+def test_symbolic_inputs_impose_the_same_samples(wheelsets):
+    """inputs="symbolic" (Exudyn symbolic offsets or loads, no Python in the step loop) against
+    the pre-step function: the wheelsets follow the same samples to round-off, and the
+    histories agree to round-off of the solver (the same equations, the same steps); a one-step
+    lag (the tree's thresholds a step late) would differ by the profile's change over a step,
+    ~3 % here."""
     v = paper_vehicle("spring").like_for_like()
     prof = HarmonicProfile(Z, V / 8.0)
-    a = simulate(v, prof, speed_kmh=KMH, duration_s=0.5, step_s=2.0**-11)
-    b = simulate(v, prof, speed_kmh=KMH, duration_s=0.5, step_s=2.0**-11, inputs="symbolic")
-    assert b.info["inputs"] == "symbolic"
+    kw = dict(speed_kmh=KMH, duration_s=0.5, step_s=2.0**-11, wheelsets=wheelsets)
+    a = simulate(v, prof, **kw)
+    b = simulate(v, prof, inputs="symbolic", **kw)
+    assert (b.info["inputs"], b.info["wheelsets"]) == ("symbolic", wheelsets)
     np.testing.assert_allclose(b.wheelset_displacement, b.inputs, rtol=0, atol=1e-15)
     np.testing.assert_allclose(a.wheelset_displacement, b.wheelset_displacement, rtol=0, atol=1e-15)
     for p in a.acceleration:
@@ -192,6 +200,8 @@ def test_symbolic_inputs_impose_the_same_samples():
         assert np.max(np.abs(a.acceleration[p] - b.acceleration[p])) < 1e-9 * scale, p
     with pytest.raises(ValueError, match="inputs = 'python' must be one of"):
         simulate(v, prof, speed_kmh=KMH, duration_s=0.5, inputs="python")
+    with pytest.raises(ValueError, match="wheelsets = 'rails' must be one of"):
+        simulate(v, prof, speed_kmh=KMH, duration_s=0.5, wheelsets="rails")
 
 
 def test_fast_newton_refreshes_its_jacobian_when_a_step_needs_two_iterations():
@@ -199,10 +209,10 @@ def test_fast_newton_refreshes_its_jacobian_when_a_step_needs_two_iterations():
     at the state where it was computed: the ANCF body's axial stiffness EA = 1e13 N acts along
     the current axis, so its tangent turns with the body's pitch and bending slopes (~1e-4 rad
     on this track), and a step's first update leaves ~30 N (1.4e-3 of the initial residual)
-    instead of the 0.15 N round-off floor once the body has turned. The pre-step function asks
-    for a new Jacobian after a step that needed a second iteration. Random track, 250 km/h, 2 s
-    from rest at 2⁻¹⁰ s (2048 steps): measured 2061 iterations with 14 Jacobians; without the
-    refresh 2711 with 1 (1.32 a step). The history stays that of the reference integration
+    instead of the 0.15 N round-off floor once the body has turned. Exudyn's solver takes a new
+    Jacobian for a step's second iteration (newton.maxModifiedNewtonIterations = 0). Random
+    track, 250 km/h, 2 s from rest at 2⁻¹⁰ s (2048 steps): measured 2060 iterations with 13
+    Jacobians; without the refresh (Exudyn's default 8) 2711 with 1 (1.32 a step). The history stays that of the reference integration
     (full Newton, 1 N; full-order ANCF integration) within the Newton tolerances' share: measured
     r.m.s. differences 3.1e-5 / 3.8e-5 / 2.7e-5 / 1.1e-4 (body centre, bogies, bar centre)."""
     from carriage.track import random_track, track_spectrum
@@ -218,3 +228,73 @@ def test_fast_newton_refreshes_its_jacobian_when_a_step_needs_two_iterations():
     for p, a in ref.acceleration.items():
         err = np.sqrt(np.mean((fast.acceleration[p] - a) ** 2) / np.mean(a**2))
         assert err < 5e-4, (p, err)
+
+
+@pytest.fixture(scope="module")
+def random_runs():
+    """The ABB vehicle on a random track, 250 km/h, 2 s from rest at 2⁻¹⁰ s: the fast
+    integration with the wheelsets as forces (default) and as constraints."""
+    from carriage.track import random_track, track_spectrum
+
+    v = paper_vehicle("abb").like_for_like()
+    track = random_track(250 / 3.6 * 10.0, speed_kmh=250.0, seed=0, track=track_spectrum("ore-b176-low"))
+    kw = dict(speed_kmh=250.0, duration_s=2.0, step_s=2.0**-10, fade=1.0)
+    return simulate(v, track, **kw), simulate(v, track, wheelsets="constraint", **kw)
+
+
+def test_prescribed_velocity_is_exudyns_wheelset_velocity(random_runs):
+    """The velocity Exudyn's generalized-α gives the constrained wheelsets (node sensors) is the
+    Newmark recursion of the prescribed samples, typed here from the method's update formulas
+    with Chung–Hulbert's β, γ for ρ∞ = 0.9 and ā₀ = 0. Measured: 1.8e-14 m/s of 0.15 m/s (the
+    recursion's round-off), and the filter form of prescribed_velocity equals the typed loop to
+    1e-15: 1e-12 m/s tells any other derivative of the samples apart."""
+    from models.timedomain import SPECTRAL_RADIUS, prescribed_velocity
+
+    _, con = random_runs
+    z, h = con.inputs, con.t[1] - con.t[0]
+    rho = SPECTRAL_RADIUS
+    am, af = (2 * rho - 1) / (rho + 1), rho / (rho + 1)
+    gamma = 0.5 + af - am
+    beta = 0.25 * (gamma + 0.5) ** 2
+    v = np.empty_like(z)
+    v[0] = con.wheelset_velocity[0]
+    abar = np.zeros(z.shape[1])
+    for n in range(z.shape[0] - 1):
+        a1 = (z[n + 1] - z[n] - h * v[n] - h * h * (0.5 - beta) * abar) / (h * h * beta)
+        v[n + 1] = v[n] + h * (1 - gamma) * abar + h * gamma * a1
+        abar = a1
+    assert np.max(np.abs(con.wheelset_velocity)) > 0.1
+    np.testing.assert_allclose(con.wheelset_velocity, v, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(prescribed_velocity(z, v[0], h), v, rtol=0, atol=1e-13)
+
+
+def test_force_inputs_are_the_constrained_run(random_runs):
+    """The wheelsets as forces (k z + c ż at the bogie points, primary springs to the rest
+    position) against the same integration with the wheelsets constrained: the same equations
+    for every other coordinate, so the same history up to where each run's Newton stops (≤ 30 N,
+    typically ~1 N after one iteration). Measured: displacements 5.5e-11, accelerations 6.3e-6
+    of their largest value (bogie 1), the same iterations. A one-step lag of the loads differs
+    by 7e-3 (displacements) and 2.6e-2 (accelerations); the trapezoidal ż (ρ∞ = 1) instead of
+    the method's own by 8e-9 in displacement (1e-9 fails it; the velocity check by far)."""
+    force, con = random_runs
+    assert (force.info["wheelsets"], con.info["wheelsets"]) == ("force", "constraint")
+    assert force.info["newton_iterations"] == con.info["newton_iterations"]
+    np.testing.assert_allclose(force.wheelset_velocity, con.wheelset_velocity, rtol=0, atol=1e-12)
+    for p in con.acceleration:
+        for a, b, tol in ((force.displacement[p], con.displacement[p], 1e-9),
+                          (force.acceleration[p], con.acceleration[p], 5e-5)):
+            err = np.max(np.abs(a - b)) / np.max(np.abs(b))
+            assert err < tol, (p, err)
+
+
+def test_force_systems_are_not_linearised_and_bad_wheelsets_refused():
+    from models.builder import build_system
+    from models.linearise import linearise
+
+    v = paper_vehicle("none")
+    fs = build_system(v, 12, wheelsets="force")
+    assert fs.wheelset_q.shape == (0, 2) and len(fs.wheelset_loads) == 4
+    with pytest.raises(ValueError, match="wheelsets='constraint'"):
+        linearise(fs)
+    with pytest.raises(ValueError, match="wheelsets = 'rails' must be one of"):
+        build_system(v, 12, wheelsets="rails")
