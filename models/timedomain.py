@@ -357,45 +357,65 @@ def _pre_step_inputs(fs: FullSystem, z, F, h, T, wall0, progress):
     return pre_step
 
 
-def _table_tree(esym, t, values, h, lo, hi):
-    """Symbolic values[k] at t = k h [s] (k in [lo, hi)): a balanced tree of IfThenElse on t
-    against the half steps (Exudyn's symbolic vectors take constant indices only), depth
-    log2(hi − lo)."""
-    if hi - lo == 1:
-        return esym.Real(float(values[lo]))
-    mid = (lo + hi) // 2
-    return esym.IfThenElse(t < (mid - 0.5) * h, _table_tree(esym, t, values, h, lo, mid),
-                           _table_tree(esym, t, values, h, mid, hi))
+def _table_trees(esym, t, columns, h):
+    """For each sample column (n,), the symbolic column[k] at t = k h [s]: a balanced tree of
+    IfThenElse on t against the half steps (Exudyn's symbolic vectors take constant indices
+    only), depth ⌈log2 n⌉. Built bottom-up, level by level (pairs of neighbours, an odd last
+    node carried up), the comparisons shared by all columns: about 0.4 µs per node."""
+    first = list(range(columns[0].size))  # the first sample of each node of the level
+    levels = []
+    while len(first) > 1:
+        pairs = len(first) // 2
+        levels.append((pairs, first[1:2 * pairs:2]))
+        first = first[0:2 * pairs:2] + first[2 * pairs:]
+    thresholds = sorted({k for _, right in levels for k in right})
+    below = dict(zip(thresholds, map(t.__lt__, [(k - 0.5) * h for k in thresholds])))
+    trees = []
+    for column in columns:
+        nodes = list(map(esym.Real, np.asarray(column, dtype=float).tolist()))
+        for pairs, right in levels:
+            merged = list(map(esym.IfThenElse, [below[k] for k in right], nodes[0:2 * pairs:2], nodes[1:2 * pairs:2]))
+            nodes = merged + nodes[2 * pairs:]
+        trees.append(nodes[0])
+    return trees
 
 
 def _symbolic_inputs(fs: FullSystem, z, F, h):
     """Each wheelset load's [0, F[k, j], 0] or constraint's offset z[k, j] (k = t/h) as an Exudyn
-    symbolic user function, evaluated in C++ (no Python in the step loop). Returns the
-    functions (keep them alive while the system runs)."""
-    from exudyn.advancedUtilities import CreateSymbolicUserFunction
+    symbolic user function, evaluated in C++ (no Python in the step loop). Exudyn records the
+    first item's function (its arguments, the trees built over its t); the others share those
+    arguments, so the trees share their comparisons. Returns the functions (keep them alive
+    while the system runs)."""
+    from exudyn.advancedUtilities import ConvertFunctionToSymbolic
 
     esym = exu.symbolic
+    loads = bool(fs.wheelset_loads)
+    items, values = (fs.wheelset_loads, F) if loads else (fs.wheelset_constraints, z)
+    name = "loadVectorUserFunction" if loads else "offsetUserFunction"
+    trees = []
 
-    def load_of(column):
-        def load(mbs, t, loadVector):  # the signature Exudyn records symbolically
-            return esym.Vector([esym.Real(0.0), _table_tree(esym, t, column, h, 0, column.size), esym.Real(0.0)])
-        return load
+    def returned(tree):
+        return esym.Vector([esym.Real(0.0), tree, esym.Real(0.0)]) if loads else tree
 
-    def offset_of(column):
-        def offset(mbs, t, itemNumber, lOffset):
-            return _table_tree(esym, t, column, h, 0, column.size)
-        return offset
+    def first_load(mbs, t, loadVector):  # the signatures Exudyn records symbolically
+        trees.extend(_table_trees(esym, t, [values[:, j] for j in range(values.shape[1])], h))
+        return returned(trees[0])
 
+    def first_offset(mbs, t, itemNumber, lOffset):
+        trees.extend(_table_trees(esym, t, [values[:, j] for j in range(values.shape[1])], h))
+        return returned(trees[0])
+
+    recorded = ConvertFunctionToSymbolic(fs.mbs, first_load if loads else first_offset, name, items[0])
     keep = []
-    for j, item in enumerate(fs.wheelset_loads):
-        f = CreateSymbolicUserFunction(fs.mbs, load_of(np.ascontiguousarray(F[:, j])), "loadVectorUserFunction", item)
-        fs.mbs.SetLoadParameter(item, "loadVectorUserFunction", f)
+    for j, item in enumerate(items):
+        f = esym.UserFunction()
+        f.SetUserFunctionFromDict(fs.mbs, dict(recorded, returnValue=returned(trees[j])), name, item, "None")
+        if loads:
+            fs.mbs.SetLoadParameter(item, name, f)
+        else:
+            fs.mbs.SetObjectParameter(item, name, f)
         keep.append(f)
-    for j, item in enumerate(fs.wheelset_constraints):
-        f = CreateSymbolicUserFunction(fs.mbs, offset_of(np.ascontiguousarray(z[:, j])), "offsetUserFunction", item)
-        fs.mbs.SetObjectParameter(item, "offsetUserFunction", f)
-        keep.append(f)
-    return keep
+    return keep + trees
 
 
 def _settings(nsteps, h, integration="reference"):
