@@ -73,7 +73,7 @@ INTEGRATIONS = ("fast", "reference")
 x between the support's lower end and the bar end (models.builder "x-joint": no memory allocation
 a step, cheaper than the prismatic joint), the ANCF elements with reduced-order Gauss
 integration (exact for the linearised model), reuses the Jacobian (modified Newton), computing a new one
-within any step whose first iteration did not converge, and stops Newton at 100 N (see _NEWTON_ABSOLUTE_FAST);
+within any step whose first iteration did not converge, and stops Newton at 30 N (see _NEWTON_ABSOLUTE_FAST);
 "reference" is the earlier run: the coordinate-vector constraint, full integration, full
 Newton, the wheelsets as constraints (kept to measure the gain in benchmarks/bench_timedomain.py)."""
 # Newton: with the exact (for small motion constant) Jacobian one iteration solves a step
@@ -83,14 +83,14 @@ Newton, the wheelsets as constraints (kept to measure the gain in benchmarks/ben
 # to stop; the accuracy reached is shown by the tests (FRF at the warped frequency, 1e-4).
 _NEWTON_RELATIVE = 1e-6
 _NEWTON_ABSOLUTE = 1.0
-# "fast": absolute 100 N, chosen like the step by its effect on the ride values (ABB vehicle,
-# random track, 5 s + 10 s record at 2⁻¹⁰ s; largest change of the comfort index 6 aw / the
-# r.m.s. at the four points against Newton stopped at 1 N): paper's vehicle at 250 km/h
-# 0.0003 / 0.0007 / 0.0012 / 0.014 % at 10 / 30 / 100 / 300 N, at 100 and 160 km/h ≤ 0.0016 %
-# at 100 N; regional 0.002 % at 100 N; the step's own share is 0.18 % (validation.timedomain.STEP),
-# so 100 N leaves Newton's under 1/50 of it. At 300 N steps whose first update left the stale
-# Jacobian's error (below) are accepted, and the change grows tenfold. Work: 1 / 30 / 100 N took
-# 1.01 / 0.44 / 0.42 s (4028 / 159 / 43 Jacobians).
+# "fast": absolute 30 N (1.5 % of the primary spring force for 1 mm of track, 2kzb·1 mm ≈ 2 kN).
+# Its effect on the ride values (ABB vehicle, random track, 5 s + 10 s record at 2⁻¹⁰ s; largest
+# change of the comfort index 6 aw and the r.m.s. at the four points against Newton stopped at
+# 1 N): 0.0003 / 0.0007 / 0.0012 / 0.014 % at 10 / 30 / 100 / 300 N (paper's vehicle, 250 km/h;
+# ≤ 0.0009 % at 30 N at 100 and 160 km/h and on the regional vehicle), against the step's 0.18 %;
+# work 1.01 / 0.49 / 0.44 / 0.42 / 0.42 s at 1 / 10 / 30 / 100 / 300 N. 100 N would be 4 % faster,
+# but the history follows the reference integration less closely (r.m.s. difference of a bogie's
+# acceleration 2.9e-4 against 3.7e-5 at 30 N, 2 s from rest), so 30 N stays.
 # Why a second iteration at all: the reused Jacobian is exact only where it was computed. The
 # body's EA = 1e13 N acts along its current axis, so the tangent turns with the body's pitch and
 # slopes (~1e-4 rad on a track): once the body has turned, a step's first update leaves ~30 N
@@ -519,7 +519,8 @@ def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, 
     wall = time.perf_counter() - wall0
     if not ok:
         raise RuntimeError("time integration failed")
-    it = mbs.sys["dynamicSolver"].it
+    solver = mbs.sys["dynamicSolver"]
+    it = solver.it
     disp, acc, (ws, ws_v) = _read_sensors(mbs, sensors, ws_sensors, t, h)
     if progress:
         print(f"models.simulate: done, {T:.3f} s simulated in {wall:.1f} s wall", file=sys.stderr, flush=True)
@@ -529,6 +530,7 @@ def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, 
         info={"step": h, "integration": integration, "inputs": inputs, "wheelsets": wheelsets, "wall_time": wall, "realtime_ratio": T / wall, "initial": initial,
               "newton_iterations": int(it.newtonStepsCount), "jacobians": int(it.newtonJacobiCount),
               "fade": fade if initial == "rest" else 0.0, "spectral_radius": SPECTRAL_RADIUS,
+              "newmark_beta_gamma": (float(solver.newmarkBeta), float(solver.newmarkGamma)),
               "body_elements": fs.body_x.size - 1,
               "bar_elements": None if fs.bar_x is None else fs.bar_x.size - 1},
     )

@@ -248,7 +248,7 @@ def test_prescribed_velocity_is_exudyns_wheelset_velocity(random_runs):
     with Chung–Hulbert's β, γ for ρ∞ = 0.9 and ā₀ = 0. Measured: 1.8e-14 m/s of 0.15 m/s (the
     recursion's round-off), and the filter form of prescribed_velocity equals the typed loop to
     1e-15: 1e-12 m/s tells any other derivative of the samples apart."""
-    from models.timedomain import SPECTRAL_RADIUS, prescribed_velocity
+    from models.timedomain import SPECTRAL_RADIUS, _newmark, prescribed_velocity
 
     _, con = random_runs
     z, h = con.inputs, con.t[1] - con.t[0]
@@ -264,6 +264,8 @@ def test_prescribed_velocity_is_exudyns_wheelset_velocity(random_runs):
         v[n + 1] = v[n] + h * (1 - gamma) * abar + h * gamma * a1
         abar = a1
     assert np.max(np.abs(con.wheelset_velocity)) > 0.1
+    np.testing.assert_allclose(con.info["newmark_beta_gamma"], (beta, gamma), rtol=1e-15)  # Exudyn's own
+    np.testing.assert_allclose(_newmark(), (beta, gamma), rtol=1e-15)
     np.testing.assert_allclose(con.wheelset_velocity, v, rtol=0, atol=1e-12)
     np.testing.assert_allclose(prescribed_velocity(z, v[0], h), v, rtol=0, atol=1e-13)
 
