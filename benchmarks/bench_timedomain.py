@@ -12,7 +12,9 @@ comfort index are compared with the spectral values too (agreement before / afte
   study of docs/model.md): the wheelsets as forces (k z + c ż at the bogie points, ż the method's
   own derivative of the prescribed samples), the K = ∞ fastening as a joint on global x,
   reduced-order ANCF integration, modified Newton at 30 N with a new Jacobian for a step's
-  second iteration, the sparse solver's analysed pattern reused (docs/model.md §3.10).
+  second iteration, the sparse solver's analysed pattern reused (docs/model.md §3.10);
+- new, no Python: the same with inputs="symbolic" (the loads as Exudyn symbolic functions, no
+  Python in the step loop; building them is part of its wall time).
 
 Wall times are the simulations' own (models.simulate, building and solving), best of R
 interleaved repeats; the process is pinned to one CPU (``--cpu``) and BLAS to one thread, so
@@ -64,18 +66,20 @@ def main(argv=None) -> int:
 
     v = Catalogue.from_files(args.vehicle).variant("abb").like_for_like()
     lin = models.build_linear(v)
-    ways = (("old", "reference", OLD_STEP), ("old, new step", "reference", STEP), ("new", "fast", STEP))
+    ways = (("old", "reference", OLD_STEP, "pre-step"), ("old, new step", "reference", STEP, "pre-step"),
+            ("new", "fast", STEP, "pre-step"), ("new, no Python", "fast", STEP, "symbolic"))
     best = {}
     for _ in range(args.repeat):
-        for name, integration, h in ways:
-            c = run_case(v, SPEED_KMH, record_s=RECORD_S, discard_s=DISCARD_S, step=h, lin=lin, integration=integration)
+        for name, integration, h, inputs in ways:
+            c = run_case(v, SPEED_KMH, record_s=RECORD_S, discard_s=DISCARD_S, step=h, lin=lin,
+                         integration=integration, inputs=inputs)
             if name not in best or c["wall_s"] < best[name]["wall_s"]:
                 best[name] = c
     T = RECORD_S + DISCARD_S
     who = args.vehicle or "the paper's vehicle"
     print(f"== Time domain, {who}, ABB, {SPEED_KMH:g} km/h, {DISCARD_S:g} s + {RECORD_S:g} s record, one CPU "
           f"(load average {os.getloadavg()[0]:.2f}), best of {args.repeat} ==")
-    for name, integration, h in ways:
+    for name, integration, h, _ in ways:
         c = best[name]
         print(f"  {name:14s} {integration:9s} h = {1e3 * h:.4f} ms: wall {c['wall_s']:6.2f} s, real-time factor "
               f"{T / c['wall_s']:5.1f}; vs spectral: r.m.s. ≤ {100 * _worst(c, 'rms_rel_error'):.3f} %, comfort ≤ "
@@ -83,7 +87,8 @@ def main(argv=None) -> int:
               f"Newton {c['newton_iterations'] / round(T / h):.2f} a step, {c['jacobians']} Jacobians")
     old, new = best["old"]["wall_s"], best["new"]["wall_s"]
     print(f"  ratio old / new = ×{old / new:.1f} (step alone ×{old / best['old, new step']['wall_s']:.1f}, "
-          f"integration at the new step ×{best['old, new step']['wall_s'] / new:.2f})")
+          f"integration at the new step ×{best['old, new step']['wall_s'] / new:.2f}); "
+          f"old / new with no Python in the step loop ×{old / best['new, no Python']['wall_s']:.1f}")
     return 0
 
 

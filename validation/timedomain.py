@@ -226,7 +226,7 @@ def _point_record(a, a_lin, a_ss, a_trap, spec_rms, spec_n, fs, i0, n_rec, fade,
 def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: float = 15.0,
              fade: float = 1.0, seed: int = 0, step: float = STEP, points=None,
              lin=None, progress: bool = False, series: bool = False, track="ore-b176-low",
-             integration: str = "fast", spectral=None) -> dict:
+             integration: str = "fast", spectral=None, inputs: str = "pre-step") -> dict:
     """One speed, one track realisation: simulate, then the time-vs-linear and time-vs-spectral
     comparisons.
 
@@ -237,7 +237,8 @@ def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: fl
     lsim, which also holds the step's frequency warp); with ``series``, also "series": the record's t [s], fs [Hz] and,
     per point, the Exudyn and linear (lsim) accelerations [m/s²] (arrays: not for JSON).
     ``spectral``: carriage.ride.spectral_ride's result for these points and this speed, if
-    already computed (it does not depend on the seed).
+    already computed (it does not depend on the seed). ``integration``, ``inputs``:
+    models.simulate's.
     """
     import models
     from models.timedomain import INTEGRATIONS, simulate
@@ -252,7 +253,7 @@ def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: fl
     track = random_track(V * record_s, speed_kmh=speed_kmh, band_hz=(0.5, 100.0), seed=seed, track=spectrum)
     t0 = time.perf_counter()
     sim = simulate(vehicle, track, speed_kmh=speed_kmh, duration_s=discard_s + record_s, step_s=h, fade=fade,
-                   progress=progress, integration=integration)
+                   progress=progress, integration=integration, inputs=inputs)
     wall = time.perf_counter() - t0
     t = sim.t
     i0, n_rec = int(round(discard_s * fs)), int(round(record_s * fs))
@@ -264,7 +265,7 @@ def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: fl
     spec = spectral_ride(lin, points, [speed_kmh], track=spectrum) if spectral is None else spectral
     out = {"speed_kmh": float(speed_kmh), "track": spectrum.name, "record_s": record_s, "discard_s": discard_s,
            "fade_s": fade, "step_s": h, "integration": integration, "seed": seed, "track_period_m": track.period,
-           "harmonics": int(track.harmonic.size), "wall_s": wall,
+           "harmonics": int(track.harmonic.size), "wall_s": wall, "inputs": inputs,
            "newton_iterations": sim.info["newton_iterations"], "jacobians": sim.info["jacobians"],
            "realtime_factor": (discard_s + record_s) / wall, "points": {}}
     for j, p in enumerate(points):
