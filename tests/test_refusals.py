@@ -124,6 +124,7 @@ def test_full_model_size_limits_before_exudyn():
     (["--workers", "0"], ["--workers", "≥ 1"]),
     (["--workers", "many"], ["--workers", "whole number"]),
     (["--integration", "rk4"], ["--integration", "rk4"]),
+    (["--inputs", "python"], ["--inputs", "python", "pre-step", "symbolic"]),
     (["--out", ""], ["--out", "empty"]),
     (["--out", "/"], ["--out", "folder"]),
     (["--out", "/etc/passwd/x"], ["--out"]),
@@ -153,6 +154,12 @@ def test_json_outputs_parse_while_exudyn_warns():
     doc, _ = _json_stdout(["-m", "validation.timedomain", "--speeds", "100", "--record", "5", "--discard", "1",
                            "--step", "1e-3", "--json"])
     assert doc["cases"][0]["speed_kmh"] == 100.0
+    assert doc["cases"][0]["inputs"] == "pre-step"
+    sym, _ = _json_stdout(["-m", "validation.timedomain", "--speeds", "100", "--record", "5", "--discard", "1",
+                           "--step", "1e-3", "--inputs", "symbolic", "--json"])
+    assert sym["cases"][0]["inputs"] == "symbolic"  # the same run with no Python in the step loop: the same values
+    for p, r in sym["cases"][0]["points"].items():
+        assert abs(r["rms_time"] / doc["cases"][0]["points"][p]["rms_time"] - 1) < 1e-9, p
     for args in (["-m", "reduced", "modes", "--json"], ["-m", "validation.ride", "--speeds", "0:250:50", "--json"],
                  ["-m", "models", "modes", "--json"]):
         doc, _ = _json_stdout(args)

@@ -241,11 +241,13 @@ def run_case(vehicle, speed_kmh: float, *, record_s: float = 25.0, discard_s: fl
     models.simulate's.
     """
     import models
-    from models.timedomain import INTEGRATIONS, simulate
+    from models.timedomain import INPUTS, INTEGRATIONS, simulate
 
     _, record_s, discard_s, fade, h = check_case(speed_kmh, record_s, discard_s, fade, step, seed)
     if integration not in INTEGRATIONS:
         raise ValueError(f"integration = {integration!r} must be one of {INTEGRATIONS}")
+    if inputs not in INPUTS:
+        raise ValueError(f"inputs = {inputs!r} must be one of {INPUTS}")
     spectrum = track_spectrum(track)
     fs, V = 1.0 / h, speed_kmh / 3.6
     lin = models.build_linear(vehicle) if lin is None else lin
@@ -427,7 +429,7 @@ def _table(results) -> str:
 
 
 def main(argv=None) -> int:
-    from models.timedomain import INTEGRATIONS
+    from models.timedomain import INPUTS, INTEGRATIONS
     from .sweep.dask_engine import check_workers
 
     p = argparse.ArgumentParser(prog="python -m validation.timedomain", description=__doc__.split("\n")[0])
@@ -447,6 +449,9 @@ def main(argv=None) -> int:
                    help=f"time step [s] (default {STEP:.6g}; see validation.timedomain.STEP)")
     p.add_argument("--integration", default="fast", choices=INTEGRATIONS,
                    help="models.simulate's integration (fast; reference: the earlier, slower one)")
+    p.add_argument("--inputs", default="pre-step", choices=INPUTS,
+                   help="how the sampled track reaches the wheelsets: a Python pre-step function (pre-step, "
+                        "the faster) or Exudyn symbolic functions, no Python in the step loop (symbolic)")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.add_argument("--out", default=None, metavar="FILE", help="also write the JSON here (atomically)")
     add_track_argument(p)
@@ -464,7 +469,7 @@ def main(argv=None) -> int:
     vehicle = vehicle_from_args(args).like_for_like()
     results = time_vs_spectral(vehicle, [float(v) for v in speeds], record_s=args.record, discard_s=args.discard,
                                seed=args.seed, step=args.step, progress=True, track=track, n=n, workers=workers,
-                               integration=args.integration)
+                               integration=args.integration, inputs=args.inputs)
     doc = {"cases": [c for r in results for c in r["cases"]],
            "realisations": [{k: r[k] for k in ("speed_kmh", "seeds", "summary", "wall_s")} for r in results]}
     if args.out:
