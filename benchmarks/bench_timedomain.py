@@ -6,7 +6,7 @@ comfort index are compared with the spectral values too (agreement before / afte
 
 - old: models.simulate(integration="reference") at 2⁻¹³ s, the earlier validation.timedomain.STEP
   (the K = ∞ fastening as a coordinate-vector constraint that allocates memory at every step,
-  full-order ANCF integration, the earlier Newton settings);
+  full-order ANCF integration, the earlier Newton settings, the wheelsets as constraints);
 - old at the new step: the same integration at validation.timedomain.STEP (what the step alone gives);
 - new: integration="fast" at validation.timedomain.STEP (the step chosen by the convergence
   study of docs/model.md): the wheelsets as forces (k z + c ż at the bogie points, ż the method's
