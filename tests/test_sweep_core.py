@@ -412,3 +412,72 @@ def test_point_rows_carry_each_reduced_models_error_estimate():
             assert r[f"{q}_error_estimate"] >= abs(r[f"{q}_rel_error"]), (r["model"], q)
     assert next(r for r in both if r["model"] == "modal-1")["body_bending_rel_error"] > 0.1
     assert all(r["body_bending_error_estimate"] is None for r in both if r["model"] == "full")
+
+
+def test_point_rows_say_why_a_value_is_missing():
+    """The ``note`` of a row names exactly its null columns, each with its cause, stated here
+    independently: at 6.08 m bars of 0.14 m, K = 2 (a point of the browser test's sweep) the MAC
+    pairing, called directly on the models built here, gives the full model's body bending 1 no
+    partner among modal-1's modes (its best MAC below 0.8), so modal-1's body bending and its
+    error are null; at 0 km/h every comfort index is 0 and the track FRF undefined; fe is not
+    among the estimated bases (modal, enriched: typed here); the full model is the reference.
+    Without the full model modal-1 has its own labelled mode and no error columns."""
+    from carriage.pairing import assign_modes
+
+    from validation.sweep import maps
+
+    text, pt = default_vehicle_text(), {"bar_length": 6.08, "bar_diameter": 0.14, "K": 2.0}
+    v = build_vehicle(text, pt)
+    ms = {"modal-1": reduced.build(v, 1, 1), "full": models.build_linear(v)}
+    md = {k: undamped_modes(m, below_hz=1000.0) for k, m in ms.items()}
+    j = md["full"].find("carriage body bending 1")
+    assert not [p for p in pair_modes(ms["modal-1"], md["modal-1"], ms["full"], md["full"], below_hz=30.0,
+                                      min_mac=0.8) if p.j == j]  # the cause: unpaired
+    best = next(p for p in assign_modes(ms["modal-1"], md["modal-1"], ms["full"], md["full"], below_hz=30.0)
+                if p.j == j)
+    rows = evaluate(make_tasks([pt], text, "ore-b176-low", ("modal-1", "fe", "full"), (0.0, 250.0), grid="fast")[0])
+    alone = evaluate(make_tasks([pt], text, "ore-b176-low", ("modal-1",), (250.0,), grid="fast")[0])
+    for r in rows + alone:
+        why = maps.note_reasons(r["note"], COLUMNS)
+        assert r["error"] is None and set(why) == {c for c in COLUMNS if r[c] is None and c not in ("error", "note")}, r
+    for r in rows:
+        why, at_rest = maps.note_reasons(r["note"], COLUMNS), r["speed_kmh"] == 0.0
+        assert ("comfort_rel_error" in why) == (at_rest or r["model"] == "full"), r
+        if at_rest and r["model"] != "full":
+            assert why["comfort_rel_error"] == "the full model's comfort index is 0 at 0 km/h: no ratio"
+            assert why["frf_norm_rel_error"] == "the FRF to the track is not defined at 0 km/h"
+    m1 = {r["speed_kmh"]: maps.note_reasons(r["note"], COLUMNS) for r in rows if r["model"] == "modal-1"}
+    assert set(m1[250.0]) == {"body_bending_hz", "body_bending_rel_error"}
+    bend = m1[250.0]["body_bending_hz"]
+    assert bend.startswith("no MAC partner of the full model's carriage body bending 1") and bend == \
+        m1[250.0]["body_bending_rel_error"]
+    assert f"({md['full'].frequency_hz[j]:.4g} Hz)" in bend and f"MAC {best.mac:.2f} < 0.8" in bend and best.mac < 0.8
+    fe = maps.note_reasons(next(r for r in rows if r["model"] == "fe")["note"], COLUMNS)
+    assert fe["comfort_error_estimate"] == "this basis carries no error estimate"
+    full = maps.note_reasons(next(r for r in rows if r["model"] == "full")["note"], COLUMNS)
+    assert full["body_bending_rel_error"] == "this is the full model, the reference of every error"
+    assert alone[0]["body_bending_hz"] is not None and alone[0]["note"] == (
+        "body_bending_rel_error: no full model in this sweep to compare with; "
+        "comfort_rel_error: no full model in this sweep to compare with; "
+        "frf_norm_rel_error: no full model in this sweep to compare with")
+
+
+def test_a_store_of_rows_without_note_still_finishes(tmp_path):
+    """Parts written before the ``note`` column existed (the same sweep otherwise): the table is
+    read and finished, their notes null, beside a part that has them."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    manifest = {"parameters": ["bar_length"]}
+    store = Store.open(tmp_path / "out", manifest)
+    row = {"bar_length": 5.0, **{c: None for c in COLUMNS}, "point_key": "old", "model": "modal-1",
+           "speed_kmh": 100.0, "comfort_index": 0.5}
+    store.parts.mkdir(parents=True)
+    old = pa.schema([f for f in store.schema if f.name != "note"])
+    pq.write_table(pa.Table.from_pylist([row], schema=old), store.parts / "0old.parquet")
+    assert pd.isna(store.finish({"total": 1})["note"]).all()  # only old parts
+    store.write_part([{**row, "point_key": "new", "note": "comfort_rel_error: why"}])
+    assert store.done_keys() == {"old", "new"}
+    df = store.finish({"total": 2}).set_index("point_key")
+    assert df.loc["new", "note"] == "comfort_rel_error: why" and pd.isna(df.loc["old", "note"])
+    assert load(tmp_path / "out").note.isna().sum() == 1

@@ -52,3 +52,9 @@ def test_full_time_rows_equal_parseval_on_the_realisation():
     # measured 2.6e-4 here (9.5e-4 at 120 km/h)
     assert abs(timed["comfort_rel_error"]) < 1e-3
     assert timed["frf_norm_rel_error"] is None
+    # its note names its null columns and why: compared on the ride values only, no estimate
+    assert timed["note"] == ("body_bending_rel_error: full-time is compared with the full model on the comfort index "
+                             "only; frf_norm_rel_error: full-time is compared with the full model on the comfort index "
+                             "only; body_bending_error_estimate: the time-domain run carries no error estimate; "
+                             "comfort_error_estimate: the time-domain run carries no error estimate; "
+                             "frf_norm_error_estimate: the time-domain run carries no error estimate")

@@ -115,3 +115,50 @@ def test_trust_maps_of_estimates_without_the_full_model():
     assert seg.size and np.allclose(seg[:, 0], 5.0, atol=1e-12)
     html_, figs = report.trust_section(tab)
     assert "(estimate)" in html_ and len(figs) == 1
+
+
+def test_page_data_says_why_a_value_is_missing():
+    """The rows' ``note`` ("column: reason; column: reason", validation.sweep.point) reaches the
+    page per quantity key and point, only where the page's value is null: enriched's body
+    bending error (one value per point) is null at p3 with a reason; its comfort error (per speed)
+    is null at p5 at 100 km/h only (the worst over the speeds has 200 km/h's value, so no
+    reason), and at p7 at both speeds with two reasons (the worst joins them); a reason holding
+    "; " and ": " stays whole; p0's null without a note has none; a note naming a column whose
+    value is there (p3's comfort) shows nothing."""
+    import json
+
+    t = synthetic()
+    t["note"] = None
+    enr = t["model"] == "enriched"
+    at = lambda key, v=None: enr & (t["point_key"] == key) & (True if v is None else t["speed_kmh"] == v)  # noqa: E731
+    bend = "no MAC partner of the full model's carriage body bending 1 (9.4 Hz) in this model"
+    msg = "no error estimate: LinAlgError: singular matrix; the model's answers stand"
+    t.loc[at("p3"), "body_bending_rel_error"] = None
+    t.loc[at("p3"), "note"] = f"body_bending_rel_error: {bend}; comfort_rel_error: stale"
+    t.loc[at("p5", 100.0), "comfort_rel_error"] = None
+    t.loc[at("p5", 100.0), "note"] = "comfort_rel_error: the full model's comfort index is 0: no ratio"
+    t.loc[at("p7"), "comfort_rel_error"] = None
+    t.loc[at("p7", 100.0), "note"] = "comfort_rel_error: first"
+    t.loc[at("p7", 200.0), "note"] = f"comfort_rel_error: {msg}"
+    t.loc[at("p0"), "body_bending_rel_error"] = None
+    d = maps.page_data(t)
+    json.dumps(d, allow_nan=False)
+    keys, texts, cols = d["points"]["key"], d["notes"]["texts"], d["notes"]["columns"]
+    why = {c: {keys[i]: texts[n] for i, n in enumerate(v) if n is not None} for c, v in cols.items()}
+    assert why == {"enriched|body_bending_rel_error": {"p3": bend},
+                   "enriched|comfort_rel_error|100": {"p5": "the full model's comfort index is 0: no ratio",
+                                                      "p7": "first"},
+                   "enriched|comfort_rel_error|200": {"p7": msg},
+                   "enriched|comfort_rel_error|worst": {"p7": f"first; {msg}"}}
+    for c, v in cols.items():  # a reason only where the value is null
+        assert all(n is None or d["columns"][c][i] is None for i, n in enumerate(v)), c
+    assert d["columns"]["enriched|comfort_rel_error|worst"][keys.index("p5")] is not None
+    assert maps.page_data(synthetic())["notes"] == {"texts": [], "columns": {}}  # a table from before notes
+
+
+def test_note_reasons_split_at_column_names_only():
+    cols = ["comfort_rel_error", "comfort_error_estimate", "frf_norm_rel_error"]
+    note = "comfort_error_estimate: no error estimate: ValueError: a; b: c; frf_norm_rel_error: x"
+    assert maps.note_reasons(note, cols) == {"comfort_error_estimate": "no error estimate: ValueError: a; b: c",
+                                             "frf_norm_rel_error": "x"}
+    assert maps.note_reasons(None, cols) == {} and maps.note_reasons(float("nan"), cols) == {}

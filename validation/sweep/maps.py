@@ -51,7 +51,7 @@ def failed_rows(table):
     return (e.notna() & (e.astype(str) != "")).to_numpy()
 
 
-TEXT_COLUMNS = ("point_key", "model", "error")
+TEXT_COLUMNS = ("point_key", "model", "error", "note")
 
 
 def numeric(table):
@@ -328,10 +328,60 @@ def _rowmax(a) -> np.ndarray:
     return out
 
 
-def _model_columns(ok, m, keys, speeds, errors, estimates, columns, quantities) -> None:
+def note_reasons(note, columns) -> dict:
+    """A row's ``note`` (validation.sweep.point: ``"column: reason; column: reason"``) as
+    {column: reason}; only ``columns`` are taken as names (a reason may hold "; " and ": ")."""
+    if not isinstance(note, str) or not note:
+        return {}
+    names = "|".join(re.escape(c) for c in sorted(columns, key=len, reverse=True))
+    out = {}
+    for part in re.split(f"; (?=(?:{names}): )", note):
+        name, sep, reason = part.partition(": ")
+        if sep and name in columns:
+            out[name] = reason
+    return out
+
+
+def _row_reasons(rows) -> dict:
+    """{(point_key, speed_kmh): {column: reason}} of the rows with a note (each note parsed once)."""
+    if "note" not in rows.columns:
+        return {}
+    has = rows[rows["note"].notna() & (rows["note"].astype(str) != "")]
+    parsed, cols = {}, set(rows.columns)
+    out = {}
+    for k, v, n in zip(has["point_key"].astype(str), has["speed_kmh"].astype(float), has["note"].astype(str)):
+        if n not in parsed:
+            parsed[n] = note_reasons(n, cols)
+        out[(k, v)] = parsed[n]
+    return out
+
+
+def _column_notes(why, col, keys, speeds, values, texts) -> list | None:
+    """Per point: an index into ``texts`` of the reason ``col`` has no value where ``values``
+    (encoded) is null — over ``speeds`` (one, or all: the distinct reasons joined) —, else None;
+    None when no point has one. ``texts`` grows with each new reason."""
+    out, any_ = [], False
+    for k, val in zip(keys, values):
+        found = [] if val is not None else list(dict.fromkeys(
+            r for r in (why.get((k, float(v)), {}).get(col) for v in speeds) if r))
+        if not found:
+            out.append(None)
+            continue
+        text = "; ".join(found)
+        if text not in texts:
+            texts[text] = len(texts)
+        out.append(texts[text])
+        any_ = True
+    return out if any_ else None
+
+
+def _model_columns(ok, m, keys, speeds, errors, estimates, columns, quantities, notes=None) -> None:
     """The page's columns of model ``m``: its values, |errors| and |estimates| [%], per point;
-    a column that differs between speeds per speed and worst (largest) over them ("worst")."""
+    a column that differs between speeds per speed and worst (largest) over them ("worst");
+    ``notes`` ({"texts": {reason: index}, "columns": {}}): where a value is null, why
+    (:func:`_column_notes`, from the rows' ``note``)."""
     rows = ok[ok["model"] == m]
+    why = _row_reasons(rows) if notes is not None else {}
     for col in [c for c in OUTPUTS if c in ok.columns] + errors + estimates:
         if col not in rows.columns or not rows[col].notna().any():
             continue
@@ -347,12 +397,17 @@ def _model_columns(ok, m, keys, speeds, errors, estimates, columns, quantities) 
         with np.errstate(invalid="ignore"):  # one value per point: every speed's equals the first's
             static = bool(np.all(np.isnan(a) | (a == np.nan_to_num(_rowmax(a), nan=0.0)[:, None])))
         qid = f"{m}|{col}"
+        at = {qid: speeds} if static else {**{f"{qid}|{v:g}": [v] for v in speeds}, f"{qid}|worst": speeds}
         if static:
             columns[qid] = encode(_rowmax(a))
         else:
             for j, v in enumerate(speeds):
                 columns[f"{qid}|{v:g}"] = encode(a[:, j])
             columns[f"{qid}|worst"] = encode(_rowmax(a))
+        for key, over in at.items() if why else ():
+            n = _column_notes(why, col, keys, over, columns[key], notes["texts"])
+            if n is not None:
+                notes["columns"][key] = n
         group = {"value": "outputs", "error": "errors", "estimate": "estimates"}[kind]
         quantities.append(_quantity(qid, label, unit, group, model=m, speed=not static, log=kind != "value",
                                     column=col))
@@ -429,7 +484,9 @@ def page_data(table, manifest: dict | None = None, *, vehicle: str | None = None
     """Everything the sweep page shows, JSON-able, from whatever rows exist: per point its
     parameters (exact), key, failures and the compare command; per quantity its values (7
     significant digits; errors and estimates as |value| in %), per speed where they differ
-    between speeds; the trust table; the views' defaults (:func:`_views`)."""
+    between speeds; where a value is null in a row that did not fail, why (``notes``: ``texts``, and
+    per column key with one, per point an index into them or null); the trust table; the views'
+    defaults (:func:`_views`)."""
     manifest = manifest or {}
     table = numeric(table)
     params = table_parameters(table, manifest)
@@ -445,8 +502,9 @@ def page_data(table, manifest: dict | None = None, *, vehicle: str | None = None
     varying = _parameter_quantities(first, params, manifest, columns, quantities)
     _point_quantities(ok, keys, ref, columns, quantities)
     errors, estimates = error_columns(table), estimate_columns(table)
+    notes = {"texts": {}, "columns": {}}
     for m in models:
-        _model_columns(ok, m, keys, speeds, errors, estimates, columns, quantities)
+        _model_columns(ok, m, keys, speeds, errors, estimates, columns, quantities, notes)
     failures = _failures(table, keys)
     return {"parameters": params, "varying": varying, "models": models, "reference": ref, "speeds": speeds,
             "rule_ratio": design_rule.RATIO, "levels": list(LEVELS), "full": "full" in models,
@@ -456,4 +514,5 @@ def page_data(table, manifest: dict | None = None, *, vehicle: str | None = None
             "n_points": len(keys), "n_failed": sum(f is not None for f in failures),
             "n_failed_rows": int(failed_rows(table).sum()),
             "quantities": quantities, "columns": columns, "trust": trust_table(table),
+            "notes": {"texts": list(notes["texts"]), "columns": notes["columns"]},
             "views": _views(quantities, varying, ref, columns, first)}

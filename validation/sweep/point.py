@@ -18,9 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from carriage import design_rule
+from carriage import error_estimate as ee
 
 from .. import registry
-from ..evaluation import ESTIMATED, Case, CaseResult, evaluate as evaluate_case
+from ..evaluation import BENDING, ESTIMATED, Case, CaseResult, evaluate as evaluate_case
 from .spec import build_vehicle, point_key
 
 TIME_MODEL = "full-time"
@@ -40,9 +41,12 @@ COLUMNS = {  # name -> unit (after the parameters' own columns)
     "point_key": "", "model": "", "speed_kmh": "km/h", "body_bending_hz": "Hz", "bar_bending_hz": "Hz", "bar_mode_hz": "Hz",
     "rms_acceleration": "m/s2", "comfort_index": "-", "bar_mass_kg": "kg", "body_bending_rel_error": "-",
     "comfort_rel_error": "-", "frf_norm_rel_error": "-", "body_bending_error_estimate": "-",
-    "comfort_error_estimate": "-", "frf_norm_error_estimate": "-", "seconds": "s", "error": "",
+    "comfort_error_estimate": "-", "frf_norm_error_estimate": "-", "seconds": "s", "error": "", "note": "",
 }
-STRING_COLUMNS = ("point_key", "model", "error")
+STRING_COLUMNS = ("point_key", "model", "error", "note")
+NOTE_SEPARATOR = "; "
+"""``note``: ``"column: reason; column: reason"`` for the columns that are null in a row that did
+not fail, in :data:`COLUMNS`' order (:func:`note_text`); null when nothing is missing."""
 
 
 def check_models(text) -> tuple[str, ...]:
@@ -111,7 +115,8 @@ def _none(x):
 
 
 def _linear_rows(r: CaseResult, name: str, speeds) -> list[dict]:
-    """Per speed: the model's values, its error estimates and, compared with the full model, its errors."""
+    """Per speed: the model's values, its error estimates and, compared with the full model, its
+    errors; ``note``: {column: why it is null} (:func:`_linear_notes`)."""
     if name not in r.results:
         return [{"error": r.failed.get(name) or r.failed.get("full", "not computed")} for _ in speeds]
     m, c, est = r.results[name], r.comparisons.get(name), r.estimates.get(name)
@@ -127,8 +132,94 @@ def _linear_rows(r: CaseResult, name: str, speeds) -> list[dict]:
             row.update(body_bending_error_estimate=_none(est.body_bending),
                        comfort_error_estimate=_none(est.comfort_error[i, 0]),
                        frf_norm_error_estimate=_none(est.frf_error[i, 0]) if est.frf_error.size else None)
+        why = _linear_notes(r, name, i, float(speeds[i]))
+        row["note"] = {k: v for k, v in why.items() if row.get(k) is None}
         out.append(row)
     return out
+
+
+# --- why a value is null: the row's note ----------------------------------------------------------
+def note_text(why: dict) -> str | None:
+    """{column: reason} -> ``"column: reason; column: reason"`` in :data:`COLUMNS`' order (None: empty)."""
+    return NOTE_SEPARATOR.join(f"{k}: {why[k]}" for k in COLUMNS if why.get(k)) or None
+
+
+def has_bars(vehicle) -> bool:
+    return vehicle.bars is not None and vehicle.variant.value != "none"
+
+
+def _no_bar_mode(vehicle) -> str:
+    return ("this design has no bars" if not has_bars(vehicle)
+            else f"no mode of this model below {MODES_BELOW_HZ:g} Hz is a bar mode")
+
+
+def _bending_note(r: CaseResult, name: str) -> str:
+    """Why model ``name`` has no body bending 1 (its ``body_bending_hz`` null)."""
+    c, band = r.comparisons.get(name), r.case.band_hz
+    if c is None:
+        return f"no mode of this model below {MODES_BELOW_HZ:g} Hz is labelled {BENDING}"
+    if c.reference_bending_hz is None:
+        return f"the full model has no mode labelled {BENDING} below {band:g} Hz"
+    hz, mac = c.body_bending_best
+    best = "" if mac is None else f" (the closest shape, at {hz:.4g} Hz, has MAC {mac:.2f} < {r.case.min_mac:g})"
+    return f"no MAC partner of the full model's {BENDING} ({c.reference_bending_hz:.4g} Hz) in this model{best}"
+
+
+def _uncompared_note(r: CaseResult, name: str) -> str:
+    """Why model ``name`` has no comparison with the full model."""
+    ref = r.case.reference
+    if ref is not None and name == ref.name:
+        return "this is the full model, the reference of every error"
+    if ref is None:
+        return "no full model in this sweep to compare with"
+    return "the full model failed at this point: nothing to compare with"
+
+
+def _ratio_note(n_ref: float, v: float, who: str) -> str | None:
+    """Why a comfort ratio N / N_ref − 1 is null: N_ref = 0 (at rest)."""
+    if not n_ref > 0:
+        return f"{who} comfort index is 0{' at 0 km/h' if v == 0 else ''}: no ratio"
+    return None
+
+
+def _estimate_notes(r: CaseResult, name: str, i: int, v: float) -> dict:
+    """Why the error estimates of model ``name`` at speed index ``i`` (``v`` km/h) are null."""
+    cols = ("body_bending_error_estimate", "comfort_error_estimate", "frf_norm_error_estimate")
+    est = r.estimates.get(name)
+    if est is None:
+        spec = r.results[name].spec
+        why = (f"no error estimate: {r.estimate_failed[name]}" if name in r.estimate_failed
+               else "the full model is the reference: it carries no error estimate" if spec.kind == "full"
+               else "this basis carries no error estimate" if spec.kind not in ESTIMATED else None)
+        return dict.fromkeys(cols, why)
+    c = r.comparisons.get(name)
+    index = None if c is None or c.pair(BENDING) is None else c.pair(BENDING).index
+    bend = ee.bending(est.modes, index)
+    out = {cols[0]: (f"this model has no {BENDING} below {r.case.band_hz:g} Hz to estimate" if bend is None
+                     else f"the estimates' reference has no partner of this model's {BENDING} ({bend.hz:.4g} Hz)"),
+           cols[2]: "no FRF was computed" if not est.frf_error.size else _frf_note(v)}
+    out[cols[1]] = "at 0 km/h the comfort index is 0: no ratio" if v == 0 else None
+    return out
+
+
+def _frf_note(v: float) -> str | None:
+    return "the FRF to the track is not defined at 0 km/h" if v <= 0 else None
+
+
+def _linear_notes(r: CaseResult, name: str, i: int, v: float) -> dict:
+    """{column: reason} for every column of model ``name``'s row at speed index ``i`` (``v``
+    km/h) that may be null, for the case it is null (the caller keeps those that are)."""
+    m, c = r.results[name], r.comparisons.get(name)
+    out = {"body_bending_hz": _bending_note(r, name), "bar_mode_hz": _no_bar_mode(r.case.vehicle)}
+    errors = ("body_bending_rel_error", "comfort_rel_error", "frf_norm_rel_error")
+    if c is None:
+        out.update(dict.fromkeys(errors, _uncompared_note(r, name)))
+    else:
+        out.update(body_bending_rel_error=out["body_bending_hz"],
+                   comfort_rel_error=_ratio_note(float(r.reference.ride.comfort_index[i, 0]), v, "the full model's"),
+                   frf_norm_rel_error="no FRF was computed" if not c.frf_error.size else _frf_note(v))
+    out.update(_estimate_notes(r, name, i, v))
+    return {k: w for k, w in out.items() if w}
 
 
 def _time_rows(task: Task, vehicle, track, r: CaseResult) -> list[dict]:
@@ -143,6 +234,13 @@ def _time_rows(task: Task, vehicle, track, r: CaseResult) -> list[dict]:
     out = []
     for i, v in enumerate(task.speeds):
         row = {"body_bending_hz": _none(full.labelled_bending_hz), "bar_mode_hz": _bar_mode_hz(full.modes), "error": None}
+        why = {"body_bending_hz": f"the full model has no mode below {MODES_BELOW_HZ:g} Hz labelled {BENDING}",
+               "bar_mode_hz": _no_bar_mode(vehicle),
+               "comfort_rel_error": _ratio_note(float(full.ride.comfort_index[i, 0]), v, "the full model's spectral"),
+               **dict.fromkeys(("body_bending_rel_error", "frf_norm_rel_error"),
+                               "full-time is compared with the full model on the comfort index only"),
+               **dict.fromkeys(("body_bending_error_estimate", "comfort_error_estimate", "frf_norm_error_estimate"),
+                               "the time-domain run carries no error estimate")}
         try:
             p = run_case(vehicle, v, record_s=FULL_TIME_RECORD_S, discard_s=FULL_TIME_DISCARD_S, step=DEFAULT_STEP,
                          points=["body-centre"], lin=full.model, track=track)["points"]["body-centre"]
@@ -151,6 +249,7 @@ def _time_rows(task: Task, vehicle, track, r: CaseResult) -> list[dict]:
                        comfort_rel_error=p["comfort_rms_time"] / n_ref - 1.0 if n_ref > 0 else None)
         except FAILURES as e:
             row.update(error=f"{type(e).__name__}: {e}")
+        row["note"] = {k: w for k, w in why.items() if w and row.get(k) is None}
         out.append(row)
     return out
 
@@ -159,11 +258,14 @@ def evaluate(task: Task) -> list[dict]:
     """The rows of one point: one per (model, speed) in the order of ``task.models``, ``task.speeds``."""
     t0 = time.perf_counter()
     bar_mass = bar_bending = None
+    no_bars = {}
     try:
         vehicle = build_vehicle(task.vehicle_text, task.params, task.vehicle_source)
         track = spectrum(task)
-        if vehicle.bars is not None and vehicle.variant.value != "none":
+        if has_bars(vehicle):
             bar_mass, bar_bending = 2.0 * vehicle.bars.m, design_rule.bar_bending_hz(vehicle)
+        else:
+            no_bars = dict.fromkeys(("bar_bending_hz", "bar_mass_kg"), "this design has no bars")
         r = evaluate_case(case_of(task, vehicle, track), failures=FAILURES)
         per_model = {m: (_time_rows(task, vehicle, track, r) if m == TIME_MODEL else _linear_rows(r, m, task.speeds))
                      for m in task.models}
@@ -174,7 +276,8 @@ def evaluate(task: Task) -> list[dict]:
     rows = []
     for name in task.models:
         for v, values in zip(task.speeds, per_model[name]):
+            note = None if values.get("error") else note_text({**no_bars, **values.get("note", {})})
             rows.append({**base, **{k: float(x) for k, x in task.params.items()}, **values, "point_key": task.key,
                          "model": name, "speed_kmh": float(v), "bar_bending_hz": bar_bending, "bar_mass_kg": bar_mass,
-                         "seconds": seconds})
+                         "seconds": seconds, "note": note})
     return rows

@@ -189,7 +189,8 @@ def owns(rel: str) -> bool:
 
 
 def load_parts(out, schema=None):
-    """All rows of the part files as a DataFrame (a point written twice kept once)."""
+    """All rows of the part files as a DataFrame (a point written twice kept once); with
+    ``schema``, a column no part has (``note``, in parts written before it existed) null."""
     import pandas as pd
     import pyarrow as pa
     import pyarrow.parquet as pq
@@ -204,7 +205,9 @@ def load_parts(out, schema=None):
     failed = df["error"].notna() & (df["error"].astype(str) != "")
     order = np.argsort(~failed.to_numpy(), kind="stable")
     df = df.iloc[order].drop_duplicates(subset=["point_key", "model", "speed_kmh"], keep="last")
-    return df.sort_index().reset_index(drop=True)
+    df = df.sort_index().reset_index(drop=True)
+    missing = {} if schema is None else {f.name: None for f in schema if f.name not in df.columns}
+    return df.assign(**missing) if missing else df
 
 
 def load(out):
