@@ -312,6 +312,52 @@ def test_sweep_page_with_infinite_points(browser, sweep_pages):
     assert not [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
 
 
+def test_sweep_page_says_why_a_value_is_missing(browser, sweep_pages):
+    """The K = 2 design (6.08 m, 0.14 m): modal-1 has no MAC partner of the full model's body
+    bending 1 there (tests/test_sweep_core.py shows it by the pairing), so the explorer's default
+    colour, modal-1's body bending error, has no value; its tooltip shows "—" and then the row's
+    reason (the table's note), as text; a point with the value shows no reason."""
+    from validation.sweep import maps
+
+    table, page, _ = sweep_pages
+    _open_sweep(browser, page)
+    data = json.loads(browser.execute_script("return document.getElementById('sweep-data').textContent"))
+    assert data["views"]["explorer"]["colour"] == "modal-1|body_bending_rel_error"
+    k = data["columns"]["param|K"].index(2.0)
+    row = table[(table["point_key"] == data["points"]["key"][k]) & (table["model"] == "modal-1")].iloc[0]
+    assert row["body_bending_rel_error"] != row["body_bending_rel_error"]  # NaN: no value
+    reason = maps.note_reasons(row["note"], table.columns)["body_bending_rel_error"]
+    assert reason.startswith("no MAC partner of the full model's carriage body bending 1")
+    tip = _hover(browser, "explorer-plot", k)
+    assert f"— {reason}" in tip and tip.count(reason) == 1, tip
+    browser.get(page.resolve().as_uri())  # afresh: another point, with the value
+    WebDriverWait(browser, 60).until(lambda d: d.execute_script("return document.documentElement.dataset.drawnMs"))
+    j = data["columns"]["param|K"].index(5.0)
+    tip = _hover(browser, "explorer-plot", j)
+    assert "no MAC partner" not in tip and "—" not in tip, tip
+    assert not [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
+
+
+def test_sweep_page_shows_a_reason_as_text(browser, sweep_pages, tmp_path):
+    """A reason holding markup (a model's error message may hold anything) is shown as the
+    characters it is: no element made of it, no script run."""
+    from validation.sweep import report
+
+    table, page, _ = sweep_pages
+    evil = "<b>bold</b> & <img src=x onerror=\"document.title='injected'\"></script>"
+    t = table.copy()
+    bad = t["note"].fillna("").str.contains("body_bending_rel_error: no MAC")
+    t.loc[bad, "note"] = f"body_bending_rel_error: {evil}"
+    plain = report.render(t, tmp_path / "evil", manifest=json.loads((page.parent / "sweep.json").read_text()))
+    _open_sweep(browser, plain)
+    keys = browser.execute_script("return JSON.parse(document.getElementById('sweep-data').textContent).points.key")
+    k = keys.index(t.loc[bad, "point_key"].iloc[0])
+    tip = _hover(browser, "explorer-plot", k)
+    assert f"— {evil}" in tip, tip
+    tags = browser.execute_script(_TIPS.replace(".map(e => e.textContent)", ".map(e => e.querySelectorAll('b, img').length)"))
+    assert tags == [0] and browser.title != "injected", (tags, browser.title)
+
+
 def test_the_command_of_a_point_opens_the_same_design(sweep_pages, tmp_path):
     """The command the page shows for the rigid-fastening point, run as written: compare's full
     model has the sweep row's body bending frequency (the same vehicle built the same way, so the

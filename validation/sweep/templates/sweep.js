@@ -37,6 +37,11 @@
     if (a !== 0 && (a >= 1e5 || a < 1e-3)) return v.toExponential(4);
     return Number(v.toPrecision(5)).toString();
   }
+  // why quantity ``id`` has no value at point i (validation.sweep.maps.page_data's notes), or null
+  function reason(id, i) {
+    const q = Q[id], n = D.notes && D.notes.columns[q.speed ? id + "|" + state.speed : id];
+    return n && n[i] !== null && n[i] !== undefined ? D.notes.texts[n[i]] : null;
+  }
   function withUnit(v, q) { return fmt(v, q) + (q.unit && q.unit !== "-" ? " " + q.unit : ""); }
 
   // --- filters --------------------------------------------------------------------------------
@@ -105,7 +110,8 @@
     for (const id of ids) {
       if (!id || seen.has(id) || !Q[id]) continue;
       seen.add(id);
-      out.push([label(id), fmt(values(id)[i], Q[id])]);
+      const v = values(id)[i], why = Number.isNaN(v) ? reason(id, i) : null;
+      out.push([label(id), fmt(v, Q[id]) + (why ? " " + why : "")]);
     }
     if (D.points.failed[i]) out.push(["failed", D.points.failed[i]]);
     return out;
@@ -123,7 +129,7 @@
       a.textContent = k;
       b.textContent = v;
       a.style.cssText = "color:#555;padding:0 8px 0 0;vertical-align:top";
-      b.style.cssText = "text-align:right;vertical-align:top";
+      b.style.cssText = "text-align:" + (v.length > 40 ? "left" : "right") + ";vertical-align:top";
     }
     div.appendChild(table);
     const p = document.createElement("div");
