@@ -5,7 +5,8 @@ Columns used: the swept parameters (the columns before ``point_key``, or sweep.j
 ``comfort_index``, ``bar_mass_kg``, the error columns (``*_rel_error``: a reduced model against
 the full model) and any estimate column (``*_error_estimate``: a model's own estimate of that
 error, e.g. ``body_bending_error_estimate`` beside ``body_bending_rel_error``), ``error`` (rows
-with an error message are left out of every value). Any of them may be missing, infinite (a
+with an error message are left out of every value), ``note`` (why a row's null values are null:
+the page's tooltip says it). Any of them may be missing, infinite (a
 parameter such as K = inf) or constant: nothing here fails on what a sweep can hold.
 
 Conventions: errors are relative (fractions) in the table, drawn as |error| in %; an estimate

@@ -209,7 +209,7 @@ def _frf_note(v: float) -> str | None:
 def _linear_notes(r: CaseResult, name: str, i: int, v: float) -> dict:
     """{column: reason} for every column of model ``name``'s row at speed index ``i`` (``v``
     km/h) that may be null, for the case it is null (the caller keeps those that are)."""
-    m, c = r.results[name], r.comparisons.get(name)
+    c = r.comparisons.get(name)
     out = {"body_bending_hz": _bending_note(r, name), "bar_mode_hz": _no_bar_mode(r.case.vehicle)}
     errors = ("body_bending_rel_error", "comfort_rel_error", "frf_norm_rel_error")
     if c is None:
