@@ -481,3 +481,45 @@ def test_a_store_of_rows_without_note_still_finishes(tmp_path):
     df = store.finish({"total": 2}).set_index("point_key")
     assert df.loc["new", "note"] == "comfort_rel_error: why" and pd.isna(df.loc["old", "note"])
     assert load(tmp_path / "out").note.isna().sum() == 1
+
+
+def test_point_notes_of_a_failed_or_partnerless_estimate(monkeypatch):
+    """The estimate's own causes, made here: an estimate that raises leaves the model's values
+    and says "no error estimate: <message>" in its three estimate columns; a reference without
+    a partner of body bending 1 (the mode estimates' partner removed) nulls that estimate alone,
+    and the note says so with the mode's frequency."""
+    from dataclasses import replace
+
+    from carriage import error_estimate as ee
+    from validation import evaluation
+    from validation.sweep import maps
+
+    pt, text = [{"bar_length": 6.88, "kz": 1e9, "K": 5.0}], default_vehicle_text()
+    task = make_tasks(pt, text, "ore-b176-low", ("modal-1",), (250.0,), grid="fast")[0]
+    plain = evaluate(task)[0]
+
+    def fails(*a, **k):
+        raise ValueError("singular reference (test)")
+
+    with monkeypatch.context() as m:
+        m.setattr(evaluation, "estimate", fails)
+        r = evaluate(task)[0]
+    why = maps.note_reasons(r["note"], COLUMNS)
+    assert r["error"] is None and r["comfort_index"] == plain["comfort_index"]
+    assert {k: why[k] for k in why if k.endswith("_estimate")} == dict.fromkeys(
+        ("body_bending_error_estimate", "comfort_error_estimate", "frf_norm_error_estimate"),
+        "no error estimate: ValueError: singular reference (test)")
+    real = ee.mode_estimates
+
+    def partnerless(*a, **k):
+        return [replace(e, reference_hz=None, mac=None, paired=False, estimate=None)
+                if e.label == "carriage body bending 1" else e for e in real(*a, **k)]
+
+    with monkeypatch.context() as m:
+        m.setattr(ee, "mode_estimates", partnerless)
+        r = evaluate(task)[0]
+    why = maps.note_reasons(r["note"], COLUMNS)
+    assert r["body_bending_error_estimate"] is None and r["comfort_error_estimate"] is not None
+    assert why["body_bending_error_estimate"] == ("the estimates' reference has no partner of this model's carriage "
+                                                 f"body bending 1 ({plain['body_bending_hz']:.4g} Hz)")
+    assert "comfort_error_estimate" not in why
