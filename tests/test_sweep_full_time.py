@@ -38,18 +38,21 @@ def test_full_time_rows_equal_parseval_on_the_realisation():
     rms = math.sqrt(0.5 * np.sum(np.abs(A) ** 2))
     comfort = 6.0 * math.sqrt(0.5 * np.sum(np.abs(A * wb_magnitude(f)) ** 2))
 
-    # Measured 3.5e-5 (r.m.s.) and 1.3e-4 (comfort): the generalized-α step's frequency warp
-    # (0.06 % at 20 Hz, models/timedomain.py), the fade-in transient's remainder after 15 s
-    # (3e-5) and, for the comfort index, the digital Wb filter's own warp. Tolerances ~3×.
-    assert abs(timed["rms_acceleration"] / rms - 1) < 1e-4, (timed["rms_acceleration"], rms)
-    assert abs(timed["comfort_index"] / comfort - 1) < 4e-4, (timed["comfort_index"], comfort)
+    # Measured 2.0e-4 (r.m.s.) and 5.5e-4 (comfort) at validation.timedomain.STEP = 2⁻¹⁰ s: the
+    # generalized-α step's frequency warp, second order in h (at 0.25 ms the same were 3.4e-5 and
+    # 1.3e-4: ×16 for ×3.9 in h; the step study gives the body centre's comfort change 0.04–0.06 %
+    # at this step), the fade-in transient's remainder after 15 s (3e-5) and, for the comfort
+    # index, the digital Wb filter's own warp. Tolerances ~3×; a 5 s start-up (the transient's
+    # 0.9 %) fails them (3.6e-3).
+    assert abs(timed["rms_acceleration"] / rms - 1) < 6e-4, (timed["rms_acceleration"], rms)
+    assert abs(timed["comfort_index"] / comfort - 1) < 1.6e-3, (timed["comfort_index"], comfort)
 
     # the full model's modes and its spectral comfort index are the reference of the row
     assert timed["body_bending_hz"] == full["body_bending_hz"]
     assert math.isclose(timed["comfort_rel_error"], timed["comfort_index"] / full["comfort_index"] - 1,
                         rel_tol=1e-12)
-    # a 10 s record's harmonics are 0.1 Hz apart; their sum against the spectral integral:
-    # measured 2.6e-4 here (9.5e-4 at 120 km/h)
+    # a 10 s record's harmonics are 0.1 Hz apart; their sum against the spectral integral, with the
+    # step's share: measured 1.5e-4 here (1.3e-3 at 120 km/h)
     assert abs(timed["comfort_rel_error"]) < 1e-3
     assert timed["frf_norm_rel_error"] is None
     # its note names its null columns and why: compared on the ride values only, no estimate

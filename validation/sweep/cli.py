@@ -156,8 +156,8 @@ def choose_engine(args, tasks, store):
     """(workers, scheduler, counts of the points computed here): --serial, --workers and
     --scheduler as asked; without them, the first :data:`PROBE_POINTS` points missing from the
     store are computed here, and the rest too (serially) when the last one's time × the points
-    left is at most :data:`SERIAL_WORK_S`, else on a LocalCluster of every CPU. With full-time (~11 s a speed a
-    point) straight on the LocalCluster; with one CPU serially."""
+    left is at most :data:`SERIAL_WORK_S`, else on a LocalCluster of every CPU. With full-time (~1 s a speed a
+    point: seconds a point) straight on the LocalCluster; with one CPU serially."""
     if args.serial:
         return None, None, None
     if args.scheduler is not None or args.workers is not None:

@@ -31,8 +31,9 @@ MODES_BELOW_HZ = 1000.0
 design lies there (the paper's bars bend at ~120–250 Hz between their supports)."""
 FULL_TIME_RECORD_S = 10.0
 """full-time: the record [s] — one period of the track realisation, whose harmonics are 1/10 s
-apart — after FULL_TIME_DISCARD_S of start-up, at models.DEFAULT_STEP (docs/sweep.md gives the
-measured errors of these choices)."""
+apart — after FULL_TIME_DISCARD_S of start-up, at validation.timedomain.STEP, the step of the ride
+comparisons chosen by their convergence study (docs/sweep.md gives the measured errors of these
+choices)."""
 FULL_TIME_DISCARD_S = 15.0
 """The start-up left out [s]: the fade-in transient decays with the modes' time constants."""
 _BAR_MODE = re.compile(r"^bars ")
@@ -225,8 +226,7 @@ def _linear_notes(r: CaseResult, name: str, i: int, v: float) -> dict:
 def _time_rows(task: Task, vehicle, track, r: CaseResult) -> list[dict]:
     """full-time: the full model's modes, and the time-domain ride values at each speed against
     the spectral ones of the full linear model."""
-    from models import DEFAULT_STEP
-    from validation.timedomain import run_case
+    from validation.timedomain import STEP, run_case
 
     if "full" not in r.results:
         return [{"error": r.failed.get("full", "not computed")} for _ in task.speeds]
@@ -242,7 +242,7 @@ def _time_rows(task: Task, vehicle, track, r: CaseResult) -> list[dict]:
                **dict.fromkeys(("body_bending_error_estimate", "comfort_error_estimate", "frf_norm_error_estimate"),
                                "the time-domain run carries no error estimate")}
         try:
-            p = run_case(vehicle, v, record_s=FULL_TIME_RECORD_S, discard_s=FULL_TIME_DISCARD_S, step=DEFAULT_STEP,
+            p = run_case(vehicle, v, record_s=FULL_TIME_RECORD_S, discard_s=FULL_TIME_DISCARD_S, step=STEP,
                          points=["body-centre"], lin=full.model, track=track)["points"]["body-centre"]
             n_ref = float(full.ride.comfort_index[i, 0])
             row.update(rms_acceleration=p["rms_time"], comfort_index=p["comfort_rms_time"],
