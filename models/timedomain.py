@@ -180,16 +180,14 @@ def prescribed_velocity(z, zd0, h: float, rho_inf: float = SPECTRAL_RADIUS) -> n
     num, den = signal.ss2tf(A, B, C, [[0.0]])
     d = np.vstack([np.diff(z, axis=0), np.zeros((1, z.shape[1]))])  # y[n] = C x_n, x_0 = 0
     forced = signal.lfilter(num[0], den, d, axis=0)
-    free = np.zeros_like(z)
-    free[0] = zd0
-    if z.shape[0] > 1:  # C A^n x_0 = the impulse response of (A, A x_0, C) for n ≥ 1
-        impulse = np.zeros(z.shape[0])
-        impulse[0] = 1.0
-        x0 = np.vstack([zd0, np.zeros_like(zd0)])
-        for j in range(z.shape[1]):
-            nj, dj = signal.ss2tf(A, A @ x0[:, j:j + 1], C, [[0.0]])
-            free[1:, j] = signal.lfilter(nj[0], dj, impulse)[1:]
-    return forced + free
+    # the start x_0 = [zd0, 0]: its free response C A^n x_0 is zd0 · g_n, g_0 = 1 and, for n ≥ 1,
+    # g_n the impulse response of (A, A e_1, C)
+    impulse = np.zeros(z.shape[0])
+    impulse[0] = 1.0
+    num_free, den_free = signal.ss2tf(A, A[:, :1], C, [[0.0]])
+    g = signal.lfilter(num_free[0], den_free, impulse)
+    g[0] = 1.0
+    return forced + g[:, None] * zd0[None, :]
 
 
 def _point_elements(fs: FullSystem):
@@ -283,7 +281,8 @@ def _set_initial_state(fs: FullSystem, q0, v0, z0, zd0, F0):
     mbs, n = fs.mbs, fs.n_ode2
     q0 = np.zeros(n) if q0 is None else np.array(q0, dtype=float)
     v0 = np.zeros(n) if v0 is None else np.array(v0, dtype=float)
-    q0[fs.wheelset_y], v0[fs.wheelset_y] = z0[:fs.wheelset_y.size], zd0[:fs.wheelset_y.size]
+    if fs.wheelset_constraints:  # constrained wheelsets start on the profile
+        q0[fs.wheelset_y], v0[fs.wheelset_y] = z0, zd0
     for j, oc in enumerate(fs.wheelset_constraints):
         mbs.SetObjectParameter(oc, "offset", float(z0[j]))
     for j, load in enumerate(fs.wheelset_loads):
@@ -397,13 +396,15 @@ def _symbolic_inputs(fs: FullSystem, z, F, h):
     def returned(tree):
         return esym.Vector([esym.Real(0.0), tree, esym.Real(0.0)]) if loads else tree
 
-    def first_load(mbs, t, loadVector):  # the signatures Exudyn records symbolically
+    def record(t):  # every item's tree, over the first item's recorded t
         trees.extend(_table_trees(esym, t, [values[:, j] for j in range(values.shape[1])], h))
         return returned(trees[0])
 
+    def first_load(mbs, t, loadVector):  # the signatures Exudyn records symbolically
+        return record(t)
+
     def first_offset(mbs, t, itemNumber, lOffset):
-        trees.extend(_table_trees(esym, t, [values[:, j] for j in range(values.shape[1])], h))
-        return returned(trees[0])
+        return record(t)
 
     recorded = ConvertFunctionToSymbolic(fs.mbs, first_load if loads else first_offset, name, items[0])
     keep = []
