@@ -198,12 +198,15 @@ def _estimate_notes(r: CaseResult, name: str, i: int, v: float) -> dict:
     bend = ee.bending(est.modes, index)
     out = {cols[0]: (f"this model has no {BENDING} below {r.case.band_hz:g} Hz to estimate" if bend is None
                      else f"the estimates' reference has no partner of this model's {BENDING} ({bend.hz:.4g} Hz)"),
-           cols[2]: "no FRF was computed" if not est.frf_error.size else _frf_note(v)}
+           cols[2]: _frf_note(est.frf_error, v)}
     out[cols[1]] = "at 0 km/h the comfort index is 0: no ratio" if v == 0 else None
     return out
 
 
-def _frf_note(v: float) -> str | None:
+def _frf_note(frf_error, v: float) -> str | None:
+    """Why an FRF norm error (or estimate) ``frf_error`` has no value at ``v`` km/h."""
+    if not frf_error.size:
+        return "no FRF was computed"
     return "the FRF to the track is not defined at 0 km/h" if v <= 0 else None
 
 
@@ -218,7 +221,7 @@ def _linear_notes(r: CaseResult, name: str, i: int, v: float) -> dict:
     else:
         out.update(body_bending_rel_error=out["body_bending_hz"],
                    comfort_rel_error=_ratio_note(float(r.reference.ride.comfort_index[i, 0]), v, "the full model's"),
-                   frf_norm_rel_error="no FRF was computed" if not c.frf_error.size else _frf_note(v))
+                   frf_norm_rel_error=_frf_note(c.frf_error, v))
     out.update(_estimate_notes(r, name, i, v))
     return {k: w for k, w in out.items() if w}
 
