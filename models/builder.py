@@ -28,7 +28,8 @@ Modelling choices (docs/model.md §3; their measured influence in §3.8 and mode
   local y = −h, which follow the section rotation.
 - fastening at each bar end (pair values): Cartesian spring 2kx (x), 2kz (y) between the
   support's lower end and the bar end; torsional spring 2kθ between the body section and the
-  bar end section. K = ∞: the longitudinal spring is replaced by a linear constraint
+  bar end section (for time integration optionally on their rotation coordinates, see
+  ``rotation_spring``). K = ∞: the longitudinal spring is replaced by a linear constraint
   x_bar_end = x_body + h·y'_body at the support node (exact rigid limit, linearised at the
   straight reference: the coordinate y' of a node is the section rotation to first order).
 - ABBs–spring: a spring 2k along the line between the two supports' lower ends.
@@ -375,7 +376,28 @@ def _rigid_fastening(a: _Assembly, xs, h, body_node, bar_node, m_bar_section, jo
         scalingMarker1=[[1.0, 0.0, 0.0, 0.0]], offset=[0.0]))
 
 
-def _add_underframe(a: _Assembly, v: Vehicle, xr, y_bar, body_n, bar_n, bar_e, k_infinity_joint: str):
+def _rotation_spring(a: _Assembly, xs, bar_node, m_sec, bar_section, k, kind: str):
+    """The fastening's rotational spring k [N m/rad] between the body section at the support xs
+    (rigid marker m_sec) and the bar end section (``bar_section()`` makes its rigid marker).
+
+    "torsional": ObjectConnectorTorsionalSpringDamper on the two sections' rotation angles.
+    "coordinate": CoordinateSpringDamper between the sections' rotation coordinates at the two
+    nodes: a Timoshenko node's ψ (the same spring) or an ANCF node's slope y' = |r'| sin θ
+    (exact to first order about the straight reference, so the same linearisation; it differs
+    by products of the axial strain and the rotation, and by θ³/6, ~1e-9 rad on a track). It
+    needs no rigid marker on an ANCF element, the torsional spring's costly part."""
+    mbs = a.mbs
+    if kind == "coordinate":
+        body_node = a.node_at(a.xb, a.body_n, xs)
+        m0 = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=body_node, coordinate=2 if a.timoshenko else 3))
+        m1 = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=bar_node, coordinate=2 if a.timoshenko_bars else 3))
+        return mbs.AddObject(ei.CoordinateSpringDamper(markerNumbers=[m0, m1], stiffness=k, damping=0.0))
+    return mbs.AddObject(ei.ObjectConnectorTorsionalSpringDamper(
+        markerNumbers=[m_sec, bar_section()], stiffness=k, damping=0.0))
+
+
+def _add_underframe(a: _Assembly, v: Vehicle, xr, y_bar, body_n, bar_n, bar_e, k_infinity_joint: str,
+                    rotation_spring: str = "torsional"):
     """The ABBs–spring or the bars' fastenings; returns the K = ∞ (body node, bar node) pairs."""
     mbs, b, kinf_pairs = a.mbs, v.bars, []
     if v.variant is Variant.SPRING:
@@ -396,16 +418,23 @@ def _add_underframe(a: _Assembly, v: Vehicle, xr, y_bar, body_n, bar_n, bar_e, k
             m_sup = a.body_point(xs, -b.h)
             m_end = mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=bar_node))
             a.spring(m_sup, m_end, (xs, y_bar), (xs, y_bar), (kx, 2 * v.kz, 0.0))
-            m_sec = a.body_section(xs)
-            if a.timoshenko_bars:  # the element takes no rigid marker: the end node's own
-                m_bsec = mbs.AddMarker(ei.MarkerNodeRigid(nodeNumber=bar_node))
-            else:
-                m_bsec = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=bar_elem, localPosition=[sloc, 0.0, 0.0]))
-            mbs.AddObject(ei.ObjectConnectorTorsionalSpringDamper(
-                markerNumbers=[m_sec, m_bsec], stiffness=2 * v.ktheta, damping=0.0))
+            sections = {}
+
+            def bar_section(bar_node=bar_node, bar_elem=bar_elem, sloc=sloc, sections=sections):
+                """The bar end section's rigid marker, made once (a Timoshenko element takes
+                none: the end node's own)."""
+                if "m" not in sections:
+                    sections["m"] = mbs.AddMarker(
+                        ei.MarkerNodeRigid(nodeNumber=bar_node) if a.timoshenko_bars
+                        else ei.MarkerBodyRigid(bodyNumber=bar_elem, localPosition=[sloc, 0.0, 0.0]))
+                return sections["m"]
+
+            m_sec = a.body_section(xs) if rotation_spring == "torsional" else None
+            _rotation_spring(a, xs, bar_node, m_sec, bar_section, 2 * v.ktheta, rotation_spring)
             if rigid_x:
                 body_node = a.node_at(a.xb, body_n, xs)
-                _rigid_fastening(a, xs, b.h, body_node, bar_node, m_bsec, k_infinity_joint)
+                _rigid_fastening(a, xs, b.h, body_node, bar_node,
+                                 bar_section() if k_infinity_joint == "prismatic" else None, k_infinity_joint)
                 kinf_pairs.append((body_node, bar_node))
     return kinf_pairs
 
@@ -445,11 +474,13 @@ def _check_build(vehicle, body_elements, bar_elements, body_axial_stiffness):
 
 K_INFINITY_JOINTS = ("prismatic", "coordinate-vector", "x-joint")
 WHEELSET_INPUTS = ("constraint", "force")
+ROTATION_SPRINGS = ("torsional", "coordinate")
 
 
 def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gravity: bool = False,
                  body_axial_stiffness: float = BODY_AXIAL_STIFFNESS, reduced_integration: bool = False,
-                 k_infinity_joint: str = "prismatic", wheelsets: str = "constraint") -> FullSystem:
+                 k_infinity_joint: str = "prismatic", wheelsets: str = "constraint",
+                 rotation_spring: str = "torsional") -> FullSystem:
     """Build and assemble the Exudyn system of ``vehicle`` (reference state = undeformed).
 
     With ``gravity`` the weight of every part is applied as a load; the reference state is
@@ -465,11 +496,16 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
     load at its bogie point (``wheelset_loads``) carries k z + c ż of the prescribed motion: the
     same forces on the bogie (the spring acts in global y, the wheelset x is held), so the same
     equations for every other coordinate (models.timedomain; not linearisable: no inputs).
+    ``rotation_spring`` (ROTATION_SPRINGS): the fastenings' rotational springs on the sections'
+    rotation angles ("torsional") or on the nodes' rotation coordinates ("coordinate", the same
+    linearisation, cheaper to integrate; see :func:`_rotation_spring`).
     """
     if k_infinity_joint not in K_INFINITY_JOINTS:
         raise ValueError(f"k_infinity_joint = {k_infinity_joint!r} must be one of {K_INFINITY_JOINTS}")
     if wheelsets not in WHEELSET_INPUTS:
         raise ValueError(f"wheelsets = {wheelsets!r} must be one of {WHEELSET_INPUTS}")
+    if rotation_spring not in ROTATION_SPRINGS:
+        raise ValueError(f"rotation_spring = {rotation_spring!r} must be one of {ROTATION_SPRINGS}")
     xb, xr = _check_build(vehicle, body_elements, bar_elements, body_axial_stiffness)
     v, c, b = vehicle, vehicle.carriage, vehicle.bars
     timo = is_timoshenko(v)
@@ -486,7 +522,7 @@ def build_system(vehicle: Vehicle, body_elements=None, bar_elements=None, *, gra
     a.timoshenko_bars = with_bars and timoshenko_bars(v)
     bar_n, bar_e = a.part(v, "bars", xr, y_bar, None, eta_bar) if with_bars else ([], [])
     bogie_nodes, wheelset_nodes, ws_constraints, held_items, ws_loads = _add_running_gear(a, c, y_body, body_n, wheelsets)
-    kinf_pairs = _add_underframe(a, v, xr, y_bar, body_n, bar_n, bar_e, k_infinity_joint)
+    kinf_pairs = _add_underframe(a, v, xr, y_bar, body_n, bar_n, bar_e, k_infinity_joint, rotation_spring)
     for node, coord in held_items:
         a.hold(node, coord)
     mbs.Assemble()

@@ -71,11 +71,13 @@ function it replaces (docs/model.md §3.10)."""
 INTEGRATIONS = ("fast", "reference")
 """simulate's ``integration``: "fast" (default) builds the K = ∞ fastening as a joint on global
 x between the support's lower end and the bar end (models.builder "x-joint": no memory allocation
-a step, cheaper than the prismatic joint), the ANCF elements with reduced-order Gauss
-integration (exact for the linearised model), reuses the Jacobian (modified Newton), computing a new one
+a step, cheaper than the prismatic joint), the fastenings' rotational springs on the nodes'
+rotation coordinates (models.builder "coordinate": the same linearisation, no rigid markers on
+ANCF elements), the ANCF elements with reduced-order Gauss integration (exact for the
+linearised model), reuses the Jacobian (modified Newton), computing a new one
 within any step whose first iteration did not converge, and stops Newton at 30 N (see _NEWTON_ABSOLUTE_FAST);
-"reference" is the earlier run: the coordinate-vector constraint, full integration, full
-Newton, the wheelsets as constraints (kept to measure the gain in benchmarks/bench_timedomain.py)."""
+"reference" is the earlier run: the coordinate-vector constraint, torsional springs, full
+integration, full Newton, the wheelsets as constraints (kept to measure the gain in benchmarks/bench_timedomain.py)."""
 # Newton: with the exact (for small motion constant) Jacobian one iteration solves a step
 # to round-off (1.2 iterations a step measured); the residual's round-off floor is ~0.1 N
 # with the body's EA = 1e13 N, so the default absolute 1e-10 cannot be met: absolute 1 N
@@ -88,9 +90,10 @@ _NEWTON_ABSOLUTE = 1.0
 # change of the comfort index 6 aw and the r.m.s. at the four points against Newton stopped at
 # 1 N): 0.0003 / 0.0007 / 0.0012 / 0.014 % at 10 / 30 / 100 / 300 N (paper's vehicle, 250 km/h;
 # ≤ 0.0009 % at 30 N at 100 and 160 km/h and on the regional vehicle), against the step's 0.18 %;
-# work 1.01 / 0.49 / 0.44 / 0.42 / 0.42 s at 1 / 10 / 30 / 100 / 300 N. 100 N would be 4 % faster,
-# but the history follows the reference integration less closely (r.m.s. difference of a bogie's
-# acceleration 2.9e-4 against 3.7e-5 at 30 N, 2 s from rest), so 30 N stays.
+# work 1.01 / 0.49 / 0.44 / 0.42 / 0.42 s at 1 / 10 / 30 / 100 / 300 N (with the fastenings'
+# torsional springs). 100 N would be 4 % faster, but the history follows the reference
+# integration less closely (r.m.s. difference of a bogie's acceleration 2.9e-4 against 3.4e-5 at
+# 30 N, 2 s from rest; tests), so 30 N stays.
 # Why a second iteration at all: the reused Jacobian is exact only where it was computed. The
 # body's EA = 1e13 N acts along its current axis, so the tangent turns with the body's pitch and
 # slopes (~1e-4 rad on a track): once the body has turned, a step's first update leaves ~30 N
@@ -369,11 +372,12 @@ def _table_trees(esym, t, columns, h):
         first = first[0:2 * pairs:2] + first[2 * pairs:]
     thresholds = sorted({k for _, right in levels for k in right})
     below = dict(zip(thresholds, map(t.__lt__, [(k - 0.5) * h for k in thresholds])))
+    conditions = [[below[k] for k in right] for _, right in levels]
     trees = []
     for column in columns:
         nodes = list(map(esym.Real, np.asarray(column, dtype=float).tolist()))
-        for pairs, right in levels:
-            merged = list(map(esym.IfThenElse, [below[k] for k in right], nodes[0:2 * pairs:2], nodes[1:2 * pairs:2]))
+        for (pairs, _), below_k in zip(levels, conditions):
+            merged = list(map(esym.IfThenElse, below_k, nodes[0:2 * pairs:2], nodes[1:2 * pairs:2]))
             nodes = merged + nodes[2 * pairs:]
         trees.append(nodes[0])
     return trees
@@ -498,7 +502,8 @@ def simulate(vehicle: Vehicle, profile, *, speed_kmh: float, duration_s: float, 
 
     def build(wheelsets):
         return build_system(vehicle, body_elements, bar_elements, reduced_integration=fast,
-                            k_infinity_joint="x-joint" if fast else "coordinate-vector", wheelsets=wheelsets)
+                            k_infinity_joint="x-joint" if fast else "coordinate-vector", wheelsets=wheelsets,
+                            rotation_spring="coordinate" if fast else "torsional")
 
     fs = build(wheelsets)
     mbs = fs.mbs

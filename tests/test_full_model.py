@@ -251,6 +251,43 @@ def test_k_infinity_joints_constrain_what_the_reduction_eliminates(joint):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
 
 
+def _shear_deformable(v, body: bool, bars: bool):
+    """``v`` with a Timoshenko body and/or bars (s = 5e-3, radius of gyration 1.2 m; solid round
+    bars, κ = 0.9, ν = 0.3), integrated modal values."""
+    from dataclasses import replace
+
+    v = replace(v, modal_values="integrated")
+    c, b = v.carriage, v.bars
+    if body:
+        v = replace(v, carriage=replace(c, shear_stiffness=c.EcIc / (5e-3 * c.lc**2), rotary_inertia=c.rho_c * 1.2**2))
+    if bars:
+        kga = 0.9 * b.E / 2.6 * math.pi * b.d**2 / 4
+        v = replace(v, bars=replace(b, shear_stiffness=kga, rotary_inertia=b.rho * b.d**2 / 16))
+    return v
+
+
+@pytest.mark.parametrize("K,body,bars", [(math.inf, False, False), (2.0, False, False), (math.inf, True, False),
+                                         (2.0, False, True)])
+def test_coordinate_rotation_springs_linearise_as_the_torsional_ones(K, body, bars):
+    """The fastenings' rotational springs on the nodes' rotation coordinates (rotation_spring
+    "coordinate", the fast time integration's) against the torsional springs on the sections'
+    angles: an ANCF node's slope y' has ∂θ/∂y' = x'/|r'|² = 1 and ∂θ/∂x' = −y'/|r'|² = 0 at the
+    straight reference, and a Timoshenko node's ψ is its section's rotation, so M, C, K, P, R
+    are the same. Measured: M, C, P, R equal bit for bit, K to 3e-21 of its largest entry (the
+    order of summation); 1e-12 allows round-off only. The body's spring on x' (coordinate 2 of
+    an ANCF node) instead of y' fails by the whole entry (checked)."""
+    v = paper_vehicle("abb", K=K).like_for_like()
+    if body or bars:
+        v = _shear_deformable(v, body, bars)
+    a = linearise(build_system(v))
+    b = linearise(build_system(v, rotation_spring="coordinate"))
+    for name in ("M", "C", "K", "P", "R"):
+        np.testing.assert_allclose(getattr(b, name), getattr(a, name), rtol=0,
+                                   atol=1e-12 * np.abs(getattr(a, name)).max(), err_msg=name)
+    with pytest.raises(ValueError, match="rotation_spring = 'angle' must be one of"):
+        build_system(v, rotation_spring="angle")
+
+
 def test_rigid_fastening_at_the_body_centre():
     """A support at the body centre (l2 = lc/2), whose x is held: with K = ∞ the bar end's x
     is h·y' there alone; the reduction still satisfies every constraint (Gᵀ T = 0)."""

@@ -212,9 +212,12 @@ def test_fast_newton_refreshes_its_jacobian_when_a_step_needs_two_iterations():
     instead of the 0.15 N round-off floor once the body has turned. Exudyn's solver takes a new
     Jacobian for a step's second iteration (newton.maxModifiedNewtonIterations = 0). Random
     track, 250 km/h, 2 s from rest at 2⁻¹⁰ s (2048 steps): measured 2060 iterations with 13
-    Jacobians; without the refresh (Exudyn's default 8) 2711 with 1 (1.32 a step). The history stays that of the reference integration
-    (full Newton, 1 N; full-order ANCF integration) within the Newton tolerances' share: measured
-    r.m.s. differences 3.1e-5 / 3.8e-5 / 2.7e-5 / 1.1e-4 (body centre, bogies, bar centre)."""
+    Jacobians; without the refresh (Exudyn's default 8) 2700 with 1 (1.32 a step). The history
+    stays that of the reference integration (full Newton, 1 N; full-order ANCF integration;
+    torsional springs on the sections' angles where the fast one has springs on the nodes'
+    rotation coordinates) within the Newton tolerances' share: measured r.m.s. differences
+    3.1e-5 / 3.4e-5 / 2.4e-5 / 3.7e-5 (body centre, bogies, bar centre); 1.5e-4 is 4× the
+    largest (a Newton stopped at 100 N leaves 2.9e-4 at a bogie)."""
     from carriage.track import random_track, track_spectrum
     from models.timedomain import simulate
 
@@ -227,7 +230,7 @@ def test_fast_newton_refreshes_its_jacobian_when_a_step_needs_two_iterations():
     ref = simulate(v, track, integration="reference", **kw)
     for p, a in ref.acceleration.items():
         err = np.sqrt(np.mean((fast.acceleration[p] - a) ** 2) / np.mean(a**2))
-        assert err < 5e-4, (p, err)
+        assert err < 1.5e-4, (p, err)
 
 
 @pytest.fixture(scope="module")
@@ -274,7 +277,7 @@ def test_force_inputs_are_the_constrained_run(random_runs):
     """The wheelsets as forces (k z + c ż at the bogie points, primary springs to the rest
     position) against the same integration with the wheelsets constrained: the same equations
     for every other coordinate, so the same history up to where each run's Newton stops (≤ 30 N,
-    typically ~1 N after one iteration). Measured: displacements 5.5e-11, accelerations 6.3e-6
+    typically ~1 N after one iteration). Measured: displacements 1.1e-10, accelerations 3.7e-6
     of their largest value (bogie 1), the same iterations. A one-step lag of the loads differs
     by 7e-3 (displacements) and 2.6e-2 (accelerations); the trapezoidal ż (ρ∞ = 1) instead of
     the method's own by 8e-9 in displacement (1e-9 fails it; the velocity check by far)."""
