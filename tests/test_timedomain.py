@@ -103,6 +103,21 @@ def test_interval_of_the_mean():
     assert one["low"] is None and one["spectral_inside"] is None
 
 
+def test_the_table_says_how_far_outside():
+    """The CLI's verdict per quantity: "inside", or the spectral value's distance from the
+    budget-corrected interval relative to it. 10.0 ± 0.0127 against 10.02: 10.0127 is 0.0073
+    below, 0.0364 %; above the interval (spectral 9.98) likewise; with a +0.1 % budget the
+    interval ends move to 10.0127 / 1.001."""
+    from validation.timedomain import _inside, interval
+
+    half = 12.706204736174698 * 0.001  # t(0.975, 1) · s/√2, s = 0.001·√2
+    assert _inside(interval([9.999, 10.001], spectral=10.02)) == f"outside by {100 * (10.02 - 10 - half) / 10.02:.4f} %"
+    assert _inside(interval([9.999, 10.001], spectral=9.98)) == f"outside by {100 * (10 - half - 9.98) / 9.98:.4f} %"
+    assert _inside(interval([9.999, 10.001], spectral=10.02, quadrature=1e-3)) == \
+        f"outside by {100 * (10.02 - (10 + half) / 1.001) / 10.02:.4f} %"
+    assert _inside(interval([9.999, 10.001], spectral=10.0)) == "inside"
+
+
 def test_realisations_are_independent_seeds_on_the_engine(monkeypatch):
     """N realisations: seeds seed … seed+N−1 through the sweep's serial engine, each a different
     track (different histories), summarised per point; a failing realisation stops the run (the

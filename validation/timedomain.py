@@ -424,8 +424,23 @@ def _table(results) -> str:
                     lines.append(f"       {p:<12} {q:<8} mean {iv['mean']:.5g} [{iv['low']:.5g}, {iv['high']:.5g}] "
                                  f"width {100 * iv['width_rel']:.3f} %, spectral {iv['spectral']:.5g} "
                                  f"({100 * iv['mean_rel_error']:+.3f} %; deterministic budget {100 * iv['quadrature']:+.3f} %) "
-                                 f"{'inside' if iv['spectral_inside'] else 'OUTSIDE'}")
+                                 f"{_inside(iv)}")
+            lines.append("       inside / outside: the spectral value against the interval divided by 1 + the "
+                         "deterministic budget; reported, not a gate: the realisations share the spectrum's "
+                         "amplitudes and differ by their start-up transients only, so the interval can be narrower "
+                         "than what the budget leaves out (the transients' mean, the full model's nonlinearity, "
+                         "Newton's tolerance; docs/model.md §6.6)")
     return "\n".join(lines)
+
+
+def _inside(iv: dict) -> str:
+    """"inside", or "outside by x %": the spectral value's distance from the budget-corrected
+    interval, relative to the spectral value."""
+    if iv["spectral_inside"]:
+        return "inside"
+    lo, hi = (x / (1 + iv["quadrature"]) for x in (iv["low"], iv["high"]))
+    gap = (lo - iv["spectral"]) if iv["spectral"] < lo else (iv["spectral"] - hi)
+    return f"outside by {100 * gap / iv['spectral']:.4f} %"
 
 
 def main(argv=None) -> int:
