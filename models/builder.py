@@ -376,9 +376,9 @@ def _rigid_fastening(a: _Assembly, xs, h, body_node, bar_node, m_bar_section, jo
         scalingMarker1=[[1.0, 0.0, 0.0, 0.0]], offset=[0.0]))
 
 
-def _rotation_spring(a: _Assembly, xs, bar_node, m_sec, bar_section, k, kind: str):
+def _rotation_spring(a: _Assembly, xs, bar_node, m_sec, m_bsec, k, kind: str):
     """The fastening's rotational spring k [N m/rad] between the body section at the support xs
-    (rigid marker m_sec) and the bar end section (``bar_section()`` makes its rigid marker).
+    and the bar end section at ``bar_node`` (their rigid markers m_sec, m_bsec: "torsional" only).
 
     "torsional": ObjectConnectorTorsionalSpringDamper on the two sections' rotation angles.
     "coordinate": CoordinateSpringDamper between the sections' rotation coordinates at the two
@@ -393,7 +393,7 @@ def _rotation_spring(a: _Assembly, xs, bar_node, m_sec, bar_section, k, kind: st
         m1 = mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=bar_node, coordinate=2 if a.timoshenko_bars else 3))
         return mbs.AddObject(ei.CoordinateSpringDamper(markerNumbers=[m0, m1], stiffness=k, damping=0.0))
     return mbs.AddObject(ei.ObjectConnectorTorsionalSpringDamper(
-        markerNumbers=[m_sec, bar_section()], stiffness=k, damping=0.0))
+        markerNumbers=[m_sec, m_bsec], stiffness=k, damping=0.0))
 
 
 def _add_underframe(a: _Assembly, v: Vehicle, xr, y_bar, body_n, bar_n, bar_e, k_infinity_joint: str,
@@ -418,23 +418,17 @@ def _add_underframe(a: _Assembly, v: Vehicle, xr, y_bar, body_n, bar_n, bar_e, k
             m_sup = a.body_point(xs, -b.h)
             m_end = mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=bar_node))
             a.spring(m_sup, m_end, (xs, y_bar), (xs, y_bar), (kx, 2 * v.kz, 0.0))
-            sections = {}
-
-            def bar_section(bar_node=bar_node, bar_elem=bar_elem, sloc=sloc, sections=sections):
-                """The bar end section's rigid marker, made once (a Timoshenko element takes
-                none: the end node's own)."""
-                if "m" not in sections:
-                    sections["m"] = mbs.AddMarker(
-                        ei.MarkerNodeRigid(nodeNumber=bar_node) if a.timoshenko_bars
-                        else ei.MarkerBodyRigid(bodyNumber=bar_elem, localPosition=[sloc, 0.0, 0.0]))
-                return sections["m"]
-
-            m_sec = a.body_section(xs) if rotation_spring == "torsional" else None
-            _rotation_spring(a, xs, bar_node, m_sec, bar_section, 2 * v.ktheta, rotation_spring)
+            torsional = rotation_spring == "torsional"
+            m_sec = a.body_section(xs) if torsional else None
+            m_bsec = None  # the bar end section's rigid marker, where a connector takes one
+            if torsional or (rigid_x and k_infinity_joint == "prismatic"):
+                m_bsec = mbs.AddMarker(  # a Timoshenko element takes none: the end node's own
+                    ei.MarkerNodeRigid(nodeNumber=bar_node) if a.timoshenko_bars
+                    else ei.MarkerBodyRigid(bodyNumber=bar_elem, localPosition=[sloc, 0.0, 0.0]))
+            _rotation_spring(a, xs, bar_node, m_sec, m_bsec, 2 * v.ktheta, rotation_spring)
             if rigid_x:
                 body_node = a.node_at(a.xb, body_n, xs)
-                _rigid_fastening(a, xs, b.h, body_node, bar_node,
-                                 bar_section() if k_infinity_joint == "prismatic" else None, k_infinity_joint)
+                _rigid_fastening(a, xs, b.h, body_node, bar_node, m_bsec, k_infinity_joint)
                 kinf_pairs.append((body_node, bar_node))
     return kinf_pairs
 

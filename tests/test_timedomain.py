@@ -116,6 +116,7 @@ def test_the_table_says_how_far_outside():
     assert _inside(interval([9.999, 10.001], spectral=10.02, quadrature=1e-3)) == \
         f"outside by {100 * (10.02 - (10 + half) / 1.001) / 10.02:.4f} %"
     assert _inside(interval([9.999, 10.001], spectral=10.0)) == "inside"
+    assert _inside(interval([10.0], spectral=10.0)) == "no interval (one realisation)"
 
 
 def test_realisations_are_independent_seeds_on_the_engine(monkeypatch):

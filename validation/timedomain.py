@@ -436,6 +436,8 @@ def _table(results) -> str:
 def _inside(iv: dict) -> str:
     """"inside", or "outside by x %": the spectral value's distance from the budget-corrected
     interval, relative to the spectral value."""
+    if iv["low"] is None:
+        return "no interval (one realisation)"
     if iv["spectral_inside"]:
         return "inside"
     lo, hi = (x / (1 + iv["quadrature"]) for x in (iv["low"], iv["high"]))
