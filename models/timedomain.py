@@ -88,12 +88,11 @@ _NEWTON_ABSOLUTE = 1.0
 # "fast": absolute 30 N (1.5 % of the primary spring force for 1 mm of track, 2kzb·1 mm ≈ 2 kN).
 # Its effect on the ride values (ABB vehicle, random track, 5 s + 10 s record at 2⁻¹⁰ s; largest
 # change of the comfort index 6 aw and the r.m.s. at the four points against Newton stopped at
-# 1 N): 0.0003 / 0.0007 / 0.0012 / 0.014 % at 10 / 30 / 100 / 300 N (paper's vehicle, 250 km/h;
-# ≤ 0.0009 % at 30 N at 100 and 160 km/h and on the regional vehicle), against the step's 0.18 %;
-# work 1.01 / 0.49 / 0.44 / 0.42 / 0.42 s at 1 / 10 / 30 / 100 / 300 N (with the fastenings'
-# torsional springs). 100 N would be 4 % faster, but the history follows the reference
-# integration less closely (r.m.s. difference of a bogie's acceleration 2.9e-4 against 3.4e-5 at
-# 30 N, 2 s from rest; tests), so 30 N stays.
+# 1 N): 0.0002 / 0.0007 / 0.0016 / 0.011 % at 10 / 30 / 100 / 300 N (paper's vehicle, 250 km/h;
+# at 30 N ≤ 0.0009 % at 100 and 160 km/h, 0.0011 % on the regional vehicle), against the step's
+# 0.18 %; work 0.91 / 0.45 / 0.41 / 0.39 / 0.40 s at 1 / 10 / 30 / 100 / 300 N. 100 N would be
+# 4 % faster, but the history follows the reference integration less closely (r.m.s. difference
+# of a bogie's acceleration 2.9e-4 against 3.4e-5 at 30 N, 2 s from rest; tests), so 30 N stays.
 # Why a second iteration at all: the reused Jacobian is exact only where it was computed. The
 # body's EA = 1e13 N acts along its current axis, so the tangent turns with the body's pitch and
 # slopes (~1e-4 rad on a track): once the body has turned, a step's first update leaves ~30 N
